@@ -1,0 +1,52 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# ordo: time integrators for ODEs behind one right-hand-side interface, with convergence,
+# work-precision and stability studies. Top level: options, dependencies, sub-projects.
+cmake_minimum_required(VERSION 3.23...3.31)
+project(ordo VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ORDO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(ORDO_BUILD_APPS "Build the ordo command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(ORDO_BUILD_VALIDATION "Build the validation studies and benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(ORDO_BUILD_BENCHMARKS "Build the Google Benchmark programs (needs libbenchmark-dev)" ${PROJECT_IS_TOP_LEVEL})
+option(ORDO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(ORDO_WERROR "Treat warnings as errors" OFF)
+option(ORDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(OrdoWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# SUNDIALS' version file rejects ranges and 7.x rejects "6.4": ask without a version, check after.
+find_package(SUNDIALS CONFIG REQUIRED
+  COMPONENTS cvode arkode nvecserial sunmatrixdense sunmatrixband sunmatrixsparse
+             sunlinsoldense sunlinsolband sunlinsolklu sunlinsolspgmr)
+if(SUNDIALS_VERSION VERSION_LESS 6.4)
+  message(FATAL_ERROR "ordo needs SUNDIALS >= 6.4, found ${SUNDIALS_VERSION}")
+endif()
+find_package(tomlplusplus 3 REQUIRED)
+
+add_subdirectory(lib)
+
+if(ORDO_BUILD_APPS OR ORDO_BUILD_TESTS OR ORDO_BUILD_VALIDATION)
+  find_package(Boost 1.74 CONFIG REQUIRED COMPONENTS unit_test_framework program_options)
+endif()
+if(ORDO_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(ORDO_BUILD_TESTS OR ORDO_BUILD_VALIDATION)
+  enable_testing()
+endif()
+if(ORDO_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(ORDO_BUILD_VALIDATION)
+  add_subdirectory(validation)
+endif()
+
+message(STATUS "ordo ${PROJECT_VERSION}: SUNDIALS ${SUNDIALS_VERSION}, Eigen ${Eigen3_VERSION}, "
+               "tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} validation=${ORDO_BUILD_VALIDATION} "
+               "benchmarks=${ORDO_BUILD_BENCHMARKS} sanitize=${ORDO_SANITIZE}")

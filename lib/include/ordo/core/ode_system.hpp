@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The one right-hand-side interface of ordo, y' = f(t, y), and the optional capabilities a system
+// may offer (analytic sparse Jacobian, explicit/implicit split, second-order structure, energy).
+// An integrator asks for a capability only when it needs it.
+#pragma once
+
+#include <string_view>
+
+#include "ordo/core/types.hpp"
+
+namespace ordo {
+
+/// @brief A first-order ODE system y' = f(t, y) of fixed size n.
+///
+/// Contract:
+/// - rhs() writes f(t, y) into ydot; it must not allocate and must not keep references to y.
+/// - rhs() may be called with y and ydot referring to any memory of size n (Eigen maps over
+///   SUNDIALS vectors, blocks of a workspace); they never alias each other.
+/// - The optional capabilities below default to "absent"; calling an absent capability throws
+///   std::logic_error.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  /// Number of unknowns n.
+  virtual Index size() const = 0;
+  /// ydot = f(t, y).
+  virtual void rhs(Real t, ConstVectorRef y, VectorRef ydot) const = 0;
+  /// Short identifier, used in reports.
+  virtual std::string_view name() const = 0;
+
+  /// @name Analytic Jacobian J = df/dy, sparse with a fixed pattern.
+  /// The pattern is built once by jacobian_pattern(); jacobian() then refills the values of a
+  /// matrix with exactly that pattern, in place (no allocation, no change of structure).
+  ///@{
+  virtual bool has_jacobian() const { return false; }
+  /// @param[out] J resized to n x n, compressed, with every structural nonzero present.
+  virtual void jacobian_pattern(SparseMatrix& J) const;
+  /// @param[in,out] J a matrix from jacobian_pattern(); its values are overwritten.
+  virtual void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const;
+  ///@}
+
+  /// @name Split f = f_E + f_I for IMEX methods (f_I is the stiff part, treated implicitly).
+  /// A system with a split and a Jacobian provides the Jacobian of f_I alone through
+  /// implicit_jacobian(), with the pattern of jacobian_pattern().
+  ///@{
+  virtual bool has_split() const { return false; }
+  virtual void rhs_explicit(Real t, ConstVectorRef y, VectorRef f_explicit) const;
+  virtual void rhs_implicit(Real t, ConstVectorRef y, VectorRef f_implicit) const;
+  virtual void implicit_jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const;
+  ///@}
+
+  /// @name Second-order structure: y = [x; v] with x, v of size n/2 and y' = [v; a(t, x, v)].
+  ///@{
+  virtual bool is_second_order() const { return false; }
+  /// a = a(t, x, v); x, v, a have size size()/2.
+  virtual void acceleration(Real t, ConstVectorRef x, ConstVectorRef v, VectorRef a) const;
+  /// True when a depends on v (damping, drag): velocity Verlet then needs a second evaluation.
+  virtual bool acceleration_depends_on_velocity() const { return true; }
+  ///@}
+
+  /// @name A conserved or dissipated energy, for drift reports.
+  ///@{
+  virtual bool has_energy() const { return false; }
+  virtual Real energy(Real t, ConstVectorRef y) const;
+  ///@}
+};
+
+/// @brief Base for systems given as x'' = a(t, x, v): implements rhs() on y = [x; v].
+class SecondOrderSystem : public OdeSystem {
+ public:
+  /// Number of position coordinates (half the state size).
+  virtual Index dofs() const = 0;
+
+  Index size() const final { return 2 * dofs(); }
+  void rhs(Real t, ConstVectorRef y, VectorRef ydot) const override;
+  bool is_second_order() const final { return true; }
+};
+
+/// @brief A problem's exact solution y(t), for error measurement.
+class ExactSolution {
+ public:
+  virtual ~ExactSolution() = default;
+  virtual void exact(Real t, VectorRef y) const = 0;
+};
+
+}  // namespace ordo

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The integrator interface shared by the fixed-step driver, step doubling and the SUNDIALS
+// adapters, and the options every integrator understands.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "ordo/core/ode_system.hpp"
+#include "ordo/core/stats.hpp"
+
+namespace ordo {
+
+/// @brief Options of every integrator. Each integrator reads the fields that apply to it.
+struct IntegratorOptions {
+  Real h = 0;            ///< fixed step size (fixed-step methods; required there)
+  Real rtol = 1e-6;      ///< relative tolerance (adaptive methods)
+  Real atol = 1e-9;      ///< absolute tolerance (adaptive methods)
+  Real h_init = 0;       ///< initial step of adaptive methods; 0 lets the method estimate it
+  Real h_max = 0;        ///< largest step of adaptive methods; 0 means unbounded
+  std::int64_t max_steps = 10'000'000;  ///< budget of accepted + failed steps per integration
+  std::string linsol;    ///< implicit SUNDIALS methods: dense, band, klu, gmres ("" = default)
+  std::string table;     ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
+
+  /// @return true when the options are usable; otherwise false with the reason in *why.
+  bool is_valid(std::string* why) const;
+};
+
+/// @brief Advances an ODE system in time.
+///
+/// Contract:
+/// - init() must be called first; it may be called again to restart on another system or state.
+///   The system must outlive the integrator's use of it.
+/// - step(t_stop) takes one accepted step that never passes t_stop and returns the new time().
+///   For fixed-step methods the steps lie on the grid t0 + i h; a step is shortened only to land
+///   on t_stop (after which the grid restarts there). A final step shorter than 1e-9 h is merged
+///   into the previous one rather than taken on its own.
+/// - advance_to(t_out) steps until time() == t_out exactly; state() is then y(t_out), never an
+///   interpolated value.
+/// - Failures throw ordo::SolverError with the reason (a SUNDIALS flag name and message, an
+///   exhausted step budget).
+/// - stats() counts from the last init().
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  /// Registry id of the method.
+  virtual std::string_view name() const = 0;
+  virtual void init(const OdeSystem& sys, Real t0, ConstVectorRef y0) = 0;
+  /// One step, not past t_stop (t_stop > time()); the wall time is added to stats().
+  Real step(Real t_stop);
+  /// Steps until time() == t_out.
+  void advance_to(Real t_out);
+  virtual Real time() const = 0;
+  virtual const Vector& state() const = 0;
+  virtual IntegrationStats stats() const = 0;
+
+ protected:
+  /// The step itself; implementations count everything but wall time.
+  virtual Real do_step(Real t_stop) = 0;
+  double wall_s_ = 0.0;
+};
+
+}  // namespace ordo

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// A problem: a system with its initial state, interval, exact solution (if known) and error
+// measure. Built-in problems are those of docs/problems.md (the project's standard problems);
+// scene files give problems too.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ordo/core/ode_system.hpp"
+
+namespace ordo {
+
+/// How the error of a final state against a reference is measured.
+enum class ErrorMeasure {
+  max_norm,          ///< max_i |y_i - y_ref_i| over the whole state
+  particle_position  ///< largest Euclidean distance of a free particle's position (scenes)
+};
+
+/// Parameters as given by the user: key -> value text ("N" -> "32").
+using ParamMap = std::map<std::string, std::string>;
+
+struct Problem {
+  std::string name;
+  std::shared_ptr<const OdeSystem> system;
+  Vector y0;
+  Real t0 = 0;
+  Real t_end = 1;
+  std::shared_ptr<const ExactSolution> exact;  ///< null when no exact solution is known
+  ErrorMeasure measure = ErrorMeasure::max_norm;
+  std::map<std::string, Real> params;  ///< every parameter with its resolved value
+};
+
+/// @brief The error of y against y_ref under the problem's measure.
+Real measure_error(const Problem& problem, ConstVectorRef y, ConstVectorRef y_ref);
+
+/// @brief Builds a built-in problem.
+/// @param[in] name one of problem_names()
+/// @param[in] params overrides of the defaults; an unknown key or a bad value throws InputError
+///            naming the parameter ("--param k: ...")
+Problem make_problem(const std::string& name, const ParamMap& params = {});
+
+/// Names of the built-in problems, in a stable order.
+std::vector<std::string> problem_names();
+
+}  // namespace ordo
