@@ -14,6 +14,8 @@ function(ordo_add_test)
   add_executable(${target} ${arg_SOURCE})
   target_link_libraries(${target} PRIVATE ordo::ordo ordo_test_support Boost::unit_test_framework
                                           ordo_warnings ${arg_LIBS})
+  # GCC 12 reports a false -Wrestrict inside Boost.Test's data-driven test names (GCC bug 105329)
+  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
   if(NOT arg_TIMEOUT)
     set(arg_TIMEOUT 120)
   endif()

@@ -1,1 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# Studies and benchmarks. Benchmarks are programs (Google Benchmark), never timed tests; their
+# CTest entries carry the label `bench` and are left out of the default run (ctest -LE bench).
+if(ORDO_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,1 +1,25 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# Consumer tests: a project outside the tree that links ordo::ordo, once through the installed
+# package (find_package) and once through add_subdirectory. Each builds and runs a user-written
+# RHS integrated with rk4 and cvode-bdf (docs/linking.md shows the same code).
+set(prefix ${CMAKE_BINARY_DIR}/package-prefix)
+add_test(NAME package.install
+  COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} --config $<CONFIG>)
+set_tests_properties(package.install PROPERTIES FIXTURES_SETUP ordo_installed LABELS package)
+
+add_test(NAME package.find_package
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
+    ${CMAKE_CURRENT_SOURCE_DIR}/find_package ${CMAKE_CURRENT_BINARY_DIR}/find_package
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+    --test-command user_rhs)
+set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED ordo_installed
+                     LABELS package TIMEOUT 600)
+
+add_test(NAME package.add_subdirectory
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
+    ${CMAKE_CURRENT_SOURCE_DIR}/add_subdirectory ${CMAKE_CURRENT_BINARY_DIR}/add_subdirectory
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DORDO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release
+    --test-command user_rhs)
+set_tests_properties(package.add_subdirectory PROPERTIES LABELS package TIMEOUT 900)

@@ -1,1 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
+ordo_add_test(FOLDER unit SOURCE test_butcher_tableau.cpp)
+ordo_add_test(FOLDER unit SOURCE test_steppers.cpp)
+ordo_add_test(FOLDER unit SOURCE test_integrators.cpp)
+ordo_add_test(FOLDER unit SOURCE test_registry.cpp)
+ordo_add_test(FOLDER unit SOURCE test_run.cpp)
+if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sanitizers own
+  ordo_add_test(FOLDER unit SOURCE test_no_allocation.cpp)
+endif()

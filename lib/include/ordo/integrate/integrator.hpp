@@ -14,14 +14,14 @@ namespace ordo {
 
 /// @brief Options of every integrator. Each integrator reads the fields that apply to it.
 struct IntegratorOptions {
-  Real h = 0;            ///< fixed step size (fixed-step methods; required there)
-  Real rtol = 1e-6;      ///< relative tolerance (adaptive methods)
-  Real atol = 1e-9;      ///< absolute tolerance (adaptive methods)
-  Real h_init = 0;       ///< initial step of adaptive methods; 0 lets the method estimate it
-  Real h_max = 0;        ///< largest step of adaptive methods; 0 means unbounded
+  Real h = 0;        ///< fixed step size (fixed-step methods; required there)
+  Real rtol = 1e-6;  ///< relative tolerance (adaptive methods)
+  Real atol = 1e-9;  ///< absolute tolerance (adaptive methods)
+  Real h_init = 0;   ///< initial step of adaptive methods; 0 lets the method estimate it
+  Real h_max = 0;    ///< largest step of adaptive methods; 0 means unbounded
   std::int64_t max_steps = 10'000'000;  ///< budget of accepted + failed steps per integration
-  std::string linsol;    ///< implicit SUNDIALS methods: dense, band, klu, gmres ("" = default)
-  std::string table;     ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
+  std::string linsol;  ///< implicit SUNDIALS methods: dense, band, klu, gmres ("" = default)
+  std::string table;   ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
 
   /// @return true when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why) const;

@@ -26,9 +26,9 @@ struct RunOptions {
 struct RunResult {
   bool diverged = false;
   bool stopped_by_observer = false;
-  std::int64_t steps = 0;   ///< accepted steps taken by the loop
-  Real t = 0;               ///< time reached (t_end unless diverged or stopped)
-  std::string message;      ///< on divergence: "diverged at t = ..., step ...: ..."
+  std::int64_t steps = 0;  ///< accepted steps taken by the loop
+  Real t = 0;              ///< time reached (t_end unless diverged or stopped)
+  std::string message;     ///< on divergence: "diverged at t = ..., step ...: ..."
 };
 
 /// @brief Integrates from the integrator's current state to t_end.

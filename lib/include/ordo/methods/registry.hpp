@@ -16,14 +16,14 @@ enum class MethodKind { explicit_method, implicit_method, imex_method };
 
 /// @brief What the registry knows of a method.
 struct MethodInfo {
-  std::string name;         ///< registry id, e.g. "rk4", "cvode-bdf"
-  std::string provider;     ///< "ordo" (hand-written) or "sundials"
+  std::string name;      ///< registry id, e.g. "rk4", "cvode-bdf"
+  std::string provider;  ///< "ordo" (hand-written) or "sundials"
   MethodKind kind = MethodKind::explicit_method;
-  bool adaptive = false;    ///< false: fixed step (needs IntegratorOptions::h)
-  int order = 0;            ///< theoretical global order (the maximum order for variable-order)
-  bool needs_second_order = false;  ///< needs y = [x; v] structure (symplectic methods)
-  bool needs_split = false;         ///< needs f = f_E + f_I (IMEX)
-  std::vector<std::string> linsols; ///< linear solvers it accepts (implicit SUNDIALS methods)
+  bool adaptive = false;  ///< false: fixed step (needs IntegratorOptions::h)
+  int order = 0;          ///< theoretical global order (the maximum order for variable-order)
+  bool needs_second_order = false;   ///< needs y = [x; v] structure (symplectic methods)
+  bool needs_split = false;          ///< needs f = f_E + f_I (IMEX)
+  std::vector<std::string> linsols;  ///< linear solvers it accepts (implicit SUNDIALS methods)
   std::string description;
 };
 
@@ -40,6 +40,7 @@ const MethodInfo& method_info(std::string_view name);
 /// @brief Creates an integrator for a registered method.
 /// @throws InputError for an unknown method or options the method cannot use (missing --dt for
 ///         a fixed-step method, a linear solver it does not accept).
-std::unique_ptr<Integrator> make_integrator(std::string_view name, const IntegratorOptions& options);
+std::unique_ptr<Integrator> make_integrator(std::string_view name,
+                                            const IntegratorOptions& options);
 
 }  // namespace ordo

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The fixed-step driver: a Stepper on the grid t0 + i h, landing exactly on each requested time.
+#pragma once
+
+#include <memory>
+
+#include "ordo/integrate/integrator.hpp"
+#include "ordo/steppers/stepper.hpp"
+
+namespace ordo {
+
+/// @brief Runs a one-step method with constant step h.
+///
+/// Times are t0 + i h (never accumulated with t += h). The step passed to the stepper is h,
+/// except for a last step shortened to land on t_stop; a would-be final step shorter than
+/// 1e-9 h is merged into the one before it (which is then at most h (1 + 1e-9) long). After a
+/// shortened step the grid restarts at t_stop.
+class FixedStepIntegrator final : public Integrator {
+ public:
+  /// @param[in] stepper the method; @param[in] h the step, > 0.
+  FixedStepIntegrator(std::unique_ptr<Stepper> stepper, Real h);
+
+  std::string_view name() const override { return stepper_->name(); }
+  void init(const OdeSystem& sys, Real t0, ConstVectorRef y0) override;
+  Real time() const override { return t_; }
+  const Vector& state() const override { return y_; }
+  IntegrationStats stats() const override;
+  const Stepper& stepper() const { return *stepper_; }
+
+ protected:
+  Real do_step(Real t_stop) override;
+
+ private:
+  std::unique_ptr<Stepper> stepper_;
+  Real h_;
+  const OdeSystem* sys_ = nullptr;
+  Real grid_t0_ = 0, t_ = 0;
+  std::int64_t grid_i_ = 0, steps_ = 0;
+  Vector y_, y_next_;
+};
+
+}  // namespace ordo

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Adaptive step-size control by step doubling around any one-step method.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "ordo/integrate/integrator.hpp"
+#include "ordo/steppers/stepper.hpp"
+
+namespace ordo {
+
+/// @brief Step doubling (Hairer, Norsett, Wanner, Solving ODEs I, sec. II.4): each attempt
+/// takes one step of size h (y_a) and two of size h/2 (y_b) from y_n, and measures
+/// err = || y_a - y_b ||_WRMS with weights 1 / (atol + rtol max(|y_n,i|, |y_b,i|)), the weighted
+/// root-mean-square norm of SUNDIALS. The step is accepted when err <= 1 and y_b is kept (no
+/// local extrapolation, so the method keeps its order p). The next step is
+/// h * clamp(safety * err^(-1/(p+1)), shrink_min, growth_max), with growth capped at 1 right
+/// after a rejection; rejected attempts are retried with the smaller h.
+///
+/// Cost: 3 steps of the method per attempt. The initial step, unless given, comes from the
+/// estimate of Hairer, Norsett, Wanner (sec. II.4, "starting step size", 2 extra evaluations).
+class StepDoublingIntegrator final : public Integrator {
+ public:
+  static constexpr Real safety = 0.9;
+  static constexpr Real growth_max = 5.0;
+  static constexpr Real shrink_min = 0.2;
+
+  StepDoublingIntegrator(std::unique_ptr<Stepper> stepper, const IntegratorOptions& options);
+
+  std::string_view name() const override { return name_; }
+  void init(const OdeSystem& sys, Real t0, ConstVectorRef y0) override;
+  Real time() const override { return t_; }
+  const Vector& state() const override { return y_; }
+  IntegrationStats stats() const override;
+  /// The step size the controller proposes for the next step.
+  Real proposed_step() const { return h_; }
+
+ protected:
+  Real do_step(Real t_stop) override;
+
+ private:
+  Real wrms_difference(const Vector& a, const Vector& b) const;
+  Real initial_step(Real t_stop);
+
+  std::unique_ptr<Stepper> stepper_;
+  IntegratorOptions options_;
+  std::string name_;
+  const OdeSystem* sys_ = nullptr;
+  Real t_ = 0, h_ = 0;
+  bool last_rejected_ = false;
+  std::int64_t steps_ = 0, failed_ = 0, extra_evals_ = 0;
+  Vector y_, y_full_, y_half_, y_two_halves_;
+};
+
+}  // namespace ordo

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Butcher tableaux of the explicit Runge-Kutta methods ordo hand-writes, as plain data, with a
+// check of the row-sum and order conditions. Named SUNDIALS-style: <method>_<stages>_<order>.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ordo/core/types.hpp"
+
+namespace ordo {
+
+/// @brief An explicit Runge-Kutta method: c, A (strictly lower triangular), b.
+struct ButcherTableau {
+  std::string name;
+  int order = 0;
+  Eigen::MatrixXd A;
+  Vector b;
+  Vector c;
+
+  int stages() const { return static_cast<int>(b.size()); }
+  /// @return true when c_i = sum_j a_ij, A is strictly lower triangular and the order
+  ///         conditions hold (to 1e-14) up to order() (order() <= 4); otherwise false with the
+  ///         first failed condition in *why.
+  bool validate(std::string* why = nullptr) const;
+};
+
+const ButcherTableau& euler_1_1();     ///< explicit Euler
+const ButcherTableau& midpoint_2_2();  ///< explicit midpoint rule
+const ButcherTableau& rk4_4_4();       ///< classical Runge-Kutta (Kutta 1901)
+/// Every tableau above.
+std::vector<const ButcherTableau*> tableaux();
+
+}  // namespace ordo

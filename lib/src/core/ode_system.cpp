@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Default implementations of OdeSystem's optional capabilities: absent, so calling one throws.
+#include "ordo/core/ode_system.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "ordo/core/stats.hpp"
+
+namespace ordo {
+namespace {
+[[noreturn]] void absent(const OdeSystem& sys, const char* what) {
+  throw std::logic_error("system '" + std::string(sys.name()) + "' has no " + what);
+}
+}  // namespace
+
+void OdeSystem::jacobian_pattern(SparseMatrix&) const { absent(*this, "analytic Jacobian"); }
+void OdeSystem::jacobian(Real, ConstVectorRef, SparseMatrix&) const {
+  absent(*this, "analytic Jacobian");
+}
+void OdeSystem::rhs_explicit(Real, ConstVectorRef, VectorRef) const {
+  absent(*this, "explicit/implicit split");
+}
+void OdeSystem::rhs_implicit(Real, ConstVectorRef, VectorRef) const {
+  absent(*this, "explicit/implicit split");
+}
+void OdeSystem::implicit_jacobian(Real, ConstVectorRef, SparseMatrix&) const {
+  absent(*this, "Jacobian of the implicit part");
+}
+void OdeSystem::acceleration(Real, ConstVectorRef, ConstVectorRef, VectorRef) const {
+  absent(*this, "second-order structure");
+}
+Real OdeSystem::energy(Real, ConstVectorRef) const { absent(*this, "energy"); }
+
+void SecondOrderSystem::rhs(Real t, ConstVectorRef y, VectorRef ydot) const {
+  const Index n = dofs();
+  ydot.head(n) = y.tail(n);
+  acceleration(t, y.head(n), y.tail(n), ydot.tail(n));
+}
+
+std::string IntegrationStats::brief_report() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "steps %lld, failed %lld, rhs %lld, jac %lld, setups %lld, solves %lld, %.3e s",
+                static_cast<long long>(steps), static_cast<long long>(failed_steps),
+                static_cast<long long>(rhs_evals), static_cast<long long>(jac_evals),
+                static_cast<long long>(lin_setups), static_cast<long long>(lin_solves), wall_s);
+  return buf;
+}
+
+}  // namespace ordo

@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Integrator base (timing), options check, the fixed-step driver and step doubling.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/integrate/step_doubling_integrator.hpp"
+
+namespace ordo {
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+}  // namespace
+
+bool IntegratorOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  auto nonnegative = [](Real x) { return std::isfinite(x) && x >= 0; };
+  if (!nonnegative(h)) return fail("step size h must be >= 0 and finite");
+  if (!nonnegative(rtol)) return fail("rtol must be >= 0 and finite");
+  if (!nonnegative(atol)) return fail("atol must be >= 0 and finite");
+  if (rtol == 0 && atol == 0) return fail("rtol and atol must not both be 0");
+  if (!nonnegative(h_init)) return fail("initial step must be >= 0 and finite");
+  if (!nonnegative(h_max)) return fail("maximum step must be >= 0 and finite");
+  if (max_steps <= 0) return fail("max_steps must be > 0");
+  return true;
+}
+
+Real Integrator::step(Real t_stop) {
+  const auto start = Clock::now();
+  const Real t = do_step(t_stop);
+  wall_s_ += seconds_since(start);
+  return t;
+}
+
+void Integrator::advance_to(Real t_out) {
+  const auto start = Clock::now();
+  while (time() < t_out) do_step(t_out);
+  wall_s_ += seconds_since(start);
+}
+
+// ---------------------------------------------------------------- fixed step
+
+FixedStepIntegrator::FixedStepIntegrator(std::unique_ptr<Stepper> stepper, Real h)
+    : stepper_(std::move(stepper)), h_(h) {
+  if (!stepper_) throw std::invalid_argument("FixedStepIntegrator: no stepper");
+  if (!(h > 0) || !std::isfinite(h))
+    throw InputError("fixed-step method '" + std::string(stepper_->name()) +
+                     "' needs a step size h > 0 (--dt)");
+}
+
+void FixedStepIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
+  if (y0.size() != sys.size())
+    throw std::invalid_argument("initial state has the wrong size for system '" +
+                                std::string(sys.name()) + "'");
+  sys_ = &sys;
+  stepper_->init(sys);
+  grid_t0_ = t_ = t0;
+  grid_i_ = steps_ = 0;
+  y_ = y0;
+  y_next_.resize(y0.size());
+  wall_s_ = 0;
+}
+
+Real FixedStepIntegrator::do_step(Real t_stop) {
+  Real t_next = grid_t0_ + static_cast<Real>(grid_i_ + 1) * h_;
+  Real h = h_;
+  bool lands_on_stop = false;
+  if (t_next >= t_stop - 1e-9 * h_) {  // the last step: land exactly on t_stop
+    t_next = t_stop;
+    h = t_stop - t_;
+    lands_on_stop = std::abs(h - h_) > 0;
+  }
+  stepper_->step(*sys_, t_, h, y_, y_next_);
+  y_.swap(y_next_);
+  ++steps_;
+  if (lands_on_stop) {
+    grid_t0_ = t_stop;
+    grid_i_ = 0;
+  } else {
+    ++grid_i_;
+  }
+  t_ = t_next;
+  return t_;
+}
+
+IntegrationStats FixedStepIntegrator::stats() const {
+  IntegrationStats s;
+  s.steps = steps_;
+  s.rhs_evals = stepper_->rhs_evals();
+  s.wall_s = wall_s_;
+  return s;
+}
+
+// ---------------------------------------------------------------- step doubling
+
+StepDoublingIntegrator::StepDoublingIntegrator(std::unique_ptr<Stepper> stepper,
+                                               const IntegratorOptions& options)
+    : stepper_(std::move(stepper)), options_(options) {
+  if (!stepper_) throw std::invalid_argument("StepDoublingIntegrator: no stepper");
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError(why);
+  name_ = std::string(stepper_->name()) + "-adaptive";
+}
+
+void StepDoublingIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
+  if (y0.size() != sys.size())
+    throw std::invalid_argument("initial state has the wrong size for system '" +
+                                std::string(sys.name()) + "'");
+  sys_ = &sys;
+  stepper_->init(sys);
+  t_ = t0;
+  y_ = y0;
+  const Index n = y0.size();
+  y_full_.resize(n);
+  y_half_.resize(n);
+  y_two_halves_.resize(n);
+  h_ = options_.h_init;  // 0: estimated on the first step
+  last_rejected_ = false;
+  steps_ = failed_ = extra_evals_ = 0;
+  wall_s_ = 0;
+}
+
+Real StepDoublingIntegrator::wrms_difference(const Vector& a, const Vector& b) const {
+  const Index n = a.size();
+  Real sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Real scale = options_.atol + options_.rtol * std::max(std::abs(y_[i]), std::abs(b[i]));
+    const Real e = (a[i] - b[i]) / scale;
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<Real>(std::max<Index>(n, 1)));
+}
+
+Real StepDoublingIntegrator::initial_step(Real t_stop) {
+  // Hairer, Norsett, Wanner I, sec. II.4: h0 from ||y0|| / ||f0||, refined by one Euler step.
+  const Index n = y_.size();
+  const int p = stepper_->order();
+  Vector f0(n), f1(n);
+  sys_->rhs(t_, y_, f0);
+  auto norm = [&](const Vector& v) {
+    Real sum = 0;
+    for (Index i = 0; i < n; ++i) {
+      const Real e = v[i] / (options_.atol + options_.rtol * std::abs(y_[i]));
+      sum += e * e;
+    }
+    return std::sqrt(sum / static_cast<Real>(std::max<Index>(n, 1)));
+  };
+  const Real d0 = norm(y_), d1 = norm(f0);
+  Real h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+  h0 = std::min(h0, t_stop - t_);
+  y_half_ = y_ + h0 * f0;
+  sys_->rhs(t_ + h0, y_half_, f1);
+  extra_evals_ += 2;
+  const Real d2 = norm(f1 - f0) / h0;
+  const Real dmax = std::max(d1, d2);
+  const Real h1 = dmax <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / dmax, 1.0 / (p + 1));
+  return std::min(100 * h0, h1);
+}
+
+Real StepDoublingIntegrator::do_step(Real t_stop) {
+  if (h_ <= 0) h_ = initial_step(t_stop);
+  if (options_.h_max > 0) h_ = std::min(h_, options_.h_max);
+  const int p = stepper_->order();
+  for (;;) {
+    if (steps_ + failed_ >= options_.max_steps) {
+      std::ostringstream msg;
+      msg << name_ << ": step budget of " << options_.max_steps << " steps exhausted at t = " << t_;
+      throw SolverError(msg.str());
+    }
+    const Real remaining = t_stop - t_;
+    const bool clamped = h_ >= remaining * (1 - 1e-12);
+    const Real h = clamped ? remaining : h_;
+    stepper_->step(*sys_, t_, h, y_, y_full_);
+    stepper_->step(*sys_, t_, h / 2, y_, y_half_);
+    stepper_->step(*sys_, t_ + h / 2, h / 2, y_half_, y_two_halves_);
+    Real err = wrms_difference(y_full_, y_two_halves_);
+    if (!std::isfinite(err)) err = std::numeric_limits<Real>::infinity();
+    const Real factor = err == 0 ? growth_max : safety * std::pow(err, -1.0 / (p + 1));
+    if (err <= 1) {
+      t_ = clamped ? t_stop : t_ + h;
+      y_.swap(y_two_halves_);
+      ++steps_;
+      Real h_new = h * std::clamp(factor, shrink_min, last_rejected_ ? 1.0 : growth_max);
+      if (clamped) h_new = std::max(h_new, h_);  // a step cut to land on t_stop says little
+      h_ = options_.h_max > 0 ? std::min(h_new, options_.h_max) : h_new;
+      last_rejected_ = false;
+      return t_;
+    }
+    ++failed_;
+    last_rejected_ = true;
+    h_ = h * std::clamp(factor, shrink_min, 1.0);
+    if (!(h_ > 1e-14 * std::max(std::abs(t_), Real(1)))) {
+      std::ostringstream msg;
+      msg << name_ << ": step size underflow (h = " << h_ << ") at t = " << t_;
+      throw SolverError(msg.str());
+    }
+  }
+}
+
+IntegrationStats StepDoublingIntegrator::stats() const {
+  IntegrationStats s;
+  s.steps = steps_;
+  s.failed_steps = failed_;
+  s.rhs_evals = stepper_->rhs_evals() + extra_evals_;
+  s.wall_s = wall_s_;
+  return s;
+}
+
+}  // namespace ordo

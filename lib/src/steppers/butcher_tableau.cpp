@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The tableaux of explicit Euler, the explicit midpoint rule and classical RK4, and the check of
+// their order conditions (Butcher, Numerical Methods for ODEs, 2016, sec. 31: the eight
+// conditions up to order 4).
+#include "ordo/steppers/butcher_tableau.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace ordo {
+namespace {
+
+ButcherTableau make(std::string name, int order, std::initializer_list<double> a,
+                    std::initializer_list<double> b) {
+  const int s = static_cast<int>(b.size());
+  ButcherTableau t;
+  t.name = std::move(name);
+  t.order = order;
+  t.A = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      a.begin(), s, s);
+  t.b = Eigen::Map<const Vector>(b.begin(), s);
+  t.c = t.A.rowwise().sum();
+  return t;
+}
+
+}  // namespace
+
+bool ButcherTableau::validate(std::string* why) const {
+  auto fail = [&](const std::string& what) {
+    if (why) *why = name + ": " + what;
+    return false;
+  };
+  const int s = stages();
+  if (s < 1 || A.rows() != s || A.cols() != s || c.size() != s) return fail("inconsistent sizes");
+  if (order < 1 || order > 4) return fail("order must be in 1..4 to be checked");
+  constexpr double tol = 1e-14;
+  for (int i = 0; i < s; ++i) {
+    for (int j = i; j < s; ++j)
+      if (A(i, j) != 0.0) return fail("A is not strictly lower triangular");
+    if (std::abs(c(i) - A.row(i).sum()) > tol) return fail("row-sum condition c_i = sum_j a_ij");
+  }
+  const Vector Ac = A * c;
+  struct Condition {
+    int order;
+    double lhs, rhs;
+    const char* text;
+  };
+  const Condition conditions[] = {
+      {1, b.sum(), 1.0, "sum b_i = 1"},
+      {2, b.dot(c), 1.0 / 2, "sum b_i c_i = 1/2"},
+      {3, b.dot(c.cwiseProduct(c)), 1.0 / 3, "sum b_i c_i^2 = 1/3"},
+      {3, b.dot(Ac), 1.0 / 6, "sum b_i a_ij c_j = 1/6"},
+      {4, b.dot(c.cwiseProduct(c).cwiseProduct(c)), 1.0 / 4, "sum b_i c_i^3 = 1/4"},
+      {4, b.dot(c.cwiseProduct(Ac)), 1.0 / 8, "sum b_i c_i a_ij c_j = 1/8"},
+      {4, b.dot(A * c.cwiseProduct(c)), 1.0 / 12, "sum b_i a_ij c_j^2 = 1/12"},
+      {4, b.dot(A * Ac), 1.0 / 24, "sum b_i a_ij a_jk c_k = 1/24"},
+  };
+  for (const auto& cond : conditions)
+    if (cond.order <= order && std::abs(cond.lhs - cond.rhs) > tol)
+      return fail(std::string("order condition ") + cond.text + " fails");
+  return true;
+}
+
+const ButcherTableau& euler_1_1() {
+  static const ButcherTableau t = make("euler_1_1", 1, {0.0}, {1.0});
+  return t;
+}
+
+const ButcherTableau& midpoint_2_2() {
+  static const ButcherTableau t = make("midpoint_2_2", 2, {0.0, 0.0, 0.5, 0.0}, {0.0, 1.0});
+  return t;
+}
+
+const ButcherTableau& rk4_4_4() {
+  static const ButcherTableau t =
+      make("rk4_4_4", 4,
+           {0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0},
+           {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6});
+  return t;
+}
+
+std::vector<const ButcherTableau*> tableaux() {
+  return {&euler_1_1(), &midpoint_2_2(), &rk4_4_4()};
+}
+
+}  // namespace ordo

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Explicit Euler, the explicit midpoint rule, classical RK4 and the generic tableau-driven ERK.
+#include <utility>
+
+#include "ordo/steppers/explicit_euler.hpp"
+#include "ordo/steppers/explicit_midpoint.hpp"
+#include "ordo/steppers/explicit_rk.hpp"
+#include "ordo/steppers/rk4.hpp"
+
+namespace ordo {
+
+void ExplicitEuler::init(const OdeSystem& sys) {
+  k_.resize(sys.size());
+  rhs_evals_ = 0;
+}
+
+void ExplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  sys.rhs(t, y, k_);
+  y_next = y + h * k_;
+  rhs_evals_ += 1;
+}
+
+void ExplicitMidpoint::init(const OdeSystem& sys) {
+  k_.resize(sys.size());
+  y_stage_.resize(sys.size());
+  rhs_evals_ = 0;
+}
+
+void ExplicitMidpoint::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
+                            VectorRef y_next) {
+  sys.rhs(t, y, k_);
+  y_stage_ = y + (h / 2) * k_;
+  sys.rhs(t + h / 2, y_stage_, k_);
+  y_next = y + h * k_;
+  rhs_evals_ += 2;
+}
+
+void Rk4::init(const OdeSystem& sys) {
+  k_.resize(sys.size());
+  y_stage_.resize(sys.size());
+  rhs_evals_ = 0;
+}
+
+void Rk4::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  const Real h2 = h / 2, h3 = h / 3, h6 = h / 6;
+  sys.rhs(t, y, k_);  // k1
+  y_next = y + h6 * k_;
+  y_stage_ = y + h2 * k_;
+  sys.rhs(t + h2, y_stage_, k_);  // k2
+  y_next += h3 * k_;
+  y_stage_ = y + h2 * k_;
+  sys.rhs(t + h2, y_stage_, k_);  // k3
+  y_next += h3 * k_;
+  y_stage_ = y + h * k_;
+  sys.rhs(t + h, y_stage_, k_);  // k4
+  y_next += h6 * k_;
+  rhs_evals_ += 4;
+}
+
+ExplicitRk::ExplicitRk(ButcherTableau tableau) : tableau_(std::move(tableau)) {}
+
+void ExplicitRk::init(const OdeSystem& sys) {
+  k_.resize(sys.size(), tableau_.stages());
+  y_stage_.resize(sys.size());
+  rhs_evals_ = 0;
+}
+
+void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  const int s = tableau_.stages();
+  for (int i = 0; i < s; ++i) {
+    y_stage_ = y;
+    for (int j = 0; j < i; ++j)
+      if (tableau_.A(i, j) != 0.0) y_stage_ += (h * tableau_.A(i, j)) * k_.col(j);
+    sys.rhs(t + tableau_.c(i) * h, y_stage_, k_.col(i));
+  }
+  y_next = y;
+  for (int i = 0; i < s; ++i)
+    if (tableau_.b(i) != 0.0) y_next += (h * tableau_.b(i)) * k_.col(i);
+  rhs_evals_ += s;
+}
+
+}  // namespace ordo

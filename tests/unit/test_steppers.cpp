@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The hand-written one-step methods: one step against the method's formula written out by hand,
+// agreement with the tableau-driven ERK, and the global order p on problems with exact solutions.
+#define BOOST_TEST_MODULE steppers
+#include "ordo/steppers/stepper_registry.hpp"
+
+#include <boost/test/data/test_case.hpp>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+
+#include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/problems/problem.hpp"
+#include "ordo/steppers/explicit_rk.hpp"
+#include "test_systems.hpp"
+
+namespace bdata = boost::unit_test::data;
+using ordo::Real;
+using ordo::Vector;
+
+namespace {
+
+// The formula of each method for one step on a second-order system written as y = [x; v],
+// spelled out with the system's acceleration a(t, x, v) and f(t, y) = [v; a].
+Vector formula_step(const std::string& method, const ordo::OdeSystem& sys, Real t, Real h,
+                    const Vector& y) {
+  const ordo::Index n = y.size() / 2;
+  auto f = [&](Real s, const Vector& z) {
+    Vector dz(z.size());
+    sys.rhs(s, z, dz);
+    return dz;
+  };
+  auto acc = [&](Real s, const Vector& x, const Vector& v) {
+    Vector a(n);
+    sys.acceleration(s, x, v, a);
+    return a;
+  };
+  const Vector x = y.head(n), v = y.tail(n);
+  Vector out(y.size());
+  if (method == "euler") return y + h * f(t, y);
+  if (method == "midpoint") return y + h * f(t + h / 2, y + h / 2 * f(t, y));
+  if (method == "rk4") {
+    const Vector k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2),
+                 k4 = f(t + h, y + h * k3);
+    return y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const Vector a = acc(t, x, v);
+  if (method == "symplectic-euler") {
+    const Vector v1 = v + h * a;
+    out << x + h * v1, v1;
+  } else if (method == "const-accel") {
+    out << x + h * v + h * h / 2 * a, v + h * a;
+  } else if (method == "verlet") {
+    const Vector x1 = x + h * v + h * h / 2 * a;
+    out << x1, v + h / 2 * (a + acc(t + h, x1, v + h * a));
+  }
+  return out;
+}
+
+Vector one_step(ordo::Stepper& stepper, const ordo::OdeSystem& sys, Real t, Real h,
+                const Vector& y) {
+  stepper.init(sys);
+  Vector y_next(y.size());
+  stepper.step(sys, t, h, y, y_next);
+  return y_next;
+}
+
+// Global error at t_end of a fixed-step run with n steps, under the problem's measure.
+Real global_error(const std::string& method, const ordo::Problem& p, std::int64_t n) {
+  ordo::FixedStepIntegrator integrator(ordo::make_stepper(method), (p.t_end - p.t0) / n);
+  integrator.init(*p.system, p.t0, p.y0);
+  integrator.advance_to(p.t_end);
+  Vector exact(p.y0.size());
+  p.exact->exact(p.t_end, exact);
+  return ordo::measure_error(p, integrator.state(), exact);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(steppers)
+
+BOOST_DATA_TEST_CASE(one_step_matches_the_formula, bdata::make(ordo::stepper_names()), method) {
+  // Nonlinear, damped (velocity-dependent) and non-trivial state: every term of the formula
+  // matters. The two sides evaluate the same expressions in a different order: agreement to a
+  // few ulps of the state (|y| ~ 1).
+  for (Real gamma : {0.0, 0.1}) {
+    const ordo::test::Pendulums sys(gamma);
+    Vector y(4);
+    y << 0.7, -0.4, 0.3, 1.1;
+    auto stepper = ordo::make_stepper(method);
+    const Vector got = one_step(*stepper, sys, 0.25, 0.1, y);
+    const Vector want = formula_step(method, sys, 0.25, 0.1, y);
+    BOOST_TEST((got - want).lpNorm<Eigen::Infinity>() < 1e-15, method << " gamma " << gamma);
+    BOOST_TEST(stepper->rhs_evals() <= stepper->stages());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(hand_written_equal_tableau_version) {
+  // Same method, different summation order: round-off level differences only.
+  const ordo::test::ForcedDecay decay;
+  const ordo::test::Pendulums pend(0.1);
+  const std::pair<const char*, const ordo::ButcherTableau*> pairs[] = {
+      {"euler", &ordo::euler_1_1()},
+      {"midpoint", &ordo::midpoint_2_2()},
+      {"rk4", &ordo::rk4_4_4()}};
+  for (const auto& [name, tableau] : pairs) {
+    for (const ordo::OdeSystem* sys : {static_cast<const ordo::OdeSystem*>(&decay),
+                                       static_cast<const ordo::OdeSystem*>(&pend)}) {
+      Vector y = Vector::LinSpaced(sys->size(), 0.3, 0.9);
+      auto hand = ordo::make_stepper(name);
+      ordo::ExplicitRk generic(*tableau);
+      for (int i = 0; i < 10; ++i) {  // ten steps, compared at each
+        const Real t = 0.1 * i;
+        const Vector a = one_step(*hand, *sys, t, 0.1, y);
+        const Vector b = one_step(generic, *sys, t, 0.1, y);
+        BOOST_TEST((a - b).lpNorm<Eigen::Infinity>() < 1e-14, name << " on " << sys->name());
+        y = a;
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(stage_times_are_used) {
+  // y' = -y + sin t is non-autonomous: a method that evaluated f at the wrong stage times would
+  // lose its order. Error ratio on halving h is 2^p within 10 % (rk4's error constant at t = 2 is
+  // small, so its asymptotic range starts later: ratios 9.8, 13.5, 14.9, 15.5 from n = 20 up).
+  const ordo::test::ForcedDecay sys;
+  for (const char* name : {"euler", "midpoint", "rk4"}) {
+    auto error = [&](int n) {
+      ordo::FixedStepIntegrator integrator(ordo::make_stepper(name), 2.0 / n);
+      Vector y0(1);
+      y0 << 1.0;
+      integrator.init(sys, 0.0, y0);
+      integrator.advance_to(2.0);
+      return std::abs(integrator.state()[0] - ordo::test::ForcedDecay::exact(2.0, 1.0));
+    };
+    const int p = ordo::make_stepper(name)->order();
+    const int n = p == 4 ? 160 : 40;
+    const Real ratio = error(n) / error(2 * n);
+    BOOST_TEST(std::abs(ratio / std::pow(2.0, p) - 1) < 0.1, name << " ratio " << ratio);
+  }
+}
+
+BOOST_DATA_TEST_CASE(error_shrinks_by_two_to_the_p_on_harmonic_and_kepler,
+                     bdata::make(ordo::stepper_names()), method) {
+  // The global error is C h^p + O(h^{p+1}); once h is small enough that the second term is under
+  // 5 % of the first, e(h) / e(h/2) = 2^p within 10 %. The step counts were chosen in that range
+  // for each order (rk4 coarser so that its error stays far above round-off: ~1e-9 on kepler).
+  const int p = ordo::make_stepper(method)->order();
+  const std::int64_t n_harmonic = p == 4 ? 200 : 2000;
+  const std::int64_t n_kepler = p == 4 ? 400 : 4000;
+  for (const auto& [name, n] :
+       {std::pair<std::string, std::int64_t>{"harmonic", n_harmonic}, {"kepler", n_kepler}}) {
+    const ordo::Problem problem = ordo::make_problem(name);
+    const Real e1 = global_error(method, problem, n), e2 = global_error(method, problem, 2 * n);
+    const Real ratio = e1 / e2;
+    BOOST_TEST(std::abs(ratio / std::pow(2.0, p) - 1) < 0.1,
+               method << " on " << name << ": e(h)/e(h/2) = " << ratio << ", want " << (1 << p));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(second_order_methods_reject_first_order_systems) {
+  const ordo::test::ForcedDecay sys;
+  for (const char* name : {"symplectic-euler", "const-accel", "verlet"})
+    BOOST_CHECK_THROW(ordo::make_stepper(name)->init(sys), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(verlet_reuses_the_end_acceleration_without_damping) {
+  // Velocity-independent forces: one evaluation per step after the first (FSAL); with damping
+  // two per step.
+  for (Real gamma : {0.0, 0.1}) {
+    const ordo::test::Pendulums sys(gamma);
+    ordo::FixedStepIntegrator integrator(ordo::make_stepper("verlet"), 0.01);
+    Vector y0(4);
+    y0 << 0.5, 0.1, 0.0, 0.0;
+    integrator.init(sys, 0.0, y0);
+    integrator.advance_to(1.0);
+    BOOST_TEST(integrator.stats().steps == 100);
+    BOOST_TEST(integrator.stats().rhs_evals == (gamma == 0 ? 101 : 200));
+  }
+}
+
+BOOST_AUTO_TEST_SUITE_END()

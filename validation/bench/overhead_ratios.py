@@ -1,0 +1,33 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""Runs bench_overhead with repetitions (interleaved) and prints median times and the ratios
+ordo / hand-rolled for rk4 and for CVODE + KLU.
+
+  python3 validation/bench/overhead_ratios.py build/validation/bench/bench_overhead [repetitions]
+"""
+import json
+import subprocess
+import sys
+
+
+def main():
+    exe = sys.argv[1]
+    reps = int(sys.argv[2]) if len(sys.argv) > 2 else 15
+    out = subprocess.run(
+        [exe, f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true",
+         "--benchmark_format=json", "--benchmark_report_aggregates_only=true"],
+        check=True, capture_output=True, text=True).stdout
+    rows = json.loads(out)["benchmarks"]
+    median = {r["run_name"]: r for r in rows if r.get("aggregate_name") == "median"}
+    for name, r in median.items():
+        extra = ", ".join(f"{k} {r[k]:.0f}" for k in ("steps", "rhs", "jac") if k in r)
+        print(f"{name:18s} median {r['real_time']:9.3f} {r['time_unit']}  ({extra})")
+    for ours, ref, target in (("rk4_ordo", "rk4_bare_loop", 1.10),
+                              ("cvode_ordo", "cvode_raw_c_api", 1.05)):
+        ratio = median[ours]["real_time"] / median[ref]["real_time"]
+        verdict = "meets" if ratio <= target else "MISSES"
+        print(f"{ours} / {ref} = {ratio:.3f}  (target <= {target}: {verdict})")
+
+
+if __name__ == "__main__":
+    main()
