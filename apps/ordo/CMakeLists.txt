@@ -1,1 +1,200 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# The `ordo` command-line tool (target ordo_cli, executable `ordo`) and its smoke tests: every
+# "Sample runs:" line of main.cpp is a test, plus checks of exit statuses, messages and files
+# (label apps).
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(ordo_cli
+  main.cpp
+  cli.cpp
+  build_info.cpp
+  problem_options.cpp
+  run_summary.cpp
+  trajectory_csv.cpp
+  cmd_methods.cpp
+  cmd_run.cpp)
+set_target_properties(ordo_cli PROPERTIES OUTPUT_NAME ordo)
+target_link_libraries(ordo_cli PRIVATE
+  ordo::ordo Boost::program_options nlohmann_json::nlohmann_json ordo_warnings)
+
+# Build information for --version and the metadata sidecars, on the one file that uses it so a
+# new git description recompiles only that file. git describe is read at configure time (and
+# without --dirty, which would write the index).
+set(ordo_git_describe "unknown")
+find_package(Git QUIET)
+if(Git_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --tags
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    OUTPUT_VARIABLE git_out RESULT_VARIABLE git_rc ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(git_rc EQUAL 0)
+    set(ordo_git_describe "${git_out}")
+  endif()
+endif()
+set_property(SOURCE build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  ORDO_VERSION="${PROJECT_VERSION}"
+  ORDO_GIT_DESCRIBE="${ordo_git_describe}"
+  ORDO_BUILD_TYPE="$<CONFIG>"
+  ORDO_SUNDIALS_VERSION="${SUNDIALS_VERSION}")
+
+if(ORDO_INSTALL)
+  include(GNUInstallDirs)
+  install(TARGETS ordo_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(NOT ORDO_BUILD_TESTS)
+  return()
+endif()
+# The sample runs: the lines "//   ordo ..." of main.cpp's header, written as typed from the
+# repository root, run in a scratch directory where apps/ordo/samples links to the sample scenes.
+set(ordo_cli_work_dir ${CMAKE_CURRENT_BINARY_DIR}/tests)
+file(MAKE_DIRECTORY ${ordo_cli_work_dir}/apps/ordo)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/samples ${ordo_cli_work_dir}/apps/ordo/samples
+  SYMBOLIC COPY_ON_ERROR)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS main.cpp)
+file(STRINGS main.cpp ordo_cli_samples REGEX "^//   ordo( |$)")
+foreach(line IN LISTS ordo_cli_samples)
+  string(REGEX REPLACE "^//   ordo ?" "" invocation "${line}")
+  separate_arguments(args UNIX_COMMAND "${invocation}")
+  string(REPLACE "--" "" name "${invocation}")
+  string(REGEX REPLACE "[^A-Za-z0-9_.=-]+" "." name "${name}")
+  add_test(NAME apps.sample.${name} COMMAND ordo_cli ${args} WORKING_DIRECTORY ${ordo_cli_work_dir})
+  set_tests_properties(apps.sample.${name} PROPERTIES LABELS apps TIMEOUT 300)
+endforeach()
+
+# ordo_cli_check(<name> STATUS <n> [STDOUT re] [STDERR re] [JSON_KEYS a,b] [FILES a,b]
+#                [NO_FILES a,b] [CSV f] [CSV_HEADER re] [JSON_FILE f] [JSON_FILE_KEYS a,b]
+#                ARGS <ordo arguments...>): see check_cli.cmake.
+function(ordo_cli_check name)
+  set(keys STATUS STDOUT STDERR JSON_KEYS FILES NO_FILES CSV CSV_HEADER JSON_FILE JSON_FILE_KEYS)
+  cmake_parse_arguments(arg "" "${keys}" "ARGS" ${ARGN})
+  set(defs "")
+  foreach(key IN LISTS keys)
+    if(DEFINED arg_${key})
+      list(APPEND defs "-D${key}=${arg_${key}}")
+    endif()
+  endforeach()
+  add_test(NAME apps.check.${name}
+    COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake
+            -- $<TARGET_FILE:ordo_cli> ${arg_ARGS}
+    WORKING_DIRECTORY ${ordo_cli_work_dir})
+  set_tests_properties(apps.check.${name} PROPERTIES LABELS apps TIMEOUT 120)
+endfunction()
+
+set(summary_keys "method,problem,steps,failed_steps,rhs_evals,jac_evals,lin_setups,lin_solves")
+string(APPEND summary_keys ",wall_s,t_end,error,energy_drift,diverged,params")
+set(sidecar_keys "ordo_version,git_describe,compiler,build_type,sundials_version,eigen_version")
+string(APPEND sidecar_keys ",command_line,argv,method,integrator_options,problem,summary")
+
+# Status 0, with the documented output.
+ordo_cli_check(version STATUS 0 STDOUT "^ordo [0-9]+\\.[0-9]+\\.[0-9]+\n$" ARGS --version)
+ordo_cli_check(methods_json STATUS 0 JSON_KEYS methods ARGS methods --format json)
+ordo_cli_check(methods_table STATUS 0 STDOUT "^name +provider +kind.*\nrk4 +ordo +explicit +fixed +4"
+  ARGS methods)
+ordo_cli_check(run_json_keys STATUS 0 JSON_KEYS ${summary_keys}
+  STDOUT "\"diverged\": false" ARGS run --problem harmonic --method rk4 --dt 1e-2 --format json)
+ordo_cli_check(run_no_exact_solution_is_null STATUS 0 STDOUT "\"error\": null"
+  ARGS run --problem rope --param N=4 --method cvode-bdf --t-end 0.05 --format json)
+ordo_cli_check(run_table_error STATUS 0 STDOUT "\nerror +[0-9.e+-]+\nenergy_drift +[0-9.e+-]+\n"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2)
+ordo_cli_check(run_out STATUS 0 FILES out.csv,out.csv.json NO_FILES out.csv.tmp,out.csv.json.tmp
+  CSV out.csv CSV_HEADER "^t,y0,y1$" JSON_FILE out.csv.json JSON_FILE_KEYS ${sidecar_keys}
+  ARGS run --problem harmonic --method rk4 --dt 1e-2 --out out.csv --every 7)
+ordo_cli_check(run_scene STATUS 0 CSV scene.csv CSV_HEADER "^t,x1,y1,z1,x2,y2,z2,x3,y3,z3,vx1,vy1,vz1,.*,vz3$"
+  STDOUT "\nproblem +spring-pendulum\n"
+  ARGS run --scene apps/ordo/samples/spring_pendulum.toml --method cvode-bdf --linsol dense
+       --out scene.csv --every 20)
+ordo_cli_check(run_out_particle_columns STATUS 0 CSV particles.csv
+  CSV_HEADER "^t,x5,y5,z5,x6,y6,z6,x9,y9,z9,x10,y10,z10,vx5,vy5,vz5,.*,vz10$"
+  ARGS run --problem membrane --param N=4 --method cvode-bdf --linsol klu --t-end 0.05
+       --out particles.csv)
+
+# Status 2: bad input, one line naming the flag, nothing written.
+set(bad NO_FILES bad.csv,bad.csv.json,bad.csv.tmp,bad.csv.json.tmp)
+set(ok_run run --problem harmonic --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(no_command STATUS 2 STDERR "^ordo: missing command")
+ordo_cli_check(unknown_command STATUS 2 STDERR "^ordo: unknown command 'frobnicate'"
+  ARGS frobnicate)
+ordo_cli_check(methods_bad_format STATUS 2
+  STDERR "^ordo methods: --format: must be table or json \\(got xml\\)\n$" ARGS methods --format xml)
+ordo_cli_check(dt_negative STATUS 2 ${bad} STDERR "^ordo run: --dt: must be > 0 \\(got -1\\)\n$"
+  ARGS run --problem harmonic --method rk4 --dt -1 --out bad.csv)
+ordo_cli_check(dt_zero STATUS 2 ${bad} STDERR "^ordo run: --dt: must be > 0 \\(got 0\\)"
+  ARGS run --problem harmonic --method rk4 --dt 0 --out bad.csv)
+ordo_cli_check(dt_not_a_number STATUS 2 ${bad} STDERR "^ordo run: --dt: must be a number \\(got 1e-2x\\)"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2x --out bad.csv)
+ordo_cli_check(dt_nan STATUS 2 ${bad} STDERR "^ordo run: --dt: must be a finite number"
+  ARGS run --problem harmonic --method rk4 --dt nan --out bad.csv)
+ordo_cli_check(dt_missing STATUS 2 ${bad} STDERR "^ordo run: --dt: required by the fixed-step method rk4"
+  ARGS run --problem harmonic --method rk4 --out bad.csv)
+ordo_cli_check(dt_for_adaptive STATUS 2 ${bad} STDERR "^ordo run: --dt: cvode-bdf is adaptive"
+  ARGS run --problem harmonic --method cvode-bdf --dt 1e-2 --out bad.csv)
+ordo_cli_check(rtol_for_fixed STATUS 2 ${bad} STDERR "^ordo run: --rtol: rk4 is a fixed-step method"
+  ARGS ${ok_run} --rtol 1e-6)
+ordo_cli_check(rtol_negative STATUS 2 ${bad} STDERR "^ordo run: --rtol: must be > 0 \\(got -1e-6\\)"
+  ARGS run --problem harmonic --method cvode-bdf --rtol -1e-6 --out bad.csv)
+ordo_cli_check(atol_negative STATUS 2 ${bad} STDERR "^ordo run: --atol: must be >= 0"
+  ARGS run --problem harmonic --method cvode-bdf --atol -1 --out bad.csv)
+ordo_cli_check(every_zero STATUS 2 ${bad} STDERR "^ordo run: --every: must be >= 1 \\(got 0\\)\n$"
+  ARGS ${ok_run} --every 0)
+ordo_cli_check(every_without_out STATUS 2 STDERR "^ordo run: --every: only with --out"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2 --every 2)
+ordo_cli_check(max_steps_zero STATUS 2 ${bad} STDERR "^ordo run: --max-steps: must be >= 1"
+  ARGS ${ok_run} --max-steps 0)
+ordo_cli_check(format_unknown STATUS 2 ${bad}
+  STDERR "^ordo run: --format: must be table or json \\(got xml\\)\n$" ARGS ${ok_run} --format xml)
+ordo_cli_check(t_end_before_t0 STATUS 2 ${bad} STDERR "^ordo run: --t-end: must be > t0 = 0 \\(got -1\\)"
+  ARGS ${ok_run} --t-end -1)
+ordo_cli_check(param_without_equals STATUS 2 ${bad}
+  STDERR "^ordo run: --param: expected KEY=VALUE \\(got k\\)\n$" ARGS ${ok_run} --param k)
+ordo_cli_check(param_duplicate STATUS 2 ${bad} STDERR "^ordo run: --param: duplicate key 'k'"
+  ARGS ${ok_run} --param k=1 --param k=2)
+ordo_cli_check(param_unknown STATUS 2 ${bad} STDERR "^ordo run: .*nosuchkey" ARGS ${ok_run} --param nosuchkey=1)
+ordo_cli_check(param_bad_value STATUS 2 ${bad} STDERR "^ordo run: .*k" ARGS ${ok_run} --param k=abc)
+ordo_cli_check(problem_unknown STATUS 2 ${bad} STDERR "^ordo run: .*nosuchproblem"
+  ARGS run --problem nosuchproblem --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(problem_missing STATUS 2 ${bad} STDERR "^ordo run: --problem: required"
+  ARGS run --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(problem_and_scene STATUS 2 ${bad} STDERR "^ordo run: --scene: cannot be combined"
+  ARGS ${ok_run} --scene x.toml)
+file(WRITE ${ordo_cli_work_dir}/bad_scene.toml
+  "name = \"bad\"\n[[particle]]\nposition = [0.0, 0.0]\nmass = 1.0\n")
+ordo_cli_check(scene_bad_file STATUS 2 ${bad} STDERR "^ordo run: bad_scene.toml:[0-9]+:[0-9]+: "
+  ARGS run --scene bad_scene.toml --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(scene_with_param STATUS 2 ${bad} STDERR "^ordo run: --param: only with --problem"
+  ARGS run --scene bad_scene.toml --param N=3 --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(scene_missing_file STATUS 2 ${bad} STDERR "^ordo run: .*no-such-scene.toml"
+  ARGS run --scene no-such-scene.toml --method rk4 --dt 1e-2 --out bad.csv)
+ordo_cli_check(method_missing STATUS 2 ${bad} STDERR "^ordo run: --method: required"
+  ARGS run --problem harmonic --dt 1e-2 --out bad.csv)
+ordo_cli_check(method_unknown STATUS 2 ${bad} STDERR "^ordo run: --method: unknown method 'rk5'"
+  ARGS run --problem harmonic --method rk5 --dt 1e-2 --out bad.csv)
+ordo_cli_check(method_needs_second_order STATUS 2 ${bad} STDERR "^ordo run: --method: verlet needs a second-order"
+  ARGS run --problem stiff-decay --method verlet --dt 1e-2 --out bad.csv)
+ordo_cli_check(linsol_not_used STATUS 2 ${bad} STDERR "^ordo run: --linsol: rk4 uses no linear solver"
+  ARGS ${ok_run} --linsol klu)
+ordo_cli_check(linsol_unknown STATUS 2 ${bad} STDERR "^ordo run: --linsol: must be one of"
+  ARGS run --problem harmonic --method cvode-bdf --linsol lu --out bad.csv)
+ordo_cli_check(table_not_taken STATUS 2 ${bad} STDERR "^ordo run: .*--table"
+  ARGS run --problem harmonic --method cvode-bdf --table ARK324L2SA_ERK_4_2_3 --out bad.csv)
+ordo_cli_check(option_unknown STATUS 2 ${bad} STDERR "^ordo run: --frobnicate: unknown option"
+  ARGS ${ok_run} --frobnicate)
+ordo_cli_check(option_twice STATUS 2 ${bad} STDERR "^ordo run: --dt: given more than once"
+  ARGS ${ok_run} --dt 1e-3)
+ordo_cli_check(option_without_value STATUS 2 ${bad} STDERR "^ordo run: --dt: needs a value"
+  ARGS run --problem harmonic --method rk4 --out bad.csv --dt)
+ordo_cli_check(stray_argument STATUS 2 ${bad} STDERR "^ordo run: unexpected argument 'extra'"
+  ARGS ${ok_run} extra)
+ordo_cli_check(out_unwritable STATUS 2 STDERR "^ordo run: --out: cannot write 'no-such-dir/x.csv.tmp'"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2 --out no-such-dir/x.csv)
+
+# Status 1: the solver fails (step budget), the temporary files are removed.
+ordo_cli_check(solver_error STATUS 1 NO_FILES budget.csv,budget.csv.json,budget.csv.tmp,budget.csv.json.tmp
+  STDERR "^ordo run: " ARGS run --problem stiff-decay --method cvode-bdf --max-steps 3 --out budget.csv)
+
+# Status 3: divergence; the summary is printed and the output so far is kept, valid and finite.
+ordo_cli_check(diverged STATUS 3 STDERR "^ordo run: diverged at t = .*, step [0-9]+: "
+  STDOUT "\ndiverged +yes\n" FILES diverged.csv,diverged.csv.json NO_FILES diverged.csv.tmp
+  CSV diverged.csv CSV_HEADER "^t,y0$" JSON_FILE diverged.csv.json JSON_FILE_KEYS ${sidecar_keys}
+  ARGS run --problem stiff-decay --method euler --dt 1e-2 --out diverged.csv)
+ordo_cli_check(diverged_json STATUS 3 STDOUT "\"diverged\": true" JSON_KEYS ${summary_keys}
+  ARGS run --problem stiff-decay --method euler --dt 1e-2 --format json)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A user-written right-hand side integrated with ordo's rk4 and cvode-bdf: the Lotka-Volterra
-// predator-prey system, whose invariant V = d x - c ln x + b y - a ln y both must conserve.
+// predator-prey system, whose invariant V = c x - d ln x + b y - a ln y both must conserve.
 // Exits non-zero when either result is off.
 #include <cmath>
 #include <cstdio>
@@ -17,7 +17,7 @@ class LotkaVolterra final : public ordo::OdeSystem {
     ydot[1] = c * y[0] * y[1] - d * y[1];
   }
   double invariant(ordo::ConstVectorRef y) const {
-    return d * y[0] - c * std::log(y[0]) + b * y[1] - a * std::log(y[1]);
+    return c * y[0] - d * std::log(y[0]) + b * y[1] - a * std::log(y[1]);
   }
   static constexpr double a = 1.5, b = 1.0, c = 1.0, d = 3.0;
 };

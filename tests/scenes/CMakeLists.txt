@@ -1,1 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# Built-in problems, mass-spring scenes and scene files (label: scenes).
+ordo_add_test(FOLDER scenes SOURCE test_problems.cpp)
+ordo_add_test(FOLDER scenes SOURCE test_mass_spring.cpp)
+ordo_add_test(FOLDER scenes SOURCE test_builders.cpp)
+ordo_add_test(FOLDER scenes SOURCE test_scene_file.cpp)

@@ -1,1 +1,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# Tests of the SUNDIALS adapters (label: sundials). The custom-table test calls ARKODE directly.
+ordo_add_test(FOLDER sundials SOURCE test_cvode_integrator.cpp)
+ordo_add_test(FOLDER sundials SOURCE test_arkode_integrator.cpp)
+ordo_add_test(FOLDER sundials SOURCE test_arkode_custom_tables.cpp
+              LIBS SUNDIALS::arkode SUNDIALS::nvecserial)
+if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sanitizers own
+  ordo_add_test(FOLDER sundials SOURCE test_no_allocation.cpp)
+endif()
+ordo_add_test(FOLDER sundials SOURCE test_membrane_linear_solvers.cpp TIMEOUT 300)

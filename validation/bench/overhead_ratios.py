@@ -23,7 +23,9 @@ def main():
         extra = ", ".join(f"{k} {r[k]:.0f}" for k in ("steps", "rhs", "jac") if k in r)
         print(f"{name:18s} median {r['real_time']:9.3f} {r['time_unit']}  ({extra})")
     for ours, ref, target in (("rk4_ordo", "rk4_bare_loop", 1.10),
-                              ("cvode_ordo", "cvode_raw_c_api", 1.05)):
+                              ("cvode_ordo", "cvode_raw_c_api/amd_diagonal", 1.05),
+                              ("cvode_ordo", "cvode_raw_c_api/amd", 1.05),
+                              ("cvode_ordo", "cvode_raw_c_api/colamd_default", 1.05)):
         ratio = median[ours]["real_time"] / median[ref]["real_time"]
         verdict = "meets" if ratio <= target else "MISSES"
         print(f"{ours} / {ref} = {ratio:.3f}  (target <= {target}: {verdict})")

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Shared pieces of the `ordo` tool's commands: the invocation, exit statuses, the error guard that
+// turns exceptions into one-line messages, strict parsing of option values, and number formatting
+// that never prints NaN.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ordo/core/types.hpp"
+
+namespace ordo::cli {
+
+/// Exit statuses of every command (docs/cli.md).
+enum ExitStatus : int {
+  exit_ok = 0,
+  exit_failure = 1,       ///< a solver failure (SolverError) or any other runtime error
+  exit_usage = 2,         ///< bad input: a flag, a parameter, a scene file (InputError)
+  exit_diverged = 3,      ///< `ordo run`: the solution diverged
+  exit_interrupted = 130  ///< stopped by SIGINT/SIGTERM; no output is left behind
+};
+
+/// One command's invocation: its name, its own arguments and the whole command line.
+struct Invocation {
+  std::string command;            ///< "run", "methods"
+  std::vector<std::string> args;  ///< the arguments after the command name
+  std::vector<std::string> argv;  ///< the full command line, argv[0] included
+};
+
+/// @brief Runs a command, mapping exceptions to a one-line message on stderr and a status.
+/// - ordo::InputError -> "ordo <command>: <message>", exit_usage;
+/// - ordo::SolverError and any other std::exception -> the same, exit_failure.
+int run_guarded(const std::string& command, const std::function<int()>& body);
+
+/// @brief True when args ask for help ("--help" or "-h" anywhere).
+bool wants_help(const std::vector<std::string>& args);
+
+/// @brief Parses long options only (no short options, no abbreviations, no positional
+/// arguments). Every Boost.Program_options error becomes an ordo::InputError naming the flag.
+boost::program_options::variables_map parse_options(
+    const boost::program_options::options_description& options,
+    const std::vector<std::string>& args);
+
+/// @brief "table" or "json"; anything else throws InputError naming --format.
+enum class Format { table, json };
+Format parse_format(const std::string& text);
+
+/// @brief A finite real number, the whole text consumed; otherwise InputError naming flag.
+Real parse_real(std::string_view flag, const std::string& text);
+/// @brief An integer (also accepted in exponent form if integral, "1e6"); otherwise InputError.
+std::int64_t parse_integer(std::string_view flag, const std::string& text);
+
+/// @brief Throws InputError "<flag>: <requirement> (got <text>)".
+[[noreturn]] void reject(std::string_view flag, std::string_view requirement,
+                         std::string_view text);
+
+/// @brief A number for JSON: null when not finite (JSON has no NaN or infinity).
+nlohmann::json json_number(double value);
+/// @brief A number for tables, "%.6g", or "n/a" when not finite.
+std::string table_number(double value);
+
+/// @brief The command line as one string a shell would accept (single quotes where needed).
+std::string shell_join(const std::vector<std::string>& argv);
+
+/// @brief Prints the help of a command: usage line, description, options, then an epilogue.
+void print_help(std::ostream& out, std::string_view usage, std::string_view description,
+                const boost::program_options::options_description& options,
+                std::string_view epilogue = {});
+
+}  // namespace ordo::cli

@@ -1,0 +1,361 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `ordo run`: integrates one problem (built-in or scene file) with one registered method, writes
+// the trajectory as CSV with a JSON metadata sidecar when asked, and prints a summary. Every flag
+// is validated before any work; the numerics are all the library's.
+#include <csignal>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "build_info.hpp"
+#include "commands.hpp"
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/run.hpp"
+#include "ordo/methods/registry.hpp"
+#include "problem_options.hpp"
+#include "run_summary.hpp"
+#include "trajectory_csv.hpp"
+
+namespace po = boost::program_options;
+
+namespace ordo::cli {
+namespace {
+
+volatile std::sig_atomic_t interrupted = 0;
+
+extern "C" void on_interrupt(int signal) {
+  interrupted = 1;
+  std::signal(signal, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+/// Catches SIGINT and SIGTERM for its lifetime: the run then stops after the current step.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    interrupted = 0;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+
+/// Everything the command line asks for, validated.
+struct RunRequest {
+  ProblemSpec problem;
+  const MethodInfo* method = nullptr;
+  IntegratorOptions options;
+  RunOptions run_options;
+  std::optional<Real> t_end;
+  std::string t_end_text;
+  std::string out;  ///< empty: no trajectory file
+  std::int64_t every = 1;
+  Format format = Format::table;
+};
+
+po::options_description run_options_description() {
+  const IntegratorOptions defaults;
+  const std::string rtol_help =
+      "relative tolerance of an adaptive method (default " + table_number(defaults.rtol) + ")";
+  const std::string atol_help =
+      "absolute tolerance of an adaptive method (default " + table_number(defaults.atol) + ")";
+  const std::string max_steps_help =
+      "budget of accepted + failed steps (default " + std::to_string(defaults.max_steps) + ")";
+  po::options_description options("Options", 100);
+  add_problem_options(options);
+  options.add_options()                                                                 //
+      ("method", po::value<std::string>()->value_name("NAME"),                          //
+       "method from the registry (see `ordo methods`)")                                 //
+      ("dt", po::value<std::string>()->value_name("H"),                                 //
+       "fixed step size (fixed-step methods: required; adaptive: rejected)")            //
+      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())            //
+      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())            //
+      ("t-end", po::value<std::string>()->value_name("T"),                              //
+       "end time (default: the problem's)")                                             //
+      ("linsol", po::value<std::string>()->value_name("NAME"),                          //
+       "linear solver of an implicit SUNDIALS method (see `ordo methods`)")             //
+      ("table", po::value<std::string>()->value_name("NAME"),                           //
+       "ARKODE Butcher table (arkode-erk, arkode-dirk)")                                //
+      ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())  //
+      ("out", po::value<std::string>()->value_name("FILE.csv"),                         //
+       "write the trajectory to FILE.csv, its metadata to FILE.csv.json")               //
+      ("every", po::value<std::string>()->value_name("K"),                              //
+       "with --out: every K-th accepted step (default 1), plus first and last")         //
+      ("format", po::value<std::string>()->value_name("table|json")->default_value("table"),
+       "summary format")  //
+      ("help", "print this help");
+  return options;
+}
+
+std::string help_epilogue() {
+  std::string text = "Problems (parameters: docs/problems.md):";
+  std::size_t column = text.size();
+  for (const auto& name : problem_names()) {
+    if (column + 1 + name.size() > 96) {
+      text += "\n ";
+      column = 1;
+    }
+    text += ' ';
+    text += name;
+    column += 1 + name.size();
+  }
+  return text +
+         "\nMethods: `ordo methods`.\n"
+         "Exit status: 0 done, 1 solver or other failure, 2 bad input, 3 diverged, 130 "
+         "interrupted.\n";
+}
+
+std::optional<std::string> get(const po::variables_map& vm, const char* name) {
+  if (!vm.count(name)) return std::nullopt;
+  return vm[name].as<std::string>();
+}
+
+RunRequest read_request(const po::variables_map& vm) {
+  RunRequest r;
+  r.format = parse_format(vm["format"].as<std::string>());
+  r.problem = read_problem_spec(vm);
+
+  const auto method = get(vm, "method");
+  if (!method) throw InputError("--method: required (see `ordo methods`)");
+  try {
+    r.method = &method_info(*method);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--method: ") + e.what());
+  }
+  const MethodInfo& info = *r.method;
+
+  const auto dt = get(vm, "dt");
+  const auto rtol = get(vm, "rtol");
+  const auto atol = get(vm, "atol");
+  if (info.adaptive) {
+    if (dt)
+      throw InputError("--dt: " + info.name +
+                       " is adaptive; give --rtol/--atol instead of a fixed step");
+    if (rtol) {
+      r.options.rtol = parse_real("--rtol", *rtol);
+      if (!(r.options.rtol > 0)) reject("--rtol", "must be > 0", *rtol);
+    }
+    if (atol) {
+      r.options.atol = parse_real("--atol", *atol);
+      if (!(r.options.atol >= 0)) reject("--atol", "must be >= 0", *atol);
+    }
+  } else {
+    if (rtol || atol)
+      throw InputError(std::string(rtol ? "--rtol: " : "--atol: ") + info.name +
+                       " is a fixed-step method; give --dt instead of tolerances");
+    if (!dt) throw InputError("--dt: required by the fixed-step method " + info.name);
+    r.options.h = parse_real("--dt", *dt);
+    if (!(r.options.h > 0)) reject("--dt", "must be > 0", *dt);
+  }
+
+  if (const auto linsol = get(vm, "linsol")) {
+    if (info.linsols.empty()) throw InputError("--linsol: " + info.name + " uses no linear solver");
+    std::string accepted;
+    bool known = false;
+    for (const auto& l : info.linsols) {
+      known = known || l == *linsol;
+      accepted += (accepted.empty() ? "" : ", ") + l;
+    }
+    if (!known) reject("--linsol", "must be one of " + accepted + " for " + info.name, *linsol);
+    r.options.linsol = *linsol;
+  }
+  if (const auto table = get(vm, "table")) {
+    if (table->empty()) reject("--table", "must name an ARKODE Butcher table", *table);
+    r.options.table = *table;  // the library checks that the method takes one and the name
+  }
+  if (const auto max_steps = get(vm, "max-steps")) {
+    r.options.max_steps = parse_integer("--max-steps", *max_steps);
+    if (r.options.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
+  }
+  if (const auto t_end = get(vm, "t-end")) {
+    r.t_end = parse_real("--t-end", *t_end);
+    r.t_end_text = *t_end;
+  }
+  if (const auto out = get(vm, "out")) {
+    if (out->empty()) reject("--out", "must name a file", *out);
+    r.out = *out;
+  }
+  if (const auto every = get(vm, "every")) {
+    if (r.out.empty()) throw InputError("--every: only with --out");
+    r.every = parse_integer("--every", *every);
+    if (r.every < 1) reject("--every", "must be >= 1", *every);
+  }
+  std::string why;
+  if (!r.options.is_valid(&why)) throw InputError("invalid integrator options: " + why);
+  return r;
+}
+
+/// Checks what can only be checked once the problem exists.
+void check_against_problem(const RunRequest& r, const Problem& problem) {
+  const MethodInfo& info = *r.method;
+  if (r.t_end && !(*r.t_end > problem.t0))
+    reject("--t-end", "must be > t0 = " + table_number(problem.t0), r.t_end_text);
+  if (info.needs_second_order && !problem.system->is_second_order())
+    throw InputError("--method: " + info.name + " needs a second-order system x'' = a(t, x, v); " +
+                     problem.name + " is not one");
+  if (info.needs_split && !problem.system->has_split())
+    throw InputError("--method: " + info.name + " needs an explicit/implicit split of f; " +
+                     problem.name + " has none");
+}
+
+/// Checks for an interrupt after every step, and forwards to the CSV writer if there is one.
+class RunObserver final : public Observer {
+ public:
+  explicit RunObserver(TrajectoryCsv* csv) : csv_(csv) {}
+  bool observe(std::int64_t step, Real t, const Vector& y) override {
+    if (csv_) csv_->observe(step, t, y);
+    return interrupted == 0;
+  }
+
+ private:
+  TrajectoryCsv* csv_;
+};
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  char buf[32] = "";
+  if (gmtime_r(&now, &tm)) std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const Problem& problem,
+                        const RunSummary& summary, const RunResult& result, std::int64_t rows) {
+  const IntegratorOptions& o = r.options;
+  nlohmann::json meta = build_info();
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const auto& [key, value] : r.problem.params) overrides[key] = value;
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [key, value] : problem.params) params[key] = json_number(value);
+  meta["created_utc"] = utc_now();
+  meta["command_line"] = shell_join(invocation.argv);
+  meta["argv"] = invocation.argv;
+  meta["csv"] = {
+      {"file", r.out}, {"columns", problem.system->size() + 1}, {"rows", rows}, {"every", r.every}};
+  meta["method"] = {{"name", r.method->name},
+                    {"provider", r.method->provider},
+                    {"kind", std::string(to_string(r.method->kind))},
+                    {"adaptive", r.method->adaptive},
+                    {"order", r.method->order}};
+  meta["integrator_options"] = {{"h", json_number(o.h)},
+                                {"rtol", json_number(o.rtol)},
+                                {"atol", json_number(o.atol)},
+                                {"h_init", json_number(o.h_init)},
+                                {"h_max", json_number(o.h_max)},
+                                {"max_steps", o.max_steps},
+                                {"linsol", o.linsol},
+                                {"table", o.table}};
+  meta["run_options"] = {{"divergence_factor", json_number(r.run_options.divergence_factor)}};
+  meta["problem"] = {{"name", problem.name},
+                     {"source", r.problem.scene.empty() ? "built-in" : "scene"},
+                     {"scene_file", r.problem.scene.empty() ? nlohmann::json(nullptr)
+                                                            : nlohmann::json(r.problem.scene)},
+                     {"size", problem.system->size()},
+                     {"t0", json_number(problem.t0)},
+                     {"t_end", json_number(problem.t_end)},
+                     {"params", std::move(params)},
+                     {"param_overrides", std::move(overrides)}};
+  meta["summary"] = to_json(summary);
+  meta["message"] =
+      result.message.empty() ? nlohmann::json(nullptr) : nlohmann::json(result.message);
+  return meta;
+}
+
+}  // namespace
+
+int cmd_run(const Invocation& invocation) {
+  const po::options_description options = run_options_description();
+  if (wants_help(invocation.args)) {
+    print_help(
+        std::cout,
+        "ordo run (--problem NAME [--param k=v ...] | --scene FILE) --method M\n"
+        "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--linsol L] [--table NAME]\n"
+        "           [--max-steps N] [--out FILE.csv [--every K]] [--format table|json]",
+        "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
+        "the work counters, the final error where the problem has an exact solution,\n"
+        "and the energy drift E(t_end) - E(t0) where the system has an energy.",
+        options, help_epilogue());
+    return exit_ok;
+  }
+
+  // 1. Every flag, before any work.
+  const RunRequest request = read_request(parse_options(options, invocation.args));
+  const MethodInfo& info = *request.method;
+
+  // 2. The problem and the integrator (the library validates parameters and options).
+  Problem problem = build_problem(request.problem);
+  check_against_problem(request, problem);
+  if (request.t_end) problem.t_end = *request.t_end;
+  const std::unique_ptr<Integrator> integrator = make_integrator(info.name, request.options);
+
+  // 3. Output files, written under temporary names until the run is over.
+  std::optional<AtomicFile> csv_file, meta_file;
+  std::optional<TrajectoryCsv> csv;
+  if (!request.out.empty()) {
+    csv_file.emplace(request.out, "--out");
+    meta_file.emplace(request.out + ".json", "--out");
+    csv.emplace(csv_file->get(), state_columns(problem), request.every);
+  }
+
+  // 4. The run.
+  RunResult result;
+  {
+    const InterruptGuard guard;
+    RunObserver observer(csv ? &*csv : nullptr);
+    integrator->init(*problem.system, problem.t0, problem.y0);
+    result = run_to(*integrator, problem.t_end, &observer, request.run_options);
+  }
+  if (result.stopped_by_observer && interrupted) {
+    std::cerr << "ordo run: interrupted at t = " << table_number(result.t)
+              << (request.out.empty() ? "" : "; no output written") << '\n';
+    return exit_interrupted;  // the destructors remove the temporary files
+  }
+
+  // 5. Summary (through library calls only).
+  RunSummary summary;
+  summary.method = info.name;
+  summary.problem = problem.name;
+  summary.stats = integrator->stats();
+  summary.t_end = result.t;
+  summary.diverged = result.diverged;
+  summary.params = problem.params;
+  if (!result.diverged) {
+    const Vector& y_end = integrator->state();
+    if (problem.exact) {
+      Vector y_exact(problem.system->size());
+      problem.exact->exact(result.t, y_exact);
+      summary.error = measure_error(problem, y_end, y_exact);
+    }
+    if (problem.system->has_energy())
+      summary.energy_drift =
+          problem.system->energy(result.t, y_end) - problem.system->energy(problem.t0, problem.y0);
+  }
+
+  // 6. Commit the files, then report.
+  if (csv) {
+    csv->finish();
+    const std::string meta =
+        metadata(invocation, request, problem, summary, result, csv->rows()).dump(2) + "\n";
+    std::fputs(meta.c_str(), meta_file->get());
+    csv_file->commit();
+    meta_file->commit();
+  }
+  if (request.format == Format::json)
+    std::cout << to_json(summary).dump(2) << '\n';
+  else
+    print_table(std::cout, summary);
+  std::cout.flush();
+  if (result.diverged) {
+    std::cerr << "ordo run: " << result.message << '\n';
+    return exit_diverged;
+  }
+  return exit_ok;
+}
+
+}  // namespace ordo::cli

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The `ordo` command-line tool: dispatches `ordo <command> [options]` to one file per command
+// (cmd_<command>.cpp). Options and exit statuses: docs/cli.md.
+//
+// Sample runs:
+//   ordo --help
+//   ordo --version
+//   ordo methods
+//   ordo methods --format json
+//   ordo run --help
+//   ordo run --problem harmonic --method rk4 --dt 1e-2
+//   ordo run --problem kepler --param e=0.6 --method verlet --dt 1e-3 --format json
+//   ordo run --problem damped --method rk4-adaptive --rtol 1e-8 --out damped.csv --every 10
+//   ordo run --problem stiff-decay --method arkode-imex --rtol 1e-6 --format json
+//   ordo run --problem rope --method arkode-dirk --linsol klu --t-end 0.2
+//   ordo run --problem membrane --param N=8 --method cvode-bdf --linsol klu --out membrane.csv
+//   ordo run --scene apps/ordo/samples/spring_pendulum.toml --method verlet --dt 1e-3 --out p.csv
+//   ordo run --problem cloth --method cvode-bdf --linsol klu
+//
+// Each line above is registered as a CTest smoke test (label apps) by apps/ordo/CMakeLists.txt,
+// which reads them from this comment; paths are relative to the repository root. Keep them real
+// and fast (the cloth run, the main job, takes about 20 s); clang-format must not rewrap them.
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "build_info.hpp"
+#include "cli.hpp"
+#include "commands.hpp"
+
+namespace {
+
+using ordo::cli::Invocation;
+
+struct Command {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(const Invocation&);
+};
+
+constexpr Command commands[] = {
+    {"methods", "list the registered methods (names, kinds, orders, linear solvers)",
+     ordo::cli::cmd_methods},
+    {"run", "integrate one problem with one method; summary, CSV trajectory", ordo::cli::cmd_run},
+};
+
+void print_usage(std::ostream& out) {
+  out << "Usage: ordo <command> [options]\n"
+         "       ordo <command> --help\n"
+         "       ordo --version\n\n"
+         "Commands:\n";
+  for (const Command& c : commands)
+    out << "  " << c.name << std::string(10 - c.name.size(), ' ') << c.summary << '\n';
+  out << "\nExit status: 0 done, 1 solver or other failure, 2 bad input, 3 diverged,\n"
+         "130 interrupted.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> all(argv, argv + argc);
+  if (argc < 2) {
+    std::cerr << "ordo: missing command (see ordo --help)\n";
+    return ordo::cli::exit_usage;
+  }
+  const std::string first = all[1];
+  if (first == "--help" || first == "-h" || first == "help") {
+    print_usage(std::cout);
+    return ordo::cli::exit_ok;
+  }
+  if (first == "--version") {
+    std::cout << "ordo " << ordo::cli::version() << '\n';
+    return ordo::cli::exit_ok;
+  }
+  for (const Command& c : commands) {
+    if (c.name != first) continue;
+    const Invocation invocation{first, {all.begin() + 2, all.end()}, all};
+    return ordo::cli::run_guarded(first, [&] { return c.run(invocation); });
+  }
+  std::cerr << "ordo: unknown command '" << first << "' (commands:";
+  for (const Command& c : commands) std::cerr << ' ' << c.name;
+  std::cerr << "; see ordo --help)\n";
+  return ordo::cli::exit_usage;
+}

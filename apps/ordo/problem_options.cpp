@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// --problem / --param / --scene: parsing, validation and construction of the Problem.
+#include "problem_options.hpp"
+
+#include <string>
+#include <string_view>
+
+#include "cli.hpp"
+
+#include "ordo/core/errors.hpp"
+#include "ordo/scenes/mass_spring.hpp"
+#include "ordo/scenes/scene_file.hpp"
+
+namespace po = boost::program_options;
+
+namespace ordo::cli {
+
+void add_problem_options(po::options_description& options) {
+  options.add_options()                                                          //
+      ("problem", po::value<std::string>()->value_name("NAME"),                  //
+       "built-in problem (see the list below)")                                  //
+      ("param", po::value<std::vector<std::string>>()->value_name("KEY=VALUE"),  //
+       "problem parameter, repeatable: --param N=16 --param k=2e3")              //
+      ("scene", po::value<std::string>()->value_name("FILE"),                    //
+       "scene file (TOML) instead of --problem");
+}
+
+ProblemSpec read_problem_spec(const po::variables_map& vm) {
+  ProblemSpec spec;
+  const bool has_problem = vm.count("problem") > 0;
+  const bool has_scene = vm.count("scene") > 0;
+  if (has_problem && has_scene) throw InputError("--scene: cannot be combined with --problem");
+  if (!has_problem && !has_scene)
+    throw InputError("--problem: required (or --scene FILE); see --help for the problems");
+  if (has_problem) {
+    spec.problem = vm["problem"].as<std::string>();
+    if (spec.problem.empty()) throw InputError("--problem: must not be empty");
+  } else {
+    spec.scene = vm["scene"].as<std::string>();
+    if (spec.scene.empty()) throw InputError("--scene: must not be empty");
+  }
+  if (vm.count("param")) {
+    if (has_scene)
+      throw InputError("--param: only with --problem (a scene file sets its own parameters)");
+    for (const auto& kv : vm["param"].as<std::vector<std::string>>()) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) reject("--param", "expected KEY=VALUE", kv);
+      std::string key = kv.substr(0, eq);
+      std::string value = kv.substr(eq + 1);
+      if (key.empty()) reject("--param", "expected KEY=VALUE with a non-empty key", kv);
+      if (value.empty()) reject("--param", "expected KEY=VALUE with a non-empty value", kv);
+      if (const auto it = spec.params.find(key); it != spec.params.end())
+        throw InputError("--param: duplicate key '" + key + "' (" + key + "=" + it->second +
+                         " and " + kv + ")");
+      spec.params.emplace(std::move(key), std::move(value));
+    }
+  }
+  return spec;
+}
+
+Problem build_problem(const ProblemSpec& spec) {
+  if (!spec.scene.empty()) return load_scene_file(spec.scene);
+  return make_problem(spec.problem, spec.params);
+}
+
+namespace {
+constexpr const char* xyz[3] = {"x", "y", "z"};
+constexpr const char* vxyz[3] = {"vx", "vy", "vz"};
+
+/// prefix + index, appended piecewise (GCC 12 warns falsely, -Wrestrict, on "y" + to_string(i)).
+std::string column(std::string_view prefix, Index index) {
+  std::string name(prefix);
+  name += std::to_string(index);
+  return name;
+}
+}  // namespace
+
+std::vector<std::string> state_columns(const Problem& problem) {
+  const Index n = problem.system->size();
+  std::vector<std::string> columns;
+  columns.reserve(static_cast<std::size_t>(n));
+  // Particle scenes: y = [x; v], three coordinates per free particle, particle by particle;
+  // columns carry the scene's particle index (pinned particles have none).
+  if (const auto* scene = dynamic_cast<const MassSpringSystem*>(problem.system.get())) {
+    for (const char* const* axes : {xyz, vxyz})
+      for (const Index p : scene->free_particles())
+        for (int a = 0; a < 3; ++a) columns.push_back(column(axes[a], p));
+  } else {
+    for (Index i = 0; i < n; ++i) columns.push_back(column("y", i));
+  }
+  return columns;
+}
+
+}  // namespace ordo::cli

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Printing of the `ordo run` summary.
+#include "run_summary.hpp"
+
+#include <algorithm>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace ordo::cli {
+
+nlohmann::json to_json(const RunSummary& s) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [key, value] : s.params) params[key] = json_number(value);
+  return {{"method", s.method},
+          {"problem", s.problem},
+          {"steps", s.stats.steps},
+          {"failed_steps", s.stats.failed_steps},
+          {"rhs_evals", s.stats.rhs_evals},
+          {"jac_evals", s.stats.jac_evals},
+          {"lin_setups", s.stats.lin_setups},
+          {"lin_solves", s.stats.lin_solves},
+          {"wall_s", json_number(s.stats.wall_s)},
+          {"t_end", json_number(s.t_end)},
+          {"error", json_number(s.error)},
+          {"energy_drift", json_number(s.energy_drift)},
+          {"diverged", s.diverged},
+          {"params", std::move(params)}};
+}
+
+void print_table(std::ostream& out, const RunSummary& s) {
+  std::string params;
+  for (const auto& [key, value] : s.params)
+    params += (params.empty() ? "" : " ") + key + "=" + table_number(value);
+  const std::vector<std::pair<std::string, std::string>> rows = {
+      {"method", s.method},
+      {"problem", s.problem},
+      {"params", params.empty() ? "-" : params},
+      {"t_end", table_number(s.t_end)},
+      {"steps", std::to_string(s.stats.steps)},
+      {"failed_steps", std::to_string(s.stats.failed_steps)},
+      {"rhs_evals", std::to_string(s.stats.rhs_evals)},
+      {"jac_evals", std::to_string(s.stats.jac_evals)},
+      {"lin_setups", std::to_string(s.stats.lin_setups)},
+      {"lin_solves", std::to_string(s.stats.lin_solves)},
+      {"wall_s", table_number(s.stats.wall_s)},
+      {"error", table_number(s.error)},
+      {"energy_drift", table_number(s.energy_drift)},
+      {"diverged", s.diverged ? "yes" : "no"}};
+  std::size_t width = 0;
+  for (const auto& row : rows) width = std::max(width, row.first.size());
+  for (const auto& [key, value] : rows)
+    out << key << std::string(width + 2 - key.size(), ' ') << value << '\n';
+}
+
+}  // namespace ordo::cli

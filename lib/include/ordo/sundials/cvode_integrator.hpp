@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// CVODE (variable-order, variable-step BDF and Adams-Moulton, SUNDIALS) behind ordo's Integrator
+// interface. No SUNDIALS type appears here: the solver lives behind a pimpl in
+// lib/src/sundials/cvode_integrator.cpp.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ordo/integrate/integrator.hpp"
+
+namespace ordo {
+
+enum class CvodeMethod {
+  bdf,   ///< "cvode-bdf": BDF of orders 1-5, for stiff problems
+  adams  ///< "cvode-adams": Adams-Moulton of orders 1-12, for non-stiff problems
+};
+
+/// @brief CVODE as an ordo Integrator ("cvode-bdf", "cvode-adams").
+///
+/// Both methods solve their implicit corrector equations by Newton iteration with the linear
+/// solver options.linsol (see sundials_linsol_names()):
+/// - "dense": SUNDIALS' dense LU; the analytic Jacobian (copied from the sparse one) when
+///   sys.has_jacobian(), otherwise SUNDIALS' difference quotient.
+/// - "band": band LU with bandwidths read from sys.jacobian_pattern() (full bandwidth without a
+///   Jacobian); analytic Jacobian or difference quotient likewise.
+/// - "klu": sparse LU (KLU, AMD ordering) on the pattern of sys.jacobian_pattern(); needs an
+///   analytic Jacobian (InputError otherwise).
+/// - "gmres": matrix-free restarted GMRES (maxl 5, no preconditioner), Jacobian-vector products
+///   by difference quotients.
+/// - "" (default): "klu" when sys.has_jacobian(), otherwise "dense".
+///
+/// Settings, set explicitly so that a run is reproducible from its options: scalar rtol and atol,
+/// maximum order 5 (BDF) / 12 (Adams), h_init (0: CVODE's estimate), h_max (0: unbounded), no
+/// minimum step, CVODE's defaults for everything else.
+///
+/// Contract (in addition to Integrator's):
+/// - step(t_stop) is one internal CVODE step (CV_ONE_STEP) with the stop time t_stop: it never
+///   passes t_stop, and when it reaches t_stop, time() == t_stop exactly and state() is CVODE's
+///   own solution there (CVODE 6.4 lands the step on the stop time; nothing is interpolated).
+///   step(time()) is a no-op; a t_stop behind time() throws InputError.
+/// - state() is the vector CVODE writes its solution into (no copies).
+/// - options.max_steps bounds accepted + failed steps since init(); step() throws SolverError
+///   "... step budget of N steps exhausted at t = ..." when it is used up.
+/// - An exception thrown by the system's rhs() or jacobian() stops the solver and is rethrown as
+///   SolverError with the original message; SUNDIALS failures throw SolverError naming the
+///   function, the flag (CV_...) and SUNDIALS' message. SUNDIALS prints nothing itself.
+/// - stats(): steps = accepted steps; failed_steps = error-test failures + steps failed by
+///   nonlinear (Newton) convergence failures; rhs_evals = evaluations of f including those spent
+///   in difference-quotient Jacobians and Jacobian-vector products; jac_evals = Jacobian
+///   evaluations (analytic or difference quotient; 0 with gmres); lin_setups = linear-solver
+///   setups (factorisations for dense, band, klu); lin_solves = Newton iterations, i.e. linear
+///   systems solved (GMRES inner iterations are not counted).
+class CvodeIntegrator final : public Integrator {
+ public:
+  /// @throws InputError when options.table is set (CVODE has no tables) or options.linsol is not
+  ///         one of sundials_linsol_names().
+  CvodeIntegrator(CvodeMethod method, const IntegratorOptions& options);
+  ~CvodeIntegrator() override;
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  /// Movable (the solver stays where it is, behind the pimpl); a moved-from integrator may only
+  /// be destroyed or assigned to.
+  CvodeIntegrator(CvodeIntegrator&&) noexcept;
+  CvodeIntegrator& operator=(CvodeIntegrator&&) noexcept;
+
+  std::string_view name() const override;
+  /// @throws InputError for a linear solver the system cannot use (klu without a Jacobian).
+  void init(const OdeSystem& sys, Real t0, ConstVectorRef y0) override;
+  Real time() const override;
+  const Vector& state() const override;
+  IntegrationStats stats() const override;
+
+  /// The linear solver in use since the last init() ("dense", "band", "klu", "gmres"; "" before).
+  std::string_view linsol() const;
+
+ protected:
+  Real do_step(Real t_stop) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres"}.
+/// (Declared identically in arkode_integrator.hpp.)
+std::vector<std::string> sundials_linsol_names();
+
+}  // namespace ordo

@@ -1,0 +1,375 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Scene files in TOML (toml++): reading, checking every key, type and value with its source
+// position, and assembling builders, particles and springs into a Scene (format in
+// docs/scenes.md).
+#include "ordo/scenes/scene_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/scenes/mass_spring.hpp"
+#include "problems/params.hpp"
+
+namespace ordo {
+namespace {
+
+constexpr Index max_particles = 10'000'000;
+
+std::string type_name(toml::node_type type) {
+  switch (type) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+/// 'key' (built by appending: GCC 12 warns falsely on "'" + std::string).
+std::string quote_key(std::string_view key) {
+  std::string out;
+  out.reserve(key.size() + 2);
+  out += '\'';
+  out += key;
+  out += '\'';
+  return out;
+}
+
+std::string one_line(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+/// Reads one document, failing with "source:line:column: message".
+class SceneReader {
+ public:
+  explicit SceneReader(std::string source) : source_(std::move(source)) {}
+
+  SceneFile read(std::string_view text);
+
+ private:
+  [[noreturn]] void fail(const toml::source_region& where, const std::string& message) const {
+    fail_at(where.begin.line, where.begin.column, message);
+  }
+  [[noreturn]] void fail_at(std::uint32_t line, std::uint32_t column,
+                            const std::string& message) const {
+    throw InputError(source_ + ":" + std::to_string(line == 0 ? 1 : line) + ":" +
+                     std::to_string(column == 0 ? 1 : column) + ": " + message);
+  }
+
+  void check_keys(const toml::table& table, const std::vector<std::string>& known,
+                  const std::string& where) const;
+  std::vector<const toml::table*> tables(const toml::table& root, std::string_view key) const;
+  Real number(const toml::node& node, std::string_view key) const;
+  Real non_negative(const toml::node& node, std::string_view key) const;
+  Vector3 vec3(const toml::node& node, std::string_view key) const;
+  Index index(const toml::node& node, std::string_view key) const;
+
+  void read_builder(const toml::table& table, Scene& scene) const;
+  void read_particle(const toml::table& table, Scene& scene) const;
+  void read_spring(const toml::table& table, Scene& scene) const;
+
+  std::string source_;
+};
+
+void SceneReader::check_keys(const toml::table& table, const std::vector<std::string>& known,
+                             const std::string& where) const {
+  for (auto&& [key, node] : table) {
+    bool ok = false;
+    for (const std::string& k : known) ok = ok || key.str() == k;
+    if (!ok) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      fail(key.source(),
+           "unknown key '" + std::string(key.str()) + "'" + where + " (known: " + list + ")");
+    }
+  }
+}
+
+std::vector<const toml::table*> SceneReader::tables(const toml::table& root,
+                                                    std::string_view key) const {
+  std::vector<const toml::table*> out;
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return out;
+  const toml::array* array = node->as_array();
+  if (array == nullptr || !array->is_array_of_tables()) {
+    fail(node->source(), quote_key(key) + " must be an array of tables ([[" + std::string(key) +
+                             "]]), not " + type_name(node->type()));
+  }
+  for (const toml::node& entry : *array) out.push_back(entry.as_table());
+  return out;
+}
+
+Real SceneReader::number(const toml::node& node, std::string_view key) const {
+  Real value = 0;
+  if (const auto* i = node.as_integer()) {
+    value = static_cast<Real>(i->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    value = f->get();
+  } else {
+    fail(node.source(), quote_key(key) + " must be a number, not " + type_name(node.type()));
+  }
+  if (!std::isfinite(value)) {
+    fail(node.source(), quote_key(key) + " must be finite, got " + detail::format_number(value));
+  }
+  return value;
+}
+
+Real SceneReader::non_negative(const toml::node& node, std::string_view key) const {
+  const Real value = number(node, key);
+  if (value < 0) {
+    fail(node.source(), quote_key(key) + " must be >= 0, got " + detail::format_number(value));
+  }
+  return value;
+}
+
+Vector3 SceneReader::vec3(const toml::node& node, std::string_view key) const {
+  const toml::array* array = node.as_array();
+  if (array == nullptr || array->size() != 3) {
+    fail(node.source(),
+         quote_key(key) + " must be an array of 3 numbers, not " +
+             (array ? "an array of " + std::to_string(array->size()) : type_name(node.type())));
+  }
+  Vector3 v;
+  for (int c = 0; c < 3; ++c) v[c] = number(*array->get(static_cast<std::size_t>(c)), key);
+  return v;
+}
+
+Index SceneReader::index(const toml::node& node, std::string_view key) const {
+  const auto* i = node.as_integer();
+  if (i == nullptr) {
+    fail(node.source(),
+         quote_key(key) + " must be an integer particle index, not " + type_name(node.type()));
+  }
+  return static_cast<Index>(i->get());
+}
+
+void SceneReader::read_builder(const toml::table& table, Scene& scene) const {
+  const toml::node* type_node = table.get("type");
+  if (type_node == nullptr) {
+    fail(table.source(), "[[builder]] needs 'type' (rope, cloth, membrane or softbody)");
+  }
+  const auto* type = type_node->as_string();
+  if (type == nullptr) {
+    fail(type_node->source(), "'type' must be a string, not " + type_name(type_node->type()));
+  }
+  const detail::ProblemEntry* entry = detail::find_problem_entry(type->get());
+  if (entry == nullptr || entry->make_scene == nullptr) {
+    fail(type_node->source(),
+         "unknown builder type '" + type->get() + "' (known: rope, cloth, membrane, softbody)");
+  }
+  std::vector<std::string> known{"type", "offset"};
+  for (const detail::ParamSpec& spec : entry->params) {
+    if (spec.name != "drag") known.push_back(spec.name);
+  }
+  check_keys(table, known, " in [[builder]] of type '" + entry->name + "'");
+
+  detail::ResolvedParams params;
+  for (const detail::ParamSpec& spec : entry->params) {
+    params[spec.name] = spec.default_value;
+    if (spec.name == "drag") continue;  // the scene's drag, set at the top level
+    const toml::node* node = table.get(spec.name);
+    if (node == nullptr) continue;
+    Real value = 0;
+    std::string shown;
+    if (const auto* b = node->as_boolean(); b != nullptr && spec.kind == detail::ParamKind::flag) {
+      value = b->get() ? 1 : 0;
+      shown = b->get() ? "true" : "false";
+    } else {
+      value = number(*node, spec.name);
+      shown = detail::format_number(value);
+    }
+    if (!detail::accepts(spec, value)) {
+      fail(node->source(), quote_key(spec.name) + " of " + entry->name + ": expected " +
+                               detail::requirement(spec) + ", got " + shown);
+    }
+    params[spec.name] = value;
+  }
+  const Vector3 offset =
+      table.get("offset") ? vec3(*table.get("offset"), "offset") : Vector3(Vector3::Zero());
+
+  Scene part;
+  try {
+    part = entry->make_scene(params);
+  } catch (const std::exception& e) {
+    fail(table.source(), one_line(e.what()));
+  }
+  const auto first = static_cast<Index>(scene.particles.size());
+  if (first + static_cast<Index>(part.particles.size()) > max_particles) {
+    fail(table.source(), "too many particles (more than " + std::to_string(max_particles) + ")");
+  }
+  for (Particle& p : part.particles) {
+    p.position += offset;
+    scene.particles.push_back(p);
+  }
+  for (Spring s : part.springs) {
+    s.a += first;
+    s.b += first;
+    scene.springs.push_back(s);
+  }
+}
+
+void SceneReader::read_particle(const toml::table& table, Scene& scene) const {
+  check_keys(table, {"position", "velocity", "mass", "pinned"}, " in [[particle]]");
+  Particle p;
+  const toml::node* position = table.get("position");
+  if (position == nullptr) fail(table.source(), "[[particle]] needs 'position'");
+  p.position = vec3(*position, "position");
+  const toml::node* mass = table.get("mass");
+  if (mass == nullptr) fail(table.source(), "[[particle]] needs 'mass'");
+  p.mass = number(*mass, "mass");
+  if (!(p.mass > 0)) {
+    fail(mass->source(), "'mass' must be > 0, got " + detail::format_number(p.mass));
+  }
+  if (const toml::node* pinned = table.get("pinned")) {
+    const auto* b = pinned->as_boolean();
+    if (b == nullptr) {
+      fail(pinned->source(), "'pinned' must be a boolean, not " + type_name(pinned->type()));
+    }
+    p.pinned = b->get();
+  }
+  if (const toml::node* velocity = table.get("velocity")) {
+    p.velocity = vec3(*velocity, "velocity");
+    if (p.pinned && !p.velocity.isZero(0)) {
+      fail(velocity->source(), "a pinned particle has zero velocity");
+    }
+  }
+  if (static_cast<Index>(scene.particles.size()) >= max_particles) {
+    fail(table.source(), "too many particles (more than " + std::to_string(max_particles) + ")");
+  }
+  scene.particles.push_back(p);
+}
+
+void SceneReader::read_spring(const toml::table& table, Scene& scene) const {
+  check_keys(table, {"a", "b", "k", "rest", "damping"}, " in [[spring]]");
+  const auto n = static_cast<Index>(scene.particles.size());
+  Spring s;
+  Index* ends[2] = {&s.a, &s.b};
+  const char* names[2] = {"a", "b"};
+  for (int e = 0; e < 2; ++e) {
+    const toml::node* node = table.get(names[e]);
+    if (node == nullptr) fail(table.source(), std::string("[[spring]] needs '") + names[e] + "'");
+    *ends[e] = index(*node, names[e]);
+    if (*ends[e] < 0 || *ends[e] >= n) {
+      fail(node->source(), quote_key(names[e]) + " names particle " + std::to_string(*ends[e]) +
+                               ", but there are " + std::to_string(n) + " particles (indices 0.." +
+                               std::to_string(n - 1) + ")");
+    }
+  }
+  if (s.a == s.b) {
+    fail(table.get("b")->source(),
+         "the spring connects particle " + std::to_string(s.a) + " to itself");
+  }
+  const Real distance = (scene.particles[static_cast<std::size_t>(s.b)].position -
+                         scene.particles[static_cast<std::size_t>(s.a)].position)
+                            .norm();
+  if (!(distance > 0)) {
+    fail(table.source(), "the ends of the spring (particles " + std::to_string(s.a) + " and " +
+                             std::to_string(s.b) + ") coincide, so its direction is undefined");
+  }
+  const toml::node* k = table.get("k");
+  if (k == nullptr) fail(table.source(), "[[spring]] needs 'k'");
+  s.k = non_negative(*k, "k");
+  const toml::node* rest = table.get("rest");
+  s.rest = rest ? non_negative(*rest, "rest") : distance;
+  const toml::node* damping = table.get("damping");
+  s.damping = damping ? non_negative(*damping, "damping") : 0;
+  scene.springs.push_back(s);
+}
+
+SceneFile SceneReader::read(std::string_view text) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_);
+  } catch (const toml::parse_error& e) {
+    fail(e.source(), one_line(e.description()));
+  }
+  check_keys(root, {"name", "t_end", "gravity", "drag", "builder", "particle", "spring"}, "");
+
+  SceneFile out;
+  out.name = std::filesystem::path(source_).stem().string();
+  if (const toml::node* name = root.get("name")) {
+    const auto* s = name->as_string();
+    if (s == nullptr || s->get().empty()) {
+      fail(name->source(), "'name' must be a non-empty string");
+    }
+    out.name = s->get();
+  }
+  if (const toml::node* t_end = root.get("t_end")) {
+    out.t_end = number(*t_end, "t_end");
+    if (!(out.t_end > 0)) {
+      fail(t_end->source(), "'t_end' must be > 0, got " + detail::format_number(out.t_end));
+    }
+  }
+  Scene& scene = out.scene;
+  if (const toml::node* gravity = root.get("gravity")) scene.gravity = vec3(*gravity, "gravity");
+  if (const toml::node* drag = root.get("drag")) scene.drag = non_negative(*drag, "drag");
+
+  for (const toml::table* t : tables(root, "builder")) read_builder(*t, scene);
+  for (const toml::table* t : tables(root, "particle")) read_particle(*t, scene);
+  for (const toml::table* t : tables(root, "spring")) read_spring(*t, scene);
+
+  if (scene.free_count() == 0) {
+    fail_at(1, 1,
+            scene.particles.empty() ? "no free particle (the scene has no particles)"
+                                    : "no free particle (every particle is pinned)");
+  }
+  // Everything scene_defect() checks has been reported with its position above; this is a
+  // safety net so that MassSpringSystem never sees an unusable scene.
+  if (const std::string defect = scene_defect(scene); !defect.empty()) fail_at(1, 1, defect);
+  return out;
+}
+
+}  // namespace
+
+SceneFile parse_scene(std::string_view text, const std::string& source_name) {
+  return SceneReader(source_name).read(text);
+}
+
+SceneFile read_scene_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": cannot open");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read");
+  return parse_scene(text.str(), path);
+}
+
+Problem load_scene_file(const std::string& path) {
+  SceneFile file = read_scene_file(path);
+  const Real drag = file.scene.drag;
+  Problem p = make_scene_problem(file.name, std::move(file.scene), file.t_end);
+  p.params["drag"] = drag;
+  return p;
+}
+
+}  // namespace ordo
