@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Studies and benchmarks. Benchmarks are programs (Google Benchmark), never timed tests; their
-# CTest entries carry the label `bench` and are left out of the default run (ctest -LE bench).
+# Studies and benchmarks. Study checks are CTest cases with the label `validation` (run in CI);
+# benchmarks are programs (Google Benchmark), never timed tests: their CTest entries carry the
+# label `bench` and are left out of the default run (ctest -LE bench).
+add_subdirectory(convergence)
+add_subdirectory(stability)
 if(ORDO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

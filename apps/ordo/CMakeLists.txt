@@ -12,7 +12,9 @@ add_executable(ordo_cli
   run_summary.cpp
   trajectory_csv.cpp
   cmd_methods.cpp
-  cmd_run.cpp)
+  cmd_run.cpp
+  cmd_converge.cpp
+  cmd_stability.cpp)
 set_target_properties(ordo_cli PROPERTIES OUTPUT_NAME ordo)
 target_link_libraries(ordo_cli PRIVATE
   ordo::ordo Boost::program_options nlohmann_json::nlohmann_json ordo_warnings)

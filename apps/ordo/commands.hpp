@@ -13,4 +13,10 @@ int cmd_methods(const Invocation& invocation);
 /// `ordo run ...`: integrates one problem with one method and prints a summary.
 int cmd_run(const Invocation& invocation);
 
+/// `ordo converge ...`: convergence-order study of methods on one problem.
+int cmd_converge(const Invocation& invocation);
+
+/// `ordo stability ...`: largest stable step of methods, measured and predicted.
+int cmd_stability(const Invocation& invocation);
+
 }  // namespace ordo::cli

@@ -43,6 +43,10 @@ constexpr Command commands[] = {
     {"methods", "list the registered methods (names, kinds, orders, linear solvers)",
      ordo::cli::cmd_methods},
     {"run", "integrate one problem with one method; summary, CSV trajectory", ordo::cli::cmd_run},
+    {"converge", "measure the order of convergence of methods against a reference",
+     ordo::cli::cmd_converge},
+    {"stability", "largest stable step of methods, measured and predicted from the spectrum",
+     ordo::cli::cmd_stability},
 };
 
 void print_usage(std::ostream& out) {

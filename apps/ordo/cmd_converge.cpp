@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `ordo converge`: placeholder until the study lands (it reports that and exits with status 1).
+#include <iostream>
+
+#include "commands.hpp"
+
+namespace ordo::cli {
+
+int cmd_converge(const Invocation&) {
+  std::cerr << "ordo converge: not available in this build yet\n";
+  return 1;
+}
+
+}  // namespace ordo::cli
