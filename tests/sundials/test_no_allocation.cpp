@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // No heap allocation per step in the SUNDIALS adapters once the solver is warm: neither in ordo's
 // trampolines and Jacobian copies nor in SUNDIALS itself. Counts calls to malloc by interposing
-// it (ordo is linked statically and SUNDIALS' shared libraries resolve malloc to this one), as
-// tests/unit/test_no_allocation.cpp does; operator new and Eigen's aligned_malloc land here too.
+// it (tests/support/malloc_counter.hpp).
 #define BOOST_TEST_MODULE no_allocation
 #include "ordo/sundials/arkode_integrator.hpp"
 #include "ordo/sundials/cvode_integrator.hpp"
@@ -16,15 +15,7 @@
 
 #include "sundials_test_systems.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
+#include "malloc_counter.hpp"
 
 namespace {
 
@@ -42,11 +33,11 @@ Counts count_after_warm_up(Integrator& integrator, const OdeSystem& sys, const V
   integrator.init(sys, 0.0, y0);
   integrator.advance_to(t_warm);
   const auto jacobians_before = integrator.stats().jac_evals;
-  allocations = 0;
-  counting = true;
+  ordo::test::malloc_calls = 0;
+  ordo::test::malloc_counting = true;
   integrator.advance_to(t_end);
-  counting = false;
-  return {allocations, integrator.stats().jac_evals - jacobians_before};
+  ordo::test::malloc_counting = false;
+  return {ordo::test::malloc_calls, integrator.stats().jac_evals - jacobians_before};
 }
 
 }  // namespace
@@ -54,11 +45,11 @@ Counts count_after_warm_up(Integrator& integrator, const OdeSystem& sys, const V
 BOOST_AUTO_TEST_SUITE(no_allocation)
 
 BOOST_AUTO_TEST_CASE(the_malloc_counter_works) {
-  allocations = 0;
-  counting = true;
+  ordo::test::malloc_calls = 0;
+  ordo::test::malloc_counting = true;
   auto probe = std::make_unique<Vector>(Vector::Ones(100));
-  counting = false;
-  BOOST_TEST(allocations >= 2);
+  ordo::test::malloc_counting = false;
+  BOOST_TEST(ordo::test::malloc_calls >= 2);
   BOOST_TEST(probe->sum() == 100.0);
 }
 

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // No heap allocation in a step after init(), for every hand-written method, on a particle scene
-// (so the scene's RHS is checked too). Counts calls to malloc by interposing it: the library is
-// linked statically into this executable, so Eigen's aligned_malloc and operator new both land
-// here. (EIGEN_RUNTIME_NO_MALLOC would only see code compiled with the macro, not the library.)
+// (so the scene's RHS is checked too), counting malloc calls (tests/support/malloc_counter.hpp).
 #define BOOST_TEST_MODULE no_allocation
 #include "ordo/steppers/stepper_registry.hpp"
 
@@ -12,15 +10,7 @@
 
 #include "ordo/problems/problem.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
+#include "malloc_counter.hpp"
 
 namespace bdata = boost::unit_test::data;
 
@@ -32,19 +22,24 @@ BOOST_DATA_TEST_CASE(step_does_not_allocate_after_init, bdata::make(ordo::steppe
   auto stepper = ordo::make_stepper(method);
   stepper->init(*p.system);
   ordo::Vector y = p.y0, y_next(p.y0.size());
-  allocations = 0;
-  counting = true;
-  for (int i = 0; i < 5; ++i) {
-    stepper->step(*p.system, 1e-3 * i, 1e-3, y, y_next);
-    y.swap(y_next);
+  long calls = 0;
+  {
+    const ordo::test::MallocCount count;
+    for (int i = 0; i < 5; ++i) {
+      stepper->step(*p.system, 1e-3 * i, 1e-3, y, y_next);
+      y.swap(y_next);
+    }
+    calls = count.calls();
   }
-  counting = false;
-  BOOST_TEST(allocations == 0, method << ": " << allocations << " allocations in 5 steps");
+  BOOST_TEST(calls == 0, method << ": " << calls << " allocations in 5 steps");
   // The counter works: an Eigen temporary allocates.
-  counting = true;
-  ordo::Vector probe = ordo::Vector::Ones(100);
-  counting = false;
-  BOOST_TEST(allocations >= 1);
+  ordo::Vector probe;
+  {
+    const ordo::test::MallocCount count;
+    probe = ordo::Vector::Ones(100);
+    calls = count.calls();
+  }
+  BOOST_TEST(calls >= 1);
   BOOST_TEST(probe.sum() == 100.0);
 }
 
