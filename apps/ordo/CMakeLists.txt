@@ -19,6 +19,15 @@ set_target_properties(ordo_cli PROPERTIES OUTPUT_NAME ordo)
 target_link_libraries(ordo_cli PRIVATE
   ordo::ordo Boost::program_options nlohmann_json::nlohmann_json ordo_warnings)
 
+# `ordo converge`: its files, and the plotting script compiled in (so --plot works wherever the
+# tool runs, installed or not); editing the script re-runs the configure step.
+set(ordo_plot_script ${PROJECT_SOURCE_DIR}/validation/scripts/plot_convergence.py)
+file(READ ${ordo_plot_script} ORDO_PLOT_CONVERGENCE_PY)
+configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_plot_script})
+target_sources(ordo_cli PRIVATE converge_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
+target_include_directories(ordo_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # Build information for --version and the metadata sidecars, on the one file that uses it so a
 # new git description recompiles only that file. git describe is read at configure time (and
 # without --dirty, which would write the index).

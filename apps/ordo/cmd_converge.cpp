@@ -1,14 +1,505 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ordo converge`: placeholder until the study lands (it reports that and exits with status 1).
+// `ordo converge`: convergence-order study of methods on one problem against a reference
+// (analytic, sundials, richardson or a file). Parses and checks every flag, calls
+// ordo::run_convergence_study, and prints the result as a table, JSON or CSV; optional plot,
+// trace and saved reference. The numerics are all the library's.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
 #include <iostream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "converge_io.hpp"
+#include "ordo/core/errors.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/studies/convergence.hpp"
+#include "problem_options.hpp"
+#include "trajectory_csv.hpp"
+
+namespace po = boost::program_options;
 
 namespace ordo::cli {
+namespace {
 
-int cmd_converge(const Invocation&) {
-  std::cerr << "ordo converge: not available in this build yet\n";
-  return 1;
+enum class OutputFormat { table, json, csv };
+
+struct ConvergeRequest {
+  ProblemSpec problem;
+  ConvergenceOptions study;
+  std::string reference_file;  ///< --reference FILE
+  bool reference_given = false;
+  OutputFormat format = OutputFormat::table;
+  std::string plot, trace, save_reference;
+};
+
+po::options_description converge_options_description() {
+  po::options_description o("Options", 100);
+  add_problem_options(o);
+  auto text = [](const char* name) { return po::value<std::string>()->value_name(name); };
+  o.add_options()                                                                            //
+      ("methods", text("LIST"),                                                              //
+       "comma-separated methods; `fixed` = every hand-written fixed-step method")           //
+      ("dt0", text("H"), "fixed-step methods: the coarsest step")                           //
+      ("levels", text("K"), "number of steps (and of tolerances) in the sweep (default 5)")  //
+      ("refine", text("R"), "ratio between successive steps, any R > 1 (default 2)")         //
+      ("dts", text("LIST"), "fixed-step methods: explicit comma-separated steps")            //
+      ("rtol0", text("R"), "adaptive methods: the loosest rtol (default 1e-3)")             //
+      ("tol-refine", text("F"), "adaptive methods: ratio between tolerances (default 10)")   //
+      ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")              //
+      ("t-end", text("T"), "end time (default: the problem's)")                             //
+      ("reference", text("KIND|FILE"),
+       "analytic, sundials, richardson or a CSV/JSON file (default: analytic when the problem "
+       "has an exact solution, else sundials)")                                          //
+      ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")   //
+      ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")               //
+      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")   //
+      ("error", text("global|local"), "global error at t_end or one-step local error")   //
+      ("norm", text("NAME"),
+       "fitted measure: max, wrms, max-times, position (default: position for scenes, max)")  //
+      ("order-tol", text("D"), "verdict pass when |observed - expected| <= D (default 0.15)")  //
+      ("format", text("table|json|csv")->default_value("table"), "output format")            //
+      ("plot", text("FILE"), "draw error vs h and vs work into FILE.png|.svg|.pdf")           //
+      ("jobs", text("J"), "threads for the runs (default 1; results do not depend on it)")    //
+      ("trace", text("FILE.csv"), "write every step of one run: t, h, error estimate, ...")   //
+      ("trace-method", text("M"), "the traced method (default: the first)")                   //
+      ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")      //
+      ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")     //
+      ("help", "print this help");
+  return o;
+}
+
+std::optional<std::string> get(const po::variables_map& vm, const char* name) {
+  if (!vm.count(name)) return std::nullopt;
+  return vm[name].as<std::string>();
+}
+
+std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ','))
+    if (item.empty()) reject(flag, "must be a comma-separated list without empty items", text);
+    else items.push_back(item);
+  if (items.empty() || text.back() == ',')
+    reject(flag, "must be a comma-separated list without empty items", text);
+  return items;
+}
+
+Real positive(const char* flag, const std::string& text) {
+  const Real v = parse_real(flag, text);
+  if (!(v > 0)) reject(flag, "must be > 0", text);
+  return v;
+}
+
+ConvergeRequest read_request(const po::variables_map& vm) {
+  ConvergeRequest r;
+  ConvergenceOptions& s = r.study;
+  const std::string format = vm["format"].as<std::string>();
+  if (format == "table") r.format = OutputFormat::table;
+  else if (format == "json") r.format = OutputFormat::json;
+  else if (format == "csv") r.format = OutputFormat::csv;
+  else reject("--format", "must be table, json or csv", format);
+  r.problem = read_problem_spec(vm);
+
+  const auto methods = get(vm, "methods");
+  if (!methods) throw InputError("--methods: required (see `ordo methods`; `fixed` selects all "
+                                 "hand-written fixed-step methods)");
+  bool any_fixed = false, any_adaptive = false;
+  for (const auto& name : split_list("--methods", *methods)) {
+    std::vector<std::string> names = {name};
+    if (name == "fixed") names = fixed_step_method_names();
+    for (const auto& n : names) {
+      try {
+        const MethodInfo& info = method_info(n);
+        (info.adaptive ? any_adaptive : any_fixed) = true;
+      } catch (const InputError& e) {
+        throw InputError(std::string("--methods: ") + e.what());
+      }
+      for (const auto& m : s.methods)
+        if (m == n) throw InputError("--methods: '" + n + "' given twice");
+      s.methods.push_back(n);
+    }
+  }
+
+  std::int64_t levels = 5;
+  if (const auto v = get(vm, "levels")) {
+    levels = parse_integer("--levels", *v);
+    if (levels < 2 || levels > 40) reject("--levels", "must be an integer in [2, 40]", *v);
+  }
+  Real refine = 2;
+  if (const auto v = get(vm, "refine")) {
+    refine = parse_real("--refine", *v);
+    if (!(refine > 1)) reject("--refine", "must be > 1", *v);
+  }
+  const auto dt0 = get(vm, "dt0");
+  const auto dts = get(vm, "dts");
+  if (dt0 && dts) throw InputError("--dts: cannot be combined with --dt0");
+  if (any_fixed) {
+    if (dts) {
+      if (vm.count("refine")) throw InputError("--refine: not with --dts (the list gives the steps)");
+      for (const auto& item : split_list("--dts", *dts)) s.steps.push_back(positive("--dts", item));
+      if (s.steps.size() < 2) reject("--dts", "needs at least 2 steps", *dts);
+      for (std::size_t i = 0; i < s.steps.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (s.steps[i] == s.steps[j]) reject("--dts", "steps must differ", *dts);
+    } else if (dt0) {
+      const Real h0 = positive("--dt0", *dt0);
+      for (std::int64_t k = 0; k < levels; ++k)
+        s.steps.push_back(h0 / std::pow(refine, static_cast<Real>(k)));
+    } else {
+      throw InputError("--dt0: required by the fixed-step method(s) in --methods (or give --dts)");
+    }
+  } else if (dt0 || dts) {
+    throw InputError(std::string(dt0 ? "--dt0" : "--dts") +
+                     ": every method in --methods is adaptive; give --rtol0 instead");
+  }
+  if (any_adaptive) {
+    Real rtol0 = 1e-3, tol_refine = 10;
+    if (const auto v = get(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
+    if (const auto v = get(vm, "tol-refine")) {
+      tol_refine = parse_real("--tol-refine", *v);
+      if (!(tol_refine > 1)) reject("--tol-refine", "must be > 1", *v);
+    }
+    if (const auto v = get(vm, "atol-ratio")) {
+      s.atol_ratio = parse_real("--atol-ratio", *v);
+      if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
+    }
+    for (std::int64_t k = 0; k < levels; ++k)
+      s.tolerances.push_back(rtol0 / std::pow(tol_refine, static_cast<Real>(k)));
+  } else {
+    for (const char* flag : {"rtol0", "tol-refine", "atol-ratio"})
+      if (vm.count(flag))
+        throw InputError(std::string("--") + flag + ": no adaptive method in --methods");
+  }
+
+  if (const auto v = get(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
+  if (const auto v = get(vm, "reference")) {
+    r.reference_given = true;
+    if (*v == "analytic") s.reference.kind = ReferenceKind::analytic;
+    else if (*v == "sundials") s.reference.kind = ReferenceKind::sundials;
+    else if (*v == "richardson") s.reference.kind = ReferenceKind::richardson;
+    else if (v->empty()) reject("--reference", "must be analytic, sundials, richardson or a file", *v);
+    else {
+      s.reference.kind = ReferenceKind::file;
+      r.reference_file = *v;
+    }
+  }
+  const bool sundials_ref = s.reference.kind == ReferenceKind::sundials || !r.reference_given;
+  for (const char* flag : {"reference-method", "reference-rtol", "reference-atol"})
+    if (vm.count(flag) && !sundials_ref)
+      throw InputError(std::string("--") + flag + ": only with --reference sundials");
+  if (const auto v = get(vm, "reference-method")) {
+    try {
+      if (!method_info(*v).adaptive)
+        throw InputError(*v + " is a fixed-step method; give an adaptive one (e.g. cvode-bdf, "
+                               "arkode-erk)");
+    } catch (const InputError& e) {
+      throw InputError(std::string("--reference-method: ") + e.what());
+    }
+    s.reference.method = *v;
+  }
+  if (const auto v = get(vm, "reference-rtol")) s.reference.rtol = positive("--reference-rtol", *v);
+  if (const auto v = get(vm, "reference-atol")) {
+    s.reference.atol = parse_real("--reference-atol", *v);
+    if (!(s.reference.atol >= 0)) reject("--reference-atol", "must be >= 0", *v);
+  }
+  if (const auto v = get(vm, "error")) {
+    if (*v == "global") s.error = ErrorKind::global;
+    else if (*v == "local") s.error = ErrorKind::local;
+    else reject("--error", "must be global or local", *v);
+  }
+  if (const auto v = get(vm, "norm")) s.norm = parse_error_norm(*v);
+  if (const auto v = get(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
+  if (const auto v = get(vm, "jobs")) {
+    const std::int64_t jobs = parse_integer("--jobs", *v);
+    if (jobs < 1 || jobs > 256) reject("--jobs", "must be an integer in [1, 256]", *v);
+    s.jobs = static_cast<int>(jobs);
+  }
+  if (const auto v = get(vm, "plot")) {
+    if (!plot_extension_ok(*v)) reject("--plot", "must name a .png, .svg or .pdf file", *v);
+    r.plot = *v;
+  }
+  if (const auto v = get(vm, "trace")) {
+    if (v->empty()) reject("--trace", "must name a file", *v);
+    r.trace = *v;
+    s.trace_method = s.methods.front();
+  }
+  if (const auto v = get(vm, "trace-method")) {
+    if (r.trace.empty()) throw InputError("--trace-method: only with --trace");
+    bool found = false;
+    for (const auto& m : s.methods) found = found || m == *v;
+    if (!found) reject("--trace-method", "must be one of the methods in --methods", *v);
+    s.trace_method = *v;
+  }
+  if (const auto v = get(vm, "trace-level")) {
+    if (r.trace.empty()) throw InputError("--trace-level: only with --trace");
+    const std::int64_t k = parse_integer("--trace-level", *v);
+    if (k < 0 || k >= levels) reject("--trace-level", "must be in [0, levels - 1]", *v);
+    s.trace_level = static_cast<int>(k);
+  }
+  if (const auto v = get(vm, "save-reference")) {
+    if (v->empty()) reject("--save-reference", "must name a file", *v);
+    r.save_reference = *v;
+  }
+  std::string why;
+  if (!s.is_valid(&why)) throw InputError(why);
+  return r;
+}
+
+nlohmann::json point_json(const ConvergencePoint& p) {
+  auto opt = [](const std::string& s) { return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s); };
+  return {{"h", json_number(p.h)},
+          {"requested_h", json_number(p.requested_h)},
+          {"tolerance", json_number(p.tolerance)},
+          {"error", json_number(p.error)},
+          {"errors",
+           {{"max", json_number(p.errors.max)},
+            {"wrms", json_number(p.errors.wrms)},
+            {"max-times", json_number(p.errors.max_times)},
+            {"position", json_number(p.errors.position)}}},
+          {"local_slope", json_number(p.local_slope)},
+          {"steps", p.steps},
+          {"failed_steps", p.failed_steps},
+          {"rhs_evals", p.rhs_evals},
+          {"wall_s", p.wall_s},
+          {"energy_drift", json_number(p.energy_drift)},
+          {"energy_drift_max", json_number(p.energy_drift_max)},
+          {"tolerance_ratio", json_number(p.tolerance_ratio)},
+          {"excluded", opt(p.excluded)}};
+}
+
+nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
+  nlohmann::json methods = nlohmann::json::array();
+  for (const auto& m : r.methods) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& p : m.points) points.push_back(point_json(p));
+    methods.push_back({{"method", m.method},
+                       {"adaptive", m.adaptive},
+                       {"expected_order", m.expected_order},
+                       {"observed_order", json_number(m.observed_order)},
+                       {"constant", json_number(m.constant)},
+                       {"verdict", m.verdict},
+                       {"note", m.note},
+                       {"fitted_points", m.fitted_points},
+                       {"self_convergence_order", json_number(m.self_convergence_order)},
+                       {"tolerance_slope", json_number(m.tolerance_slope)},
+                       {"points", std::move(points)}});
+  }
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : problem.params) params[k] = json_number(v);
+  return {{"problem", r.problem},
+          {"params", std::move(params)},
+          {"t0", json_number(r.t0)},
+          {"t_end", json_number(r.t_end)},
+          {"reference", std::string(to_string(r.reference))},
+          {"reference_description", r.reference_description},
+          {"reference_error",
+           {{"max", json_number(r.reference_accuracy.max)},
+            {"wrms", json_number(r.reference_accuracy.wrms)},
+            {"max-times", json_number(r.reference_accuracy.max_times)},
+            {"position", json_number(r.reference_accuracy.position)}}},
+          {"norm", std::string(to_string(r.norm))},
+          {"error", std::string(to_string(r.error))},
+          {"error_floor", json_number(r.error_floor)},
+          {"ill_conditioned", r.ill_conditioned},
+          {"warnings", r.warnings},
+          {"methods", std::move(methods)}};
+}
+
+std::string sci(double x, int digits = 3) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*e", digits, x);
+  return buf;
+}
+
+std::string fixed2(double x) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", x);
+  return buf;
+}
+
+void print_table(std::ostream& out, const ConvergenceResult& r) {
+  out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
+      << table_number(r.t_end) << "]\n"
+      << "reference  " << to_string(r.reference) << ": " << r.reference_description;
+  if (r.reference == ReferenceKind::sundials || r.reference == ReferenceKind::file)
+    out << "; estimated error " << sci(r.reference_accuracy.get(r.norm), 1);
+  out << "\nerror      " << to_string(r.error) << ", norm " << to_string(r.norm)
+      << ", round-off floor " << sci(r.error_floor, 1) << "\n";
+  for (const auto& m : r.methods) {
+    out << '\n' << m.method << " (expected order " << m.expected_order << "): " << m.verdict
+        << " - " << m.note << '\n';
+    out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
+    if (m.adaptive) out << std::setw(10) << "rtol";
+    out << std::setw(11) << "error" << std::setw(7) << "slope" << std::setw(9) << "steps"
+        << std::setw(10) << "rhs" << std::setw(10) << "wall_s" << std::setw(11) << "E drift"
+        << "excluded\n";
+    for (const auto& p : m.points) {
+      out << "  " << std::setw(11) << sci(p.h, 3);
+      if (m.adaptive) out << std::setw(10) << sci(p.tolerance, 1);
+      out << std::setw(11) << sci(p.error, 3) << std::setw(7) << fixed2(p.local_slope)
+          << std::setw(9) << p.steps << std::setw(10) << p.rhs_evals << std::setw(10)
+          << sci(p.wall_s, 1) << std::setw(11) << sci(p.energy_drift, 2)
+          << (p.excluded.empty() ? "-" : p.excluded) << '\n';
+    }
+  }
+  out << "\nOrder table\n";
+  out << "  " << std::left << std::setw(20) << "method" << std::setw(10) << "expected"
+      << std::setw(10) << "observed" << std::setw(8) << "fitted" << std::setw(12) << "constant"
+      << "verdict\n";
+  for (const auto& m : r.methods) {
+    out << "  " << std::setw(20) << m.method << std::setw(10) << m.expected_order << std::setw(10)
+        << fixed2(m.observed_order) << std::setw(8)
+        << (std::to_string(m.fitted_points) + "/" + std::to_string(m.points.size()))
+        << std::setw(12) << sci(m.constant, 2) << m.verdict << '\n';
+  }
+  for (const auto& w : r.warnings) out << "warning: " << w << '\n';
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+void print_csv(std::ostream& out, const ConvergenceResult& r) {
+  auto g = [](double x) {
+    if (!std::isfinite(x)) return std::string();
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return std::string(buf);
+  };
+  out << "method,expected_order,observed_order,constant,verdict,h,tolerance,error,error_max,"
+         "error_wrms,error_max_times,error_position,local_slope,steps,failed_steps,rhs_evals,"
+         "wall_s,energy_drift,excluded\n";
+  for (const auto& m : r.methods)
+    for (const auto& p : m.points)
+      out << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
+          << g(m.constant) << ',' << m.verdict << ',' << g(p.h) << ',' << g(p.tolerance) << ','
+          << g(p.error) << ',' << g(p.errors.max) << ',' << g(p.errors.wrms) << ','
+          << g(p.errors.max_times) << ',' << g(p.errors.position) << ',' << g(p.local_slope)
+          << ',' << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s)
+          << ',' << g(p.energy_drift) << ',' << csv_field(p.excluded) << '\n';
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal and after the first second.
+class Progress {
+ public:
+  Progress() : enabled_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+  ~Progress() {
+    if (drawn_) std::cerr << '\r' << std::string(60, ' ') << '\r' << std::flush;
+  }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  void update(std::size_t done, std::size_t total) {
+    if (!enabled_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed < 1.0) return;
+    const std::size_t width = 30, filled = total ? done * width / total : width;
+    std::cerr << "\rordo converge [" << std::string(filled, '#')
+              << std::string(width - filled, '.') << "] " << done << '/' << total << " runs"
+              << std::flush;
+    drawn_ = true;
+  }
+
+ private:
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+int cmd_converge(const Invocation& invocation) {
+  const po::options_description options = converge_options_description();
+  if (wants_help(invocation.args)) {
+    print_help(
+        std::cout,
+        "ordo converge (--problem NAME [--param k=v ...] | --scene FILE) --methods a,b,c\n"
+        "              (--dt0 H [--levels K] [--refine R] | --dts h1,h2,...) [--rtol0 R]\n"
+        "              [--reference analytic|sundials|richardson|FILE] [--error global|local]\n"
+        "              [--norm NAME] [--format table|json|csv] [--plot FILE.png] [--jobs J]",
+        "Measures the order of convergence of each method: a sweep of steps (fixed-step\n"
+        "methods) or tolerances (adaptive ones) against one reference, a least-squares fit of\n"
+        "log(error) over log(h) on the asymptotic range only (round-off and pre-asymptotic\n"
+        "points are marked and left out), and a verdict per method. See docs/convergence.md.",
+        options,
+        "Methods: `ordo methods`; `fixed` selects euler, symplectic-euler, ... from the registry.\n"
+        "Exit status: 0 done, 1 solver or other failure, 2 bad input.\n");
+    return exit_ok;
+  }
+
+  // 1. Every flag, then the problem and the reference file: bad input writes nothing.
+  ConvergeRequest request = read_request(parse_options(options, invocation.args));
+  const Problem problem = build_problem(request.problem);
+  if (!request.reference_given)
+    request.study.reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
+  std::optional<ReferenceSolution> file_reference;
+  if (request.study.reference.kind == ReferenceKind::file)
+    file_reference = read_reference_file(request.reference_file, problem.system->size());
+  if (!request.plot.empty()) {  // is the place writable? (checked before any work)
+    AtomicFile probe(request.plot, "--plot");
+  }
+  std::optional<AtomicFile> trace_file, reference_out;
+  if (!request.trace.empty()) trace_file.emplace(request.trace, "--trace");
+  if (!request.save_reference.empty()) reference_out.emplace(request.save_reference, "--save-reference");
+
+  // 2. The study.
+  std::optional<Progress> progress;
+  progress.emplace();
+  request.study.progress = [&progress](std::size_t done, std::size_t total) {
+    if (progress) progress->update(done, total);
+  };
+  const ConvergenceResult result =
+      run_convergence_study(problem, request.study, file_reference ? &*file_reference : nullptr);
+  progress.reset();  // clears the bar before anything is printed
+
+  // 3. Files, then the report.
+  if (trace_file) {
+    const std::string text = format_trace(result.trace);
+    std::fputs(text.c_str(), trace_file->get());
+    trace_file->commit();
+  }
+  if (reference_out) {
+    const bool json = request.save_reference.size() >= 5 &&
+                      request.save_reference.compare(request.save_reference.size() - 5, 5, ".json") == 0;
+    const std::string text = format_reference(result.reference_solution, state_columns(problem),
+                                              problem.name, json);
+    std::fputs(text.c_str(), reference_out->get());
+    reference_out->commit();
+  }
+  const nlohmann::json json = study_json(result, problem);
+  switch (request.format) {
+    case OutputFormat::json:
+      std::cout << json.dump(2) << '\n';
+      break;
+    case OutputFormat::csv:
+      print_csv(std::cout, result);
+      break;
+    case OutputFormat::table:
+      print_table(std::cout, result);
+      break;
+  }
+  std::cout.flush();
+  if (request.format != OutputFormat::table)
+    for (const auto& w : result.warnings) std::cerr << "ordo converge: warning: " << w << '\n';
+  if (!request.plot.empty()) {
+    draw_plot(json, request.plot);
+    if (request.format == OutputFormat::table) std::cout << "plot       " << request.plot << '\n';
+  }
+  return exit_ok;
 }
 
 }  // namespace ordo::cli

@@ -1,14 +1,461 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `ordo stability`: placeholder until the study lands (it reports that and exits with status 1).
+// `ordo stability`: the largest stable fixed step of each method on a problem, measured by
+// bracketing and bisection and predicted from the estimated spectrum, optionally over a
+// parameter sweep; the work of adaptive and implicit methods instead. Numerics: the library's
+// ordo/studies/stability.hpp. Options and output: docs/stability.md.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "ordo/core/errors.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/studies/stability.hpp"
+#include "problem_options.hpp"
+
+namespace po = boost::program_options;
+using nlohmann::json;
 
 namespace ordo::cli {
+namespace {
 
-int cmd_stability(const Invocation&) {
-  std::cerr << "ordo stability: not available in this build yet\n";
-  return 1;
+enum class StabilityFormat { table, json, csv };
+
+struct StabilityRequest {
+  ProblemSpec problem;
+  std::vector<std::string> methods;
+  StabilityOptions options;
+  std::string t_end_text;
+  std::optional<ParameterSweep> sweep;
+  StabilityFormat format = StabilityFormat::table;
+  std::string plot;  ///< empty: no plot
+};
+
+/// One studied parameter value (or the base problem, value empty).
+struct Point {
+  std::optional<Real> value;
+  ProblemStability result;
+};
+
+po::options_description stability_options_description() {
+  const IntegratorOptions defaults;
+  const std::string rtol_help = "relative tolerance of the adaptive methods (default " +
+                                table_number(defaults.rtol) + ")";
+  const std::string atol_help = "absolute tolerance of the adaptive methods (default " +
+                                table_number(defaults.atol) + ")";
+  po::options_description options("Options", 100);
+  add_problem_options(options);
+  options.add_options()                                                                   //
+      ("methods", po::value<std::string>()->value_name("A,B,..."),                        //
+       "methods from the registry, comma-separated (see `ordo methods`)")                 //
+      ("t-end", po::value<std::string>()->value_name("T"),                                //
+       "end time of every run (default: the problem's)")                                  //
+      ("rel-tol", po::value<std::string>()->value_name("R"),                              //
+       "relative tolerance of the bisection on h (default 1e-3)")                         //
+      ("growth", po::value<std::string>()->value_name("G"),                               //
+       "instability bound factor (default 10): energy above E0 + G x scale, |y| above G x "
+       "max|y|")                                                                          //
+      ("sweep", po::value<std::string>()->value_name("KEY=LO:HI:N"),                      //
+       "repeat for N log-spaced values of a problem parameter, e.g. k=1e2:1e6:9")         //
+      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())              //
+      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())              //
+      ("max-steps", po::value<std::string>()->value_name("N"),                            //
+       "steps per run (default 1e6): fixed steps below (t_end - t0)/N are not tried")     //
+      ("format", po::value<std::string>()->value_name("table|json|csv")->default_value("table"),
+       "output format")                                                                   //
+      ("plot", po::value<std::string>()->value_name("FILE"),                              //
+       "with --sweep: plot h_max against the parameter (log-log) to FILE (png, pdf, svg)")  //
+      ("help", "print this help");
+  return options;
+}
+
+std::optional<std::string> get(const po::variables_map& vm, const char* name) {
+  if (!vm.count(name)) return std::nullopt;
+  return vm[name].as<std::string>();
+}
+
+std::vector<std::string> split_methods(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) reject("--methods", "expected a comma-separated list of method names", text);
+    for (const auto& seen : out)
+      if (seen == item) throw InputError("--methods: '" + item + "' is given twice");
+    try {
+      method_info(item);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--methods: ") + e.what());
+    }
+    out.push_back(item);
+  }
+  if (out.empty() || text.back() == ',')
+    reject("--methods", "expected a comma-separated list of method names", text);
+  return out;
+}
+
+StabilityRequest read_request(const po::variables_map& vm) {
+  StabilityRequest r;
+  const std::string format = vm["format"].as<std::string>();
+  if (format == "table")
+    r.format = StabilityFormat::table;
+  else if (format == "json")
+    r.format = StabilityFormat::json;
+  else if (format == "csv")
+    r.format = StabilityFormat::csv;
+  else
+    reject("--format", "must be table, json or csv", format);
+  r.problem = read_problem_spec(vm);
+  const auto methods = get(vm, "methods");
+  if (!methods) throw InputError("--methods: required (see `ordo methods`)");
+  r.methods = split_methods(*methods);
+  if (const auto t_end = get(vm, "t-end")) {
+    r.options.t_end = parse_real("--t-end", *t_end);
+    r.t_end_text = *t_end;
+  }
+  if (const auto rel_tol = get(vm, "rel-tol")) {
+    r.options.measure.rel_tol = parse_real("--rel-tol", *rel_tol);
+    if (!(r.options.measure.rel_tol > 0 && r.options.measure.rel_tol < 1))
+      reject("--rel-tol", "must be in (0, 1)", *rel_tol);
+  }
+  if (const auto growth = get(vm, "growth")) {
+    r.options.growth = parse_real("--growth", *growth);
+    if (!(r.options.growth > 0)) reject("--growth", "must be > 0", *growth);
+  }
+  if (const auto rtol = get(vm, "rtol")) {
+    r.options.adaptive.rtol = parse_real("--rtol", *rtol);
+    if (!(r.options.adaptive.rtol > 0)) reject("--rtol", "must be > 0", *rtol);
+  }
+  if (const auto atol = get(vm, "atol")) {
+    r.options.adaptive.atol = parse_real("--atol", *atol);
+    if (!(r.options.adaptive.atol >= 0)) reject("--atol", "must be >= 0", *atol);
+  }
+  r.options.measure.max_steps = 1'000'000;
+  if (const auto max_steps = get(vm, "max-steps")) {
+    r.options.measure.max_steps = parse_integer("--max-steps", *max_steps);
+    if (r.options.measure.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
+  }
+  r.options.adaptive.max_steps = r.options.measure.max_steps;
+  if (const auto sweep = get(vm, "sweep")) {
+    if (!r.problem.scene.empty())
+      throw InputError("--sweep: only with --problem (a scene file has no parameters)");
+    r.sweep = parse_sweep(*sweep);
+  }
+  if (const auto plot = get(vm, "plot")) {
+    if (plot->empty()) reject("--plot", "must name a file", *plot);
+    if (!r.sweep) throw InputError("--plot: needs --sweep (h_max is plotted against it)");
+    r.plot = *plot;
+  }
+  std::string why;
+  if (!r.options.adaptive.is_valid(&why)) throw InputError("invalid integrator options: " + why);
+  return r;
+}
+
+/// The plotting script: $ORDO_SCRIPTS_DIR, else validation/scripts of this source tree.
+std::string plot_script() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (const char* dir = std::getenv("ORDO_SCRIPTS_DIR")) candidates.emplace_back(dir);
+  candidates.push_back(fs::path(__FILE__).parent_path() / ".." / ".." / "validation" / "scripts");
+  for (const auto& dir : candidates) {
+    const fs::path script = dir / "plot_stability.py";
+    std::error_code ec;
+    if (fs::is_regular_file(script, ec)) return script.lexically_normal().string();
+  }
+  throw std::runtime_error(
+      "--plot: cannot find plot_stability.py (set ORDO_SCRIPTS_DIR to validation/scripts)");
+}
+
+std::string quote(const std::string& s) { return shell_join({s}); }
+
+/// "python3 <script>" when some interpreter can import matplotlib (the script falls back from
+/// python3 to /usr/bin/python3 itself); throws otherwise, before any work is done.
+std::string plot_command() {
+  const std::string script = plot_script();
+  const std::string base = "python3 " + quote(script);
+  if (std::system((base + " --check >/dev/null 2>&1").c_str()) == 0) return base;
+  const std::string system_python = "/usr/bin/python3 " + quote(script);
+  if (std::system((system_python + " --check >/dev/null 2>&1").c_str()) == 0)
+    return system_python;
+  throw std::runtime_error(
+      "--plot: no Python interpreter with matplotlib (tried python3 and /usr/bin/python3; "
+      "install python3-matplotlib)");
+}
+
+json optional_number(const std::optional<Real>& v) {
+  return v ? json_number(*v) : json(nullptr);
+}
+
+json work_json(const std::optional<TrialRun>& work) {
+  if (!work) return nullptr;
+  const IntegrationStats& s = work->stats;
+  return {{"steps", s.steps},
+          {"failed_steps", s.failed_steps},
+          {"rhs_evals", s.rhs_evals},
+          {"jac_evals", s.jac_evals},
+          {"lin_setups", s.lin_setups},
+          {"lin_solves", s.lin_solves},
+          {"wall_s", json_number(s.wall_s)},
+          {"stable", work->stable},
+          {"solver_failed", work->solver_failed},
+          {"t_reached", json_number(work->t)},
+          {"message", work->message.empty() ? json(nullptr) : json(work->message)}};
+}
+
+json method_fields(const MethodStability& m) {
+  return {{"method", m.method},
+          {"adaptive", m.adaptive},
+          {"measured_h_max", optional_number(m.measured_h_max)},
+          {"predicted_h_max", optional_number(m.predicted_h_max)},
+          {"ratio", optional_number(m.ratio)},
+          {"runs", m.runs},
+          {"unstable_for_every_h", m.unstable_for_every_h},
+          {"measured_capped", m.measured_capped},
+          {"work", work_json(m.work)}};
+}
+
+json spectrum_json(const Spectrum& s) {
+  std::vector<std::complex<Real>> ev = s.eigenvalues;
+  std::stable_sort(ev.begin(), ev.end(),
+                   [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+  json list = json::array();
+  for (std::size_t i = 0; i < ev.size() && i < 16; ++i)
+    list.push_back({json_number(ev[i].real()), json_number(ev[i].imag())});
+  return {{"lambda_max", json_number(s.lambda_max)},
+          {"omega_max", json_number(s.omega_max)},
+          {"damping_ratio", json_number(s.damping_ratio)},
+          {"estimator", s.estimator},
+          {"size", s.size},
+          {"krylov_dim", s.krylov_dim},
+          {"cycles", s.cycles},
+          {"residual", json_number(s.residual)},
+          {"alpha", json_number(s.alpha)},
+          {"beta", json_number(s.beta)},
+          {"eigenvalues", std::move(list)}};
+}
+
+json params_json(const std::map<std::string, Real>& params) {
+  json out = json::object();
+  for (const auto& [key, value] : params) out[key] = json_number(value);
+  return out;
+}
+
+json report_json(const std::string& problem, const StabilityRequest& r, const Point& base,
+                 const std::vector<Point>& sweep) {
+  const ProblemStability& b = base.result;
+  json methods = json::array();
+  for (std::size_t i = 0; i < b.methods.size(); ++i) {
+    json m = method_fields(b.methods[i]);
+    json points = json::array();
+    for (const Point& p : sweep) {
+      json e = method_fields(p.result.methods[i]);
+      e.erase("method");
+      e.erase("adaptive");
+      e["param"] = r.sweep->key;
+      e["value"] = json_number(*p.value);
+      e["lambda_max"] = json_number(p.result.spectrum.lambda_max);
+      e["omega_max"] = json_number(p.result.spectrum.omega_max);
+      points.push_back(std::move(e));
+    }
+    m["sweep"] = std::move(points);
+    methods.push_back(std::move(m));
+  }
+  const StabilityCriterion& c = b.criterion;
+  return {{"problem", problem},
+          {"params", params_json(b.params)},
+          {"criterion",
+           {{"kind", c.kind_name()},
+            {"growth", json_number(c.growth)},
+            {"scale", json_number(c.scale)},
+            {"e0", c.kind == StabilityCriterion::Kind::energy ? json_number(c.e0) : json(nullptr)},
+            {"bound", json_number(c.bound())},
+            {"t_end", json_number(b.t_end)},
+            {"rel_tol", json_number(r.options.measure.rel_tol)},
+            {"h_min", json_number(b.h_min)}}},
+          {"sweep_param", r.sweep ? json(r.sweep->key) : json(nullptr)},
+          {"methods", std::move(methods)},
+          {"spectrum", spectrum_json(b.spectrum)}};
+}
+
+std::string cell(const std::optional<Real>& v, bool every_h = false) {
+  if (every_h) return "unstable-all-h";
+  return v ? table_number(*v) : "n/a";
+}
+
+void print_rows(std::ostream& out, const ProblemStability& s, const std::string& param,
+                const std::optional<Real>& value) {
+  for (const MethodStability& m : s.methods) {
+    out << std::left << std::setw(18) << m.method << std::setw(12)
+        << (value ? table_number(*value) : param.empty() ? "-" : "base");
+    if (!m.adaptive) {
+      out << std::setw(16) << cell(m.measured_h_max) << std::setw(16)
+          << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10) << cell(m.ratio)
+          << std::setw(12)
+          << (m.measured_h_max ? table_number(*m.measured_h_max * s.spectrum.omega_max) : "n/a")
+          << m.runs << (m.measured_capped ? "  (stable at h = t_end - t0)" : "") << '\n';
+    } else {
+      const IntegrationStats& st = m.work->stats;
+      out << "steps " << st.steps << ", failed " << st.failed_steps << ", rhs " << st.rhs_evals
+          << ", jac " << st.jac_evals << ", setups " << st.lin_setups
+          << (m.work->stable ? "" : ", UNSTABLE: " + m.work->message) << '\n';
+    }
+  }
+}
+
+void print_table(std::ostream& out, const std::string& problem, const StabilityRequest& r,
+                 const Point& base, const std::vector<Point>& sweep) {
+  const ProblemStability& b = base.result;
+  const StabilityCriterion& c = b.criterion;
+  out << "problem    " << problem;
+  for (const auto& [key, value] : b.params) out << ' ' << key << '=' << table_number(value);
+  out << "\ncriterion  ";
+  if (c.kind == StabilityCriterion::Kind::energy)
+    out << "energy: E - E0 > " << table_number(c.growth) << " x " << table_number(c.scale)
+        << " J (E0 = " << table_number(c.e0) << ")";
+  else
+    out << "norm: |y| > " << table_number(c.growth) << " x " << table_number(c.scale);
+  out << " before t = " << table_number(b.t_end) << "; bisection to "
+      << table_number(r.options.measure.rel_tol) << '\n';
+  const Spectrum& s = b.spectrum;
+  out << "spectrum   " << s.estimator << ": lambda_max " << table_number(s.lambda_max)
+      << ", omega_max " << table_number(s.omega_max) << ", zeta " << table_number(s.damping_ratio)
+      << " (size " << s.size << ")\n\n";
+  out << std::left << std::setw(18) << "method" << std::setw(12)
+      << (r.sweep ? r.sweep->key : std::string("param")) << std::setw(16) << "measured_h_max"
+      << std::setw(16) << "predicted_h_max" << std::setw(10) << "ratio" << std::setw(12)
+      << "h*omega" << "runs\n";
+  print_rows(out, b, r.sweep ? r.sweep->key : "", std::nullopt);
+  for (const Point& p : sweep) print_rows(out, p.result, r.sweep->key, p.value);
+}
+
+void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
+               const std::vector<Point>& sweep) {
+  out << "method,param,value,measured_h_max,predicted_h_max,ratio,runs,unstable_for_every_h,"
+         "measured_capped,steps,failed_steps,rhs_evals,jac_evals,lin_setups,stable,lambda_max,"
+         "omega_max\n";
+  auto num = [](const std::optional<Real>& v) {
+    if (!v || !std::isfinite(*v)) return std::string();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", *v);
+    return std::string(buf);
+  };
+  auto rows = [&](const Point& p) {
+    for (const MethodStability& m : p.result.methods) {
+      out << m.method << ',' << (p.value ? r.sweep->key : "") << ',' << num(p.value) << ','
+          << num(m.measured_h_max) << ',' << num(m.predicted_h_max) << ',' << num(m.ratio) << ','
+          << m.runs << ',' << (m.unstable_for_every_h ? "true" : "false") << ','
+          << (m.measured_capped ? "true" : "false") << ',';
+      if (m.work) {
+        const IntegrationStats& s = m.work->stats;
+        out << s.steps << ',' << s.failed_steps << ',' << s.rhs_evals << ',' << s.jac_evals << ','
+            << s.lin_setups << ',' << (m.work->stable ? "true" : "false");
+      } else {
+        out << ",,,,,";
+      }
+      out << ',' << num(p.result.spectrum.lambda_max) << ',' << num(p.result.spectrum.omega_max)
+          << '\n';
+    }
+  };
+  rows(base);
+  for (const Point& p : sweep) rows(p);
+}
+
+}  // namespace
+
+int cmd_stability(const Invocation& invocation) {
+  const po::options_description options = stability_options_description();
+  if (wants_help(invocation.args)) {
+    print_help(
+        std::cout,
+        "ordo stability (--problem NAME [--param k=v ...] | --scene FILE) --methods A,B,...\n"
+        "           [--t-end T] [--rel-tol R] [--growth G] [--sweep KEY=LO:HI:N]\n"
+        "           [--rtol R] [--atol A] [--max-steps N] [--format table|json|csv] "
+        "[--plot FILE]",
+        "For each fixed-step method, the largest stable step h: measured by bracketing and\n"
+        "bisection on runs judged by a growth bound (energy for particle scenes, the state\n"
+        "norm otherwise), and predicted from the method's stability function on the\n"
+        "estimated spectrum of the Jacobian at the initial state. Adaptive and implicit\n"
+        "methods report the steps and work they need instead. docs/stability.md.",
+        options,
+        "Methods: `ordo methods`. Exit status: 0 done, 1 failure, 2 bad input.\n");
+    return exit_ok;
+  }
+
+  // 1. Every flag, the problem and the sweep's problems, before any work.
+  const StabilityRequest request = read_request(parse_options(options, invocation.args));
+  const Problem base_problem = build_problem(request.problem);
+  if (request.options.t_end && !(*request.options.t_end > base_problem.t0))
+    reject("--t-end", "must be > t0 = " + table_number(base_problem.t0), request.t_end_text);
+  try {
+    check_methods(base_problem, request.methods);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--methods: ") + e.what());
+  }
+  std::vector<std::pair<Real, Problem>> sweep_problems;
+  if (request.sweep) {
+    const std::string& key = request.sweep->key;
+    if (!base_problem.params.count(key)) {
+      std::string known;
+      for (const auto& [k, v] : base_problem.params) known += (known.empty() ? "" : ", ") + k;
+      throw InputError("--sweep: '" + key + "' is not a parameter of " + base_problem.name +
+                       " (known: " + known + ")");
+    }
+    for (const Real value : request.sweep->values()) {
+      ParamMap params = request.problem.params;
+      params[key] = format_param_value(value);
+      try {
+        sweep_problems.emplace_back(value, make_problem(request.problem.problem, params));
+      } catch (const InputError& e) {
+        throw InputError("--sweep: " + key + "=" + params[key] + ": " + e.what());
+      }
+    }
+  }
+  std::string plot_cmd;
+  if (!request.plot.empty()) {
+    plot_cmd = plot_command();
+    std::ofstream probe(request.plot + ".json");
+    if (!probe) reject("--plot", "cannot write", request.plot + ".json");
+  }
+
+  // 2. The studies (a sweep value equal to the base problem is not studied twice).
+  Point base{std::nullopt, study_stability(base_problem, request.methods, request.options)};
+  std::vector<Point> sweep;
+  for (const auto& [value, problem] : sweep_problems) {
+    if (problem.params == base_problem.params)
+      sweep.push_back({value, base.result});
+    else
+      sweep.push_back({value, study_stability(problem, request.methods, request.options)});
+  }
+
+  // 3. The report, then the plot.
+  const json report = report_json(base_problem.name, request, base, sweep);
+  if (request.format == StabilityFormat::json)
+    std::cout << report.dump(2) << '\n';
+  else if (request.format == StabilityFormat::csv)
+    print_csv(std::cout, request, base, sweep);
+  else
+    print_table(std::cout, base_problem.name, request, base, sweep);
+  std::cout.flush();
+  if (!request.plot.empty()) {
+    const std::string data = request.plot + ".json";
+    {
+      std::ofstream f(data);
+      f << report.dump(2) << '\n';
+      if (!f) throw std::runtime_error("--plot: cannot write '" + data + "'");
+    }
+    const std::string cmd = plot_cmd + ' ' + quote(data) + ' ' + quote(request.plot);
+    if (std::system(cmd.c_str()) != 0)
+      throw std::runtime_error("--plot: the plotting script failed: " + cmd);
+  }
+  return exit_ok;
 }
 
 }  // namespace ordo::cli

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Consumer tests: a project outside the tree that links ordo::ordo, once through the installed
 # package (find_package) and once through add_subdirectory. Each builds and runs a user-written
-# RHS integrated with rk4 and cvode-bdf (docs/linking.md shows the same code).
+# RHS integrated with rk4 and cvode-bdf: the example docs/examples/user_rhs/.
 set(prefix ${CMAKE_BINARY_DIR}/package-prefix)
 add_test(NAME package.install
   COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} --config $<CONFIG>)
@@ -9,7 +9,7 @@ set_tests_properties(package.install PROPERTIES FIXTURES_SETUP ordo_installed LA
 
 add_test(NAME package.find_package
   COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
-    ${CMAKE_CURRENT_SOURCE_DIR}/find_package ${CMAKE_CURRENT_BINARY_DIR}/find_package
+    ${PROJECT_SOURCE_DIR}/docs/examples/user_rhs ${CMAKE_CURRENT_BINARY_DIR}/user_rhs
     --build-generator ${CMAKE_GENERATOR}
     --build-options -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
     --test-command user_rhs)

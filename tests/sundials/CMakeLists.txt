@@ -8,3 +8,5 @@ if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sa
   ordo_add_test(FOLDER sundials SOURCE test_no_allocation.cpp)
 endif()
 ordo_add_test(FOLDER sundials SOURCE test_membrane_linear_solvers.cpp TIMEOUT 300)
+ordo_add_test(FOLDER sundials SOURCE test_nvector_eigen.cpp LIBS SUNDIALS::nvecserial)
+target_include_directories(sundials_test_nvector_eigen PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

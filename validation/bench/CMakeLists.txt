@@ -5,3 +5,27 @@ target_link_libraries(bench_overhead PRIVATE ordo::ordo benchmark::benchmark ord
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu)
 add_test(NAME bench.overhead COMMAND bench_overhead --benchmark_min_time=0.01)
 set_tests_properties(bench.overhead PROPERTIES LABELS bench)
+
+# Speed (docs/performance.md): RHS against the memory bandwidth, N_Vector, scaling; each has a
+# Python helper beside it that runs it with repetitions and prints the ratios and tables.
+add_executable(bench_rhs bench_rhs.cpp)
+target_link_libraries(bench_rhs PRIVATE ordo::ordo benchmark::benchmark ordo_warnings)
+add_test(NAME bench.rhs COMMAND bench_rhs --benchmark_min_time=0.01 --benchmark_filter=rhs/16)
+set_tests_properties(bench.rhs PROPERTIES LABELS bench)
+# bench_nvector switches between ordo's N_Vector and NVECTOR_SERIAL through a private header.
+add_executable(bench_nvector bench_nvector.cpp)
+target_include_directories(bench_nvector PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(bench_nvector PRIVATE ordo::ordo benchmark::benchmark ordo_warnings
+  SUNDIALS::nvecserial)
+add_test(NAME bench.nvector COMMAND bench_nvector --benchmark_min_time=0.01)
+set_tests_properties(bench.nvector PROPERTIES LABELS bench)
+add_executable(bench_scaling bench_scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE ordo::ordo benchmark::benchmark ordo_warnings)
+add_test(NAME bench.scaling COMMAND bench_scaling --benchmark_min_time=0.01
+  --benchmark_filter=/16$)
+set_tests_properties(bench.scaling PROPERTIES LABELS bench)
+# Not a timing: a pass/fail check that explicit methods never build a Jacobian (peak memory).
+add_executable(check_explicit_memory check_explicit_memory.cpp)
+target_link_libraries(check_explicit_memory PRIVATE ordo::ordo ordo_warnings)
+add_test(NAME validation.explicit_memory COMMAND check_explicit_memory)
+set_tests_properties(validation.explicit_memory PROPERTIES LABELS validation TIMEOUT 300)

@@ -185,6 +185,7 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     Real err = wrms_difference(y_full_, y_two_halves_);
     if (!std::isfinite(err)) err = std::numeric_limits<Real>::infinity();
     const Real factor = err == 0 ? growth_max : safety * std::pow(err, -1.0 / (p + 1));
+    if (on_attempt_) on_attempt_(t_, h, err, err <= 1);
     if (err <= 1) {
       t_ = clamped ? t_stop : t_ + h;
       y_.swap(y_two_halves_);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// MassSpringSystem: spring forces in structure-of-arrays loops (free-free and free-pinned
-// springs apart, damping compiled in or out), the analytic Jacobian refilled in place, the IMEX
+// MassSpringSystem: spring forces by stencil runs (regular spring families: no index arrays,
+// no per-spring data) and structure-of-arrays loops for the rest (free-free and free-pinned
+// springs apart), damping compiled in or out; the analytic Jacobian refilled in place, the IMEX
 // split and the energy. Equations in ordo/scenes/mass_spring.hpp.
 #include "ordo/scenes/mass_spring.hpp"
 
@@ -8,7 +9,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "problems/sparse_pattern.hpp"
 
@@ -17,6 +23,9 @@ namespace {
 
 using StorageIndex = SparseMatrix::StorageIndex;
 using Matrix3 = Eigen::Matrix3d;
+
+constexpr Index min_run_length = 4;  ///< shorter runs go to the general loop
+constexpr Index run_piece = 128;     ///< springs per piece: the force buffer stays in L1
 
 [[noreturn]] void bad_pattern() {
   throw std::invalid_argument(
@@ -39,7 +48,7 @@ void spring_blocks(const Vector3& d, const Vector3& w, Real k, Real rest, Real c
 
 }  // namespace
 
-MassSpringSystem::MassSpringSystem(Scene scene, std::string name)
+MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path)
     : scene_(std::move(scene)), name_(std::move(name)) {
   const std::string defect = scene_defect(scene_);
   if (!defect.empty()) throw std::invalid_argument("MassSpringSystem: " + defect);
@@ -80,20 +89,187 @@ MassSpringSystem::MassSpringSystem(Scene scene, std::string name)
     }
     damped_ = damped_ || s.damping > 0;
   }
+  if (!mass_.empty() &&
+      std::all_of(mass_.begin(), mass_.end(), [&](Real m) { return m == mass_.front(); })) {
+    uniform_inv_mass_ = inv_mass_.front();
+  }
+  build_runs(path);
+}
+
+void MassSpringSystem::build_runs(ForcePath path) {
+  const std::size_t n_ff = ff_a_.size();
+  std::vector<char> in_run(n_ff, 0);
+  if (path == ForcePath::automatic && n_ff > 0) {
+    // Each spring with its lower end first (the force law is symmetric in the ends), grouped by
+    // (offset, k, rest, c) and sorted by first end: a run is a stretch of consecutive particles.
+    struct Key {
+      Index offset, a;
+      Real k, rest, c;
+      std::size_t s;
+    };
+    std::vector<Key> keys;
+    keys.reserve(n_ff);
+    for (std::size_t s = 0; s < n_ff; ++s) {
+      const Index a = std::min(ff_a_[s], ff_b_[s]);
+      const Index b = std::max(ff_a_[s], ff_b_[s]);
+      keys.push_back({b - a, a, ff_k_[s], ff_rest_[s], ff_c_[s], s});
+    }
+    const auto family = [](const Key& e) { return std::tie(e.offset, e.k, e.rest, e.c); };
+    std::sort(keys.begin(), keys.end(), [&](const Key& l, const Key& r) {
+      return std::tie(l.offset, l.k, l.rest, l.c, l.a, l.s) <
+             std::tie(r.offset, r.k, r.rest, r.c, r.a, r.s);
+    });
+    for (std::size_t i = 0; i < keys.size();) {
+      std::size_t j = i + 1;
+      while (j < keys.size() && family(keys[j]) == family(keys[i]) &&
+             keys[j].a == keys[j - 1].a + 3) {
+        ++j;
+      }
+      const auto count = static_cast<Index>(j - i);
+      if (count >= min_run_length) {
+        for (std::size_t q = i; q < j; ++q) in_run[keys[q].s] = 1;
+        for (Index first = 0; first < count; first += run_piece) {
+          const Key& e = keys[i + static_cast<std::size_t>(first)];
+          runs_.push_back({e.a, e.offset, std::min(run_piece, count - first), e.k, e.rest, e.c});
+        }
+        stencil_springs_ += count;
+      }
+      i = j;
+    }
+    std::sort(runs_.begin(), runs_.end(), [](const SpringRun& l, const SpringRun& r) {
+      return std::tie(l.a0, l.offset) < std::tie(r.a0, r.offset);
+    });
+  }
+  for (std::size_t s = 0; s < n_ff; ++s) {
+    if (in_run[s]) continue;
+    gen_a_.push_back(ff_a_[s]);
+    gen_b_.push_back(ff_b_[s]);
+    gen_k_.push_back(ff_k_[s]);
+    gen_rest_.push_back(ff_rest_[s]);
+    gen_c_.push_back(ff_c_[s]);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Forces
 
+// The run kernel is compiled for AVX-512, AVX2 and baseline x86-64, picked at load time (GCC's
+// target_clones on glibc), without FMA contraction, so that every clone and the general loop
+// round each spring's force alike. Its square roots go through sqrt_in_place, picked once by
+// CPU: GCC does not vectorise std::sqrt without -fno-math-errno (errno for negative input),
+// and a function attribute cannot turn that off.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define ORDO_RUN_KERNEL \
+  __attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off")))
+
+namespace {
+/// x[i] = sqrt(x[i]) for i < m; x 64-byte aligned (the kernel's buffers). Correctly rounded,
+/// like std::sqrt.
+__attribute__((target("avx512f"))) void sqrt_avx512(Real* x, Index m) {
+  Index i = 0;
+  for (; i + 8 <= m; i += 8) {
+    const __m512d v = _mm512_load_pd(x + i);
+    // the masked form: _mm512_sqrt_pd trips GCC 12's -Wmaybe-uninitialized in its header
+    _mm512_store_pd(x + i, _mm512_mask_sqrt_pd(v, 0xFF, v));
+  }
+  for (; i < m; ++i) _mm_store_sd(x + i, _mm_sqrt_sd(_mm_setzero_pd(), _mm_load_sd(x + i)));
+}
+__attribute__((target("avx2"))) void sqrt_avx2(Real* x, Index m) {
+  Index i = 0;
+  for (; i + 4 <= m; i += 4) _mm256_store_pd(x + i, _mm256_sqrt_pd(_mm256_load_pd(x + i)));
+  for (; i < m; ++i) _mm_store_sd(x + i, _mm_sqrt_sd(_mm_setzero_pd(), _mm_load_sd(x + i)));
+}
+void sqrt_sse2(Real* x, Index m) {
+  Index i = 0;
+  for (; i + 2 <= m; i += 2) _mm_store_pd(x + i, _mm_sqrt_pd(_mm_load_pd(x + i)));
+  for (; i < m; ++i) _mm_store_sd(x + i, _mm_sqrt_sd(_mm_setzero_pd(), _mm_load_sd(x + i)));
+}
+using SqrtFn = void (*)(Real*, Index);
+SqrtFn pick_sqrt() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return sqrt_avx512;
+  if (__builtin_cpu_supports("avx2")) return sqrt_avx2;
+  return sqrt_sse2;
+}
+const SqrtFn sqrt_in_place = pick_sqrt();
+}  // namespace
+#else
+#define ORDO_RUN_KERNEL
+namespace {
+void sqrt_in_place(Real* x, Index m) {
+  for (Index i = 0; i < m; ++i) x[i] = std::sqrt(x[i]);
+}
+}  // namespace
+#endif
+
+ORDO_RUN_KERNEL
+void MassSpringSystem::add_run_forces(const SpringRun* runs, std::size_t n_runs, bool damped,
+                                      const Real* x, const Real* v, Real* f) {
+  // The arithmetic of add_spring_forces, per run: spring s joins a = a0 + 3 s and b = a + offset.
+  // Split into short loops over L1-resident buffers so that each vectorises: the differences
+  // (stride-3 loads), the square roots, then magnitudes and force vectors, then two contiguous
+  // updates of f.
+  alignas(64) Real dx[run_piece], dy[run_piece], dz[run_piece];
+  alignas(64) Real len[run_piece];
+  alignas(64) Real dot[run_piece];  // (v_b - v_a).d when damped
+  alignas(64) Real F[3 * run_piece];
+  for (std::size_t r = 0; r < n_runs; ++r) {
+    const SpringRun& run = runs[r];
+    const Index m = run.count;
+    const Real* xa = x + run.a0;
+    const Real* xb = xa + run.offset;
+    for (Index s = 0; s < m; ++s) {
+      const Index i = 3 * s;
+      dx[s] = xb[i] - xa[i];
+      dy[s] = xb[i + 1] - xa[i + 1];
+      dz[s] = xb[i + 2] - xa[i + 2];
+      len[s] = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
+    }
+    sqrt_in_place(len, m);
+    const Real k = run.k;
+    const Real rest = run.rest;
+    if (damped) {
+      const Real* va = v + run.a0;
+      const Real* vb = va + run.offset;
+      for (Index s = 0; s < m; ++s) {
+        const Index i = 3 * s;
+        dot[s] = (vb[i] - va[i]) * dx[s] + (vb[i + 1] - va[i + 1]) * dy[s] +
+                 (vb[i + 2] - va[i + 2]) * dz[s];
+      }
+      const Real c = run.c;
+      for (Index s = 0; s < m; ++s) {
+        const Real inv_len = 1 / len[s];
+        const Real mag = k * (len[s] - rest) + c * inv_len * dot[s];
+        const Real scale = mag * inv_len;
+        F[3 * s] = scale * dx[s];
+        F[3 * s + 1] = scale * dy[s];
+        F[3 * s + 2] = scale * dz[s];
+      }
+    } else {
+      for (Index s = 0; s < m; ++s) {
+        const Real inv_len = 1 / len[s];
+        const Real scale = k * (len[s] - rest) * inv_len;
+        F[3 * s] = scale * dx[s];
+        F[3 * s + 1] = scale * dy[s];
+        F[3 * s + 2] = scale * dz[s];
+      }
+    }
+    Real* fa = f + run.a0;
+    Real* fb = fa + run.offset;
+    for (Index i = 0; i < 3 * m; ++i) fa[i] += F[i];
+    for (Index i = 0; i < 3 * m; ++i) fb[i] -= F[i];
+  }
+}
+
 template <bool Damped>
 void MassSpringSystem::add_spring_forces(const Real* x, const Real* v, Real* f) const {
   // F on end a = (k (l - r) + c (v_b - v_a).u) u = (k (l - r) + c (v_b - v_a).u) d / l.
-  const std::size_t n_ff = ff_a_.size();
-  const Index* ia = ff_a_.data();
-  const Index* ib = ff_b_.data();
-  const Real* kk = ff_k_.data();
-  const Real* rr = ff_rest_.data();
-  const Real* cc = ff_c_.data();
+  const std::size_t n_ff = gen_a_.size();
+  const Index* ia = gen_a_.data();
+  const Index* ib = gen_b_.data();
+  const Real* kk = gen_k_.data();
+  const Real* rr = gen_rest_.data();
+  const Real* cc = gen_c_.data();
   for (std::size_t s = 0; s < n_ff; ++s) {
     const Index a = ia[s];
     const Index b = ib[s];
@@ -148,8 +324,10 @@ void MassSpringSystem::add_spring_forces(const Real* x, const Real* v, Real* f) 
 void MassSpringSystem::spring_forces(const Real* x, const Real* v, Real* f) const {
   std::fill(f, f + 3 * free_count(), Real(0));
   if (damped_) {
+    add_run_forces(runs_.data(), runs_.size(), true, x, v, f);
     add_spring_forces<true>(x, v, f);
   } else {
+    add_run_forces(runs_.data(), runs_.size(), false, x, v, f);
     add_spring_forces<false>(x, v, f);
   }
 }
@@ -161,6 +339,27 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
   const Real gx = gravity_[0];
   const Real gy = gravity_[1];
   const Real gz = gravity_[2];
+  if (uniform_inv_mass_ > 0) {  // the sheets: no per-particle mass to read
+    const Real s = uniform_inv_mass_;
+    if (drag_ > 0) {
+      const Real sd = drag_ * s;
+      for (Index i = 0; i < nf; ++i) {
+        Real* ai = a + 3 * i;
+        const Real* vi = v + 3 * i;
+        ai[0] = ai[0] * s + gx - sd * vi[0];
+        ai[1] = ai[1] * s + gy - sd * vi[1];
+        ai[2] = ai[2] * s + gz - sd * vi[2];
+      }
+    } else {
+      for (Index i = 0; i < nf; ++i) {
+        Real* ai = a + 3 * i;
+        ai[0] = ai[0] * s + gx;
+        ai[1] = ai[1] * s + gy;
+        ai[2] = ai[2] * s + gz;
+      }
+    }
+    return;
+  }
   if (drag_ > 0) {
     for (Index i = 0; i < nf; ++i) {
       const Real s = im[i];

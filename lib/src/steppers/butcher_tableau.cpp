@@ -84,3 +84,21 @@ std::vector<const ButcherTableau*> tableaux() {
 }
 
 }  // namespace ordo
+
+namespace ordo {
+
+std::complex<Real> butcher_stability_increment(const ButcherTableau& tableau,
+                                               std::complex<Real> z) {
+  const int s = tableau.stages();
+  std::vector<std::complex<Real>> g(static_cast<std::size_t>(s));
+  std::complex<Real> sum = 0;
+  for (int i = 0; i < s; ++i) {
+    std::complex<Real> acc = 0;
+    for (int j = 0; j < i; ++j) acc += tableau.A(i, j) * g[static_cast<std::size_t>(j)];
+    g[static_cast<std::size_t>(i)] = Real(1) + z * acc;
+    sum += tableau.b(i) * g[static_cast<std::size_t>(i)];
+  }
+  return z * sum;
+}
+
+}  // namespace ordo

@@ -57,6 +57,21 @@ void Rk4::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef
   rhs_evals_ += 4;
 }
 
+// Stability functions: R(z) - 1 in Horner form, so that small z loses no digits.
+std::complex<Real> ExplicitEuler::stability_increment(std::complex<Real> z) const { return z; }
+
+std::complex<Real> ExplicitMidpoint::stability_increment(std::complex<Real> z) const {
+  return z * (Real(1) + z / Real(2));
+}
+
+std::complex<Real> Rk4::stability_increment(std::complex<Real> z) const {
+  return z * (Real(1) + z * (Real(1) / 2 + z * (Real(1) / 6 + z / Real(24))));
+}
+
+std::complex<Real> ExplicitRk::stability_increment(std::complex<Real> z) const {
+  return butcher_stability_increment(tableau_, z);
+}
+
 ExplicitRk::ExplicitRk(ButcherTableau tableau) : tableau_(std::move(tableau)) {}
 
 void ExplicitRk::init(const OdeSystem& sys) {

@@ -21,6 +21,36 @@ Index require_second_order(const Stepper& stepper, const OdeSystem& sys) {
 }
 }  // namespace
 
+// Amplification on x'' = -w^2 x - 2 zeta w x' in the variables (X, V) = (x, v/w), s = h w.
+// With h a / w = -s X - 2 zeta s V the updates below follow from each method's formula
+// (derivations in docs/stability.md); each returns E = M - I.
+
+Eigen::Matrix2d SymplecticEuler::oscillator_increment(Real s, Real zeta) const {
+  // V1 = V - s X - 2 zeta s V;  X1 = X + s V1.
+  Eigen::Matrix2d e;
+  e << -s * s, s * (1 - 2 * zeta * s),  //
+      -s, -2 * zeta * s;
+  return e;
+}
+
+Eigen::Matrix2d ConstantAcceleration::oscillator_increment(Real s, Real zeta) const {
+  // X1 = X + s V + (s/2)(-s X - 2 zeta s V);  V1 = V - s X - 2 zeta s V.
+  Eigen::Matrix2d e;
+  e << -s * s / 2, s * (1 - zeta * s),  //
+      -s, -2 * zeta * s;
+  return e;
+}
+
+Eigen::Matrix2d VelocityVerlet::oscillator_increment(Real s, Real zeta) const {
+  // X1 = X + s V + (s/2)(-s X - 2 zeta s V);  V* = V - s X - 2 zeta s V;
+  // V1 = V + (1/2)[(-s X - 2 zeta s V) + (-s X1 - 2 zeta s V*)].
+  Eigen::Matrix2d e;
+  e << -s * s / 2, s * (1 - zeta * s),  //
+      -s + s * s * s / 4 + zeta * s * s,
+      -2 * zeta * s - s * s / 2 + zeta * s * s * s / 2 + 2 * zeta * zeta * s * s;
+  return e;
+}
+
 void SymplecticEuler::init(const OdeSystem& sys) {
   a_.resize(require_second_order(*this, sys));
   rhs_evals_ = 0;

@@ -2,6 +2,7 @@
 // Adaptive step-size control by step doubling around any one-step method.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -36,6 +37,12 @@ class StepDoublingIntegrator final : public Integrator {
   /// The step size the controller proposes for the next step.
   Real proposed_step() const { return h_; }
 
+  /// Called after every attempt with its start time t, size h, error estimate err (the WRMS
+  /// difference above; accepted when err <= 1) and whether it was accepted.
+  using AttemptCallback = std::function<void(Real t, Real h, Real err, bool accepted)>;
+  /// Installs (or, with an empty function, removes) the per-attempt callback; none by default.
+  void set_attempt_callback(AttemptCallback callback) { on_attempt_ = std::move(callback); }
+
  protected:
   Real do_step(Real t_stop) override;
 
@@ -51,6 +58,7 @@ class StepDoublingIntegrator final : public Integrator {
   bool last_rejected_ = false;
   std::int64_t steps_ = 0, failed_ = 0, extra_evals_ = 0;
   Vector y_, y_full_, y_half_, y_two_halves_;
+  AttemptCallback on_attempt_;
 };
 
 }  // namespace ordo

@@ -27,7 +27,28 @@
 
 namespace ordo {
 
+/// How MassSpringSystem evaluates the spring forces.
+enum class ForcePath {
+  /// Springs that form stencil runs (see MassSpringSystem) by the run loops, the rest by the
+  /// general spring-list loop: the sheets' grids (cloth, membrane), ropes and soft bodies run
+  /// almost entirely as stencils, any scene file works.
+  automatic,
+  /// Every spring by the general spring-list loop (one gather per spring end), for comparisons.
+  general
+};
+
 /// @brief The ODE of a Scene on its free particles.
+///
+/// Force loops. The free-free springs are grouped into stencil runs: maximal sequences of
+/// springs with the same stiffness, rest length and damping whose first ends are consecutive
+/// free particles p, p+1, ... and whose second ends are at a fixed slot offset (p + o, p+1 + o,
+/// ...), found from the scene data alone (in any spring order, with either end first). On a
+/// regular sheet each spring family (structural along x and y, both shears, bends) of each grid
+/// row is such a run. A run is evaluated without index arrays: contiguous, stride-3 loads of x
+/// and v, forces into a small buffer, then two contiguous updates of the force array; no
+/// per-spring data is read. Runs shorter than a few springs, and springs to pinned particles,
+/// stay in the general structure-of-arrays loop. Both paths compute each spring's force with the
+/// same arithmetic; only the order in which forces are summed at a particle differs (round-off).
 ///
 /// Contract:
 /// - rhs(), acceleration(), rhs_explicit(), rhs_implicit() evaluate only the terms the scene has
@@ -40,7 +61,8 @@ namespace ordo {
 class MassSpringSystem final : public SecondOrderSystem {
  public:
   /// @throws std::invalid_argument with scene_defect() if the scene is not usable.
-  explicit MassSpringSystem(Scene scene, std::string name = "mass-spring");
+  explicit MassSpringSystem(Scene scene, std::string name = "mass-spring",
+                            ForcePath path = ForcePath::automatic);
 
   Index dofs() const override { return 3 * free_count(); }
   std::string_view name() const override { return name_; }
@@ -74,6 +96,10 @@ class MassSpringSystem final : public SecondOrderSystem {
   const std::vector<Index>& free_particles() const { return free_; }
   /// State slot of a scene particle, or -1 if it is pinned.
   Index slot(Index particle) const { return slot_[static_cast<std::size_t>(particle)]; }
+  /// Springs whose forces the stencil runs evaluate (0 with ForcePath::general).
+  Index stencil_springs() const { return stencil_springs_; }
+  /// Number of stencil runs (after splitting long runs into cache-sized pieces).
+  Index stencil_runs() const { return static_cast<Index>(runs_.size()); }
   /// y0: the scene's positions and velocities of the free particles.
   Vector initial_state() const;
   /// Positions of the free particles in y, as the columns of a 3 x n matrix.
@@ -84,6 +110,19 @@ class MassSpringSystem final : public SecondOrderSystem {
   ///@}
 
  private:
+  /// Springs s < count joining state offsets a0 + 3 s and a0 + 3 s + offset (offset > 0).
+  struct SpringRun {
+    Index a0 = 0;
+    Index offset = 0;
+    Index count = 0;
+    Real k = 0;
+    Real rest = 0;
+    Real c = 0;
+  };
+  void build_runs(ForcePath path);
+  /// f += the forces of the runs (compiled for several instruction sets, chosen at load time).
+  static void add_run_forces(const SpringRun* runs, std::size_t n_runs, bool damped,
+                             const Real* x, const Real* v, Real* f);
   template <bool Damped>
   void add_spring_forces(const Real* x, const Real* v, Real* f) const;
   /// f = the spring forces on the free particles (3 per particle).
@@ -102,9 +141,17 @@ class MassSpringSystem final : public SecondOrderSystem {
   Real drag_ = 0;
   bool damped_ = false;  ///< some spring with a free end has damping > 0
 
+  Real uniform_inv_mass_ = 0;  ///< 1/m when every free particle has mass m, else 0
+
   // Springs between two free particles, structure of arrays: a_, b_ are state offsets 3 * slot.
+  // All of them (Jacobian, pattern); the force loops use runs_ and the gen_ lists.
   std::vector<Index> ff_a_, ff_b_;
   std::vector<Real> ff_k_, ff_rest_, ff_c_;
+  std::vector<SpringRun> runs_;  ///< stencil runs, in increasing a0 (a sweep through memory)
+  Index stencil_springs_ = 0;
+  // Free-free springs not in a run, for the general loop.
+  std::vector<Index> gen_a_, gen_b_;
+  std::vector<Real> gen_k_, gen_rest_, gen_c_;
   // Springs from a free particle (offset fp_a_) to a pinned one at fp_anchor_ (3 per spring).
   std::vector<Index> fp_a_;
   std::vector<Real> fp_anchor_, fp_k_, fp_rest_, fp_c_;

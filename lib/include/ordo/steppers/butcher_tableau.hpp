@@ -3,6 +3,7 @@
 // check of the row-sum and order conditions. Named SUNDIALS-style: <method>_<stages>_<order>.
 #pragma once
 
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct ButcherTableau {
   ///         first failed condition in *why.
   bool validate(std::string* why = nullptr) const;
 };
+
+/// @brief R(z) - 1 of an explicit tableau, R(z) = 1 + z b^T (I - z A)^{-1} 1, by forward
+/// substitution g_i = 1 + z sum_{j<i} a_ij g_j, R - 1 = z sum_i b_i g_i (no cancellation near 0).
+/// @param[in] tableau an explicit tableau (A strictly lower triangular)
+std::complex<Real> butcher_stability_increment(const ButcherTableau& tableau, std::complex<Real> z);
 
 const ButcherTableau& euler_1_1();     ///< explicit Euler
 const ButcherTableau& midpoint_2_2();  ///< explicit midpoint rule

@@ -20,6 +20,9 @@ class ConstantAcceleration final : public Stepper {
   bool needs_second_order() const override { return true; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::oscillator; }
+  /// With s = h w: E = [[-s^2/2, s (1 - zeta s)], [-s, -2 zeta s]]; det M = 1 + s^2/2 - 2 zeta s.
+  Eigen::Matrix2d oscillator_increment(Real hw, Real zeta) const override;
 
  private:
   Vector a_;

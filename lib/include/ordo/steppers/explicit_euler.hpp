@@ -18,6 +18,9 @@ class ExplicitEuler final : public Stepper {
   int stages() const override { return 1; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z.
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
 
  private:
   Vector k_;

@@ -18,6 +18,9 @@ class ExplicitMidpoint final : public Stepper {
   int stages() const override { return 2; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z + z^2/2.
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
 
  private:
   Vector k_, y_stage_;

@@ -20,6 +20,9 @@ class ExplicitRk final : public Stepper {
   int stages() const override { return tableau_.stages(); }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z b^T (I - z A)^{-1} 1 (butcher_stability_increment()).
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
 
  private:
   ButcherTableau tableau_;

@@ -20,6 +20,9 @@ class Rk4 final : public Stepper {
   int stages() const override { return 4; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z + z^2/2 + z^3/6 + z^4/24 (Horner form).
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
 
  private:
   Vector k_, y_stage_;

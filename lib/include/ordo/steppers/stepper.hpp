@@ -2,8 +2,11 @@
 // The one-step interface of the hand-written fixed-step methods.
 #pragma once
 
+#include <complex>
 #include <cstdint>
 #include <string_view>
+
+#include <Eigen/Core>
 
 #include "ordo/core/ode_system.hpp"
 
@@ -19,6 +22,15 @@ namespace ordo {
 ///   need second-order structure); rhs_evals() counts those actually made since init().
 /// - Methods with needs_second_order() require sys.is_second_order(); init() throws
 ///   std::invalid_argument otherwise.
+///
+/// Linear stability (docs/stability.md). A method declares one of two models:
+/// - StabilityModel::dahlquist: on y' = lambda y one step multiplies y by R(z), z = h lambda.
+///   stability_increment(z) returns R(z) - 1, computed without cancellation near z = 0 (so that
+///   |R|^2 - 1 = 2 Re(R - 1) + |R - 1|^2 keeps its sign for small z).
+/// - StabilityModel::oscillator (the second-order methods): on x'' = -w^2 x - 2 zeta w x' one step
+///   maps (x, v/w) by the amplification matrix M(h w, zeta) = I + E; oscillator_increment()
+///   returns E. The step is stable when the spectral radius of M is <= 1.
+/// Calling the capability a method does not declare throws std::logic_error.
 class Stepper {
  public:
   virtual ~Stepper() = default;
@@ -33,6 +45,27 @@ class Stepper {
   virtual void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) = 0;
   /// Evaluations of f (or of the acceleration) since the last init().
   std::int64_t rhs_evals() const { return rhs_evals_; }
+
+  /// @name Linear stability
+  ///@{
+  enum class StabilityModel { none, dahlquist, oscillator };
+  virtual StabilityModel stability_model() const { return StabilityModel::none; }
+  /// @brief R(z) - 1 on y' = lambda y, z = h lambda (dahlquist model only).
+  virtual std::complex<Real> stability_increment(std::complex<Real> z) const;
+  /// @brief The stability function R(z) = 1 + stability_increment(z).
+  std::complex<Real> stability_function(std::complex<Real> z) const {
+    return Real(1) + stability_increment(z);
+  }
+  /// @brief E = M - I for one step on x'' = -w^2 x - 2 zeta w x' in the variables (x, v/w)
+  /// (oscillator model only).
+  /// @param[in] hw the step times the undamped frequency, h w >= 0
+  /// @param[in] zeta the damping ratio, >= 0
+  virtual Eigen::Matrix2d oscillator_increment(Real hw, Real zeta) const;
+  /// @brief The amplification matrix M(h w, zeta) = I + oscillator_increment(hw, zeta).
+  Eigen::Matrix2d amplification_matrix(Real hw, Real zeta) const {
+    return Eigen::Matrix2d::Identity() + oscillator_increment(hw, zeta);
+  }
+  ///@}
 
  protected:
   std::int64_t rhs_evals_ = 0;

@@ -19,6 +19,9 @@ class SymplecticEuler final : public Stepper {
   bool needs_second_order() const override { return true; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::oscillator; }
+  /// With s = h w: E = [[-s^2, s (1 - 2 zeta s)], [-s, -2 zeta s]]; undamped: h w <= 2.
+  Eigen::Matrix2d oscillator_increment(Real hw, Real zeta) const override;
 
  private:
   Vector a_;

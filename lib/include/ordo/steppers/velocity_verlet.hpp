@@ -23,6 +23,11 @@ class VelocityVerlet final : public Stepper {
   bool needs_second_order() const override { return true; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::oscillator; }
+  /// With s = h w (the predictor form, which equals the classical one when zeta = 0):
+  /// E = [[-s^2/2, s (1 - zeta s)],
+  ///      [-s + s^3/4 + zeta s^2, -2 zeta s - s^2/2 + zeta s^3/2 + 2 zeta^2 s^2]]; undamped: h w <= 2.
+  Eigen::Matrix2d oscillator_increment(Real hw, Real zeta) const override;
 
  private:
   Vector a0_, a1_, v_pred_;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// N_Vector <-> Eigen: the one function that creates ordo's N_Vectors (a view of an ordo::Vector,
-// no copy), Eigen maps over SUNDIALS vectors, and unique_ptr owners of SUNDIALS objects.
-// To replace Debian's -O0 NVECTOR_SERIAL by ordo's own N_Vector, change make_nvector() only.
+// N_Vector <-> Eigen: make_nvector(), the one function that creates the adapters' N_Vectors (a
+// view of an ordo::Vector, no copy), ordo's own N_Vector implementation over plain memory
+// (lib/src/sundials/nvector_eigen.cpp: SUNDIALS 6.4's ops table, fused and vector-array ops
+// included, compiled with ordo's flags), Eigen maps over SUNDIALS vectors, and unique_ptr owners.
 #pragma once
 
 #include <memory>
@@ -38,13 +39,40 @@ using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDelete
 using LinearSolverPtr =
     std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 
-/// @brief An N_Vector over v's memory (no copy, v keeps ownership).
+/// Which N_Vector implementation make_nvector() builds.
+enum class NVectorKind {
+  ordo,   ///< ordo's own (default)
+  serial  ///< SUNDIALS' NVECTOR_SERIAL, for side-by-side measurements only
+};
+
+/// @brief Benchmark-only switch: the implementation make_nvector() uses from now on, for every
+/// integrator in the process (read at each init()). Not for library users; not thread-safe
+/// against a concurrent init().
+void set_nvector_kind(NVectorKind kind) noexcept;
+NVectorKind nvector_kind() noexcept;
+
+/// @brief ordo's N_Vector over n values at data (no copy; the caller keeps ownership and keeps
+/// the memory alive and in place while the vector and its N_VCloneEmpty clones live).
+///
+/// - The content is layout-compatible with NVECTOR_SERIAL's (length, own_data, data), and the
+///   vector reports SUNDIALS_NVEC_SERIAL as its id: the dense, band and KLU linear solvers accept
+///   only serial-like ids and reach the data through N_VGetArrayPointer.
+/// - N_VClone allocates 64-byte aligned data that the clone owns; N_VCloneEmpty allocates exactly
+///   three blocks (vector, ops, content), as NVECTOR_SERIAL does, and no data.
+/// - Every operation gives the values NVECTOR_SERIAL gives (with fused and vector-array ops
+///   disabled, its default) up to the order of summation in reductions (dot products and norms
+///   use several partial sums).
+/// @throws SolverError when out of memory.
+NVectorPtr make_ordo_nvector(Real* data, sunindextype n, SUNContext ctx);
+/// @brief An ordo N_Vector owning fresh (uninitialised, 64-byte aligned) data of length n.
+NVectorPtr new_ordo_nvector(sunindextype n, SUNContext ctx);
+/// True when v was built by make_ordo_nvector() / new_ordo_nvector() or cloned from one.
+bool is_ordo_nvector(N_Vector v) noexcept;
+
+/// @brief An N_Vector over v's memory (no copy, v keeps ownership): ordo's own implementation, or
+/// NVECTOR_SERIAL after set_nvector_kind(NVectorKind::serial).
 /// v must neither be resized nor destroyed while the N_Vector lives.
-inline NVectorPtr make_nvector(Vector& v, SUNContext ctx) {
-  NVectorPtr nv(N_VMake_Serial(static_cast<sunindextype>(v.size()), v.data(), ctx));
-  if (!nv) throw SolverError("N_VMake_Serial failed (out of memory?)");
-  return nv;
-}
+NVectorPtr make_nvector(Vector& v, SUNContext ctx);
 
 /// An Eigen view of a SUNDIALS vector (any vector with N_VGetArrayPointer).
 inline Eigen::Map<Vector> as_eigen(N_Vector v) {

@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Reference files (CSV/JSON), the trace CSV, and the plot through an external matplotlib.
+#include "converge_io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "cli.hpp"
+#include "ordo/core/errors.hpp"
+
+namespace ordo::cli {
+namespace {
+
+std::string g17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+[[noreturn]] void bad_file(const std::string& path, std::size_t line, const std::string& what) {
+  throw InputError("--reference: " + path + (line ? ":" + std::to_string(line) : "") + ": " +
+                   what);
+}
+
+bool parse_number(std::string_view s, double& value) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(value);
+}
+
+ReferenceSolution read_csv(const std::string& path, std::istream& in, Index size) {
+  std::string line;
+  std::size_t number = 0;
+  bool header = false;
+  std::vector<Real> times;
+  std::vector<Vector> states;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string_view> fields;
+    std::string_view rest = line;
+    for (;;) {
+      const auto comma = rest.find(',');
+      fields.push_back(rest.substr(0, comma));
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+    if (!header) {
+      header = true;
+      if (fields.front() != "t") bad_file(path, number, "the header must start with 't'");
+      if (static_cast<Index>(fields.size()) != size + 1)
+        bad_file(path, number,
+                 "the header has " + std::to_string(fields.size() - 1) +
+                     " state columns; the problem has " + std::to_string(size));
+      continue;
+    }
+    if (static_cast<Index>(fields.size()) != size + 1)
+      bad_file(path, number, "expected " + std::to_string(size + 1) + " fields, got " +
+                                 std::to_string(fields.size()));
+    double t = 0;
+    if (!parse_number(fields[0], t)) bad_file(path, number, "'t' is not a finite number");
+    Vector y(size);
+    for (Index i = 0; i < size; ++i)
+      if (!parse_number(fields[static_cast<std::size_t>(i + 1)], y[i]))
+        bad_file(path, number, "field " + std::to_string(i + 2) + " is not a finite number");
+    times.push_back(t);
+    states.push_back(std::move(y));
+  }
+  if (!header) bad_file(path, 0, "empty file (expected a header 't,...')");
+  if (times.empty()) bad_file(path, 0, "no state rows");
+  return ReferenceSolution::from_states(ReferenceKind::file, "file " + path, std::move(times),
+                                        std::move(states));
+}
+
+ReferenceSolution read_json(const std::string& path, std::istream& in, Index size) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    bad_file(path, 0, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("t") || !j.contains("states") || !j["t"].is_array() ||
+      !j["states"].is_array())
+    bad_file(path, 0, "expected an object with arrays \"t\" and \"states\"");
+  if (j["t"].size() != j["states"].size() || j["t"].empty())
+    bad_file(path, 0, "\"t\" and \"states\" must be non-empty and of the same length");
+  std::vector<Real> times;
+  std::vector<Vector> states;
+  for (std::size_t i = 0; i < j["t"].size(); ++i) {
+    const auto& t = j["t"][i];
+    const auto& s = j["states"][i];
+    if (!t.is_number()) bad_file(path, 0, "t[" + std::to_string(i) + "] is not a number");
+    if (!s.is_array() || static_cast<Index>(s.size()) != size)
+      bad_file(path, 0, "states[" + std::to_string(i) + "] must be an array of " +
+                            std::to_string(size) + " numbers");
+    Vector y(size);
+    for (Index k = 0; k < size; ++k) {
+      const auto& v = s[static_cast<std::size_t>(k)];
+      if (!v.is_number()) bad_file(path, 0, "states[" + std::to_string(i) + "] has a non-number");
+      y[k] = v.get<double>();
+    }
+    times.push_back(t.get<double>());
+    states.push_back(std::move(y));
+  }
+  return ReferenceSolution::from_states(ReferenceKind::file, "file " + path, std::move(times),
+                                        std::move(states));
+}
+
+/// Runs a shell command, quiet; true when it exits 0.
+bool quiet_ok(const std::string& command) {
+  return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+}  // namespace
+
+ReferenceSolution read_reference_file(const std::string& path, Index size) {
+  std::ifstream in(path);
+  if (!in) bad_file(path, 0, "cannot open");
+  return ends_with(path, ".json") ? read_json(path, in, size) : read_csv(path, in, size);
+}
+
+std::string format_reference(const ReferenceSolution& reference,
+                             const std::vector<std::string>& columns, const std::string& problem,
+                             bool json) {
+  if (json) {
+    nlohmann::json j;
+    j["problem"] = problem;
+    j["description"] = reference.description();
+    j["t"] = reference.times();
+    nlohmann::json states = nlohmann::json::array();
+    for (const auto& s : reference.states())
+      states.push_back(std::vector<double>(s.data(), s.data() + s.size()));
+    j["states"] = std::move(states);
+    return j.dump() + "\n";
+  }
+  std::string out = "# ordo reference: " + problem + ", " + reference.description() + "\nt";
+  for (const auto& c : columns) {
+    out += ',';
+    out += c;
+  }
+  out += '\n';
+  for (std::size_t i = 0; i < reference.times().size(); ++i) {
+    out += g17(reference.times()[i]);
+    for (Index k = 0; k < reference.states()[i].size(); ++k) {
+      out += ',';
+      out += g17(reference.states()[i][k]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string format_trace(const std::vector<TraceRecord>& trace) {
+  std::string out = "t,h,error_estimate,accepted,rejected_before\n";
+  for (const auto& r : trace) {
+    out += g17(r.t) + "," + g17(r.h) + "," + (std::isfinite(r.error_estimate) ? g17(r.error_estimate) : "") +
+           "," + (r.accepted ? "1" : "0") + "," + std::to_string(r.rejected_before) + "\n";
+  }
+  return out;
+}
+
+bool plot_extension_ok(const std::string& path) {
+  return ends_with(path, ".png") || ends_with(path, ".svg") || ends_with(path, ".pdf");
+}
+
+void draw_plot(const nlohmann::json& study, const std::string& path) {
+  std::vector<std::string> tried;
+  std::string python;
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("ORDO_PYTHON"); env && *env) candidates.emplace_back(env);
+  candidates.emplace_back("/usr/bin/python3");
+  candidates.emplace_back("python3");
+  for (const auto& c : candidates) {
+    tried.push_back(c);
+    if (quiet_ok(shell_join({c, "-c", "import matplotlib"}))) {
+      python = c;
+      break;
+    }
+  }
+  if (python.empty()) {
+    std::string list;
+    for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+    throw std::runtime_error("--plot: no Python interpreter that imports matplotlib (tried " +
+                             list + "); install python3-matplotlib or set ORDO_PYTHON");
+  }
+  const std::string script = path + ".plot.py.tmp";
+  const std::string data = path + ".json.tmp";
+  const std::string ext = path.substr(path.size() - 3);
+  const std::string image = path + ".tmp";
+  auto cleanup = [&] {
+    std::remove(script.c_str());
+    std::remove(data.c_str());
+    std::remove(image.c_str());
+  };
+  {
+    std::ofstream s(script), d(data);
+    s << plot_convergence_script;
+    d << study.dump() << '\n';
+    if (!s || !d) {
+      cleanup();
+      throw std::runtime_error("--plot: cannot write temporary files next to " + path);
+    }
+  }
+  const std::string command =
+      shell_join({python, script, data, image, "--format", ext}) + " 1>&2";
+  const int status = std::system(command.c_str());
+  if (status != 0 || std::rename(image.c_str(), path.c_str()) != 0) {
+    cleanup();
+    throw std::runtime_error("--plot: the plotting script failed (" + python + ")");
+  }
+  cleanup();
+}
+
+}  // namespace ordo::cli

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Files of `ordo converge`: reference states in CSV or JSON (read for --reference FILE, written
+// by --save-reference), the step trace (--trace), and the plot (--plot), drawn by the embedded
+// matplotlib script validation/scripts/plot_convergence.py with a Python that can import it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ordo/studies/convergence.hpp"
+
+namespace ordo::cli {
+
+/// @brief Reads a reference file: CSV ("t,<one column per state component>" header, then rows;
+/// lines starting with '#' are comments) or JSON ({"t": [...], "states": [[...], ...]}), chosen
+/// by the extension .json.
+/// @throws InputError "--reference: FILE:LINE: ..." for an unreadable or malformed file, or a
+///         state size other than size.
+ReferenceSolution read_reference_file(const std::string& path, Index size);
+
+/// @brief The reference as text: CSV with the given state column names, or JSON when json.
+std::string format_reference(const ReferenceSolution& reference,
+                             const std::vector<std::string>& columns, const std::string& problem,
+                             bool json);
+
+/// @brief The trace as CSV: t,h,error_estimate,accepted,rejected_before.
+std::string format_trace(const std::vector<TraceRecord>& trace);
+
+/// The text of validation/scripts/plot_convergence.py, compiled in (plot_script.cpp).
+extern const char* const plot_convergence_script;
+
+/// @brief Draws the plot of a study's JSON into path (.png, .svg or .pdf), atomically.
+/// Looks for an interpreter that imports matplotlib: $ORDO_PYTHON if set, /usr/bin/python3, then
+/// python3 on PATH.
+/// @throws std::runtime_error naming what was tried when there is none or the script fails.
+void draw_plot(const nlohmann::json& study, const std::string& path);
+
+/// @brief True when path ends in .png, .svg or .pdf.
+bool plot_extension_ok(const std::string& path);
+
+}  // namespace ordo::cli

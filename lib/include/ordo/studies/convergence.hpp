@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Convergence-order studies: runs each method at a sweep of steps (fixed-step methods) or
+// tolerances (adaptive ones), measures every run against one reference, and fits the observed
+// order over the asymptotic range only, saying which points were left out and why.
+// How the fit works: docs/convergence.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ordo/problems/problem.hpp"
+#include "ordo/studies/error_norms.hpp"
+#include "ordo/studies/reference_solution.hpp"
+
+namespace ordo {
+
+/// Global error at t_end (order p) or the local error of one step from the reference (p + 1).
+enum class ErrorKind { global, local };
+
+/// "global" or "local".
+std::string_view to_string(ErrorKind kind);
+
+/// One step of a traced run (ConvergenceOptions::trace_method).
+struct TraceRecord {
+  Real t = 0;  ///< start of the attempted step
+  Real h = 0;  ///< its size
+  Real error_estimate = ErrorMeasures::none;  ///< the controller's error (accept when <= 1); NaN if none
+  bool accepted = true;
+  std::int64_t rejected_before = 0;  ///< rejected attempts reported only as counts (SUNDIALS)
+};
+
+/// @brief What a convergence study does.
+struct ConvergenceOptions {
+  std::vector<std::string> methods;  ///< registry names, in report order
+  std::vector<Real> steps;       ///< fixed-step methods: the requested steps h (any order)
+  std::vector<Real> tolerances;  ///< adaptive methods: rtol of each run
+  Real atol_ratio = 1;           ///< adaptive methods: atol = atol_ratio * rtol
+  std::optional<Real> t_end;     ///< replaces the problem's t_end
+  ReferenceOptions reference;    ///< kind, and the SUNDIALS settings
+  ErrorKind error = ErrorKind::global;
+  std::optional<ErrorNorm> norm;  ///< the fitted measure; default: default_norm(problem)
+  Real order_tol = 0.15;          ///< verdict pass when |observed - expected| <= order_tol
+  int output_times = 10;          ///< number of output times for ErrorNorm::max_times (>= 1)
+  std::optional<Real> local_start;  ///< start of the local-error steps; default t0 + (t_end-t0)/3
+  int jobs = 1;                     ///< threads (runs are independent; results do not depend on it)
+  /// Called after each finished run with (done, total), serialised by the study.
+  std::function<void(std::size_t, std::size_t)> progress;
+  std::string trace_method;  ///< record every step of one run of this method ("" = none)
+  int trace_level = -1;      ///< index of the traced run in the sweep (-1: the finest)
+
+  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  bool is_valid(std::string* why) const;
+};
+
+/// @brief One run of a study.
+struct ConvergencePoint {
+  Real h = 0;          ///< the step actually used (fixed) or the mean step t_span / steps (adaptive)
+  Real requested_h = ErrorMeasures::none;  ///< the step asked for (fixed-step methods)
+  Real tolerance = ErrorMeasures::none;    ///< rtol (adaptive methods)
+  ErrorMeasures errors;                    ///< every measure
+  Real error = ErrorMeasures::none;        ///< the fitted measure
+  std::int64_t steps = 0, failed_steps = 0, rhs_evals = 0;
+  double wall_s = 0;
+  Real energy_drift = ErrorMeasures::none;      ///< E(t_end) - E(t0), NaN without an energy
+  Real energy_drift_max = ErrorMeasures::none;  ///< max |E(t) - E(t0)| over the output times
+  Real tolerance_ratio = ErrorMeasures::none;   ///< error / (rtol scale + atol) (adaptive)
+  bool diverged = false;
+  std::string excluded;  ///< empty: used in the fit; otherwise the reason it was left out
+  Real local_slope = ErrorMeasures::none;  ///< slope to the next coarser point (NaN for the first)
+};
+
+/// @brief The study of one method.
+struct MethodConvergence {
+  std::string method;
+  bool adaptive = false;
+  int expected_order = 0;  ///< registry order (+1 for local errors)
+  Real observed_order = ErrorMeasures::none;
+  Real constant = ErrorMeasures::none;  ///< C in error = C h^p over the fitted range
+  /// "pass", "fail", "exact" (every error at round-off: the method is exact on the problem),
+  /// "pre-asymptotic" (the local slope is still changing at the finest levels), "no-fit"
+  /// (fewer than two points in the asymptotic range), "ill-conditioned".
+  std::string verdict;
+  std::string note;  ///< why, in one sentence
+  std::vector<ConvergencePoint> points;  ///< coarse to fine
+  int fitted_points = 0;
+  Real self_convergence_order = ErrorMeasures::none;  ///< richardson: p from the finest three
+  Real tolerance_slope = ErrorMeasures::none;  ///< adaptive: slope of log error over log rtol
+  Vector extrapolated;  ///< richardson: the extrapolated final state
+
+  /// One line: "rk4: expected 4, observed 4.01 (5 of 5 points), pass".
+  std::string brief_report() const;
+};
+
+/// @brief A whole study.
+struct ConvergenceResult {
+  std::string problem;
+  ReferenceKind reference = ReferenceKind::analytic;
+  std::string reference_description;
+  ErrorNorm norm = ErrorNorm::max;
+  ErrorKind error = ErrorKind::global;
+  Real t0 = 0, t_end = 1;
+  Real error_floor = 0;          ///< round-off floor 1e3 eps scale of the fitted measure
+  ErrorMeasures reference_accuracy;  ///< estimated error of the reference
+  bool ill_conditioned = false;
+  std::vector<std::string> warnings;
+  std::vector<MethodConvergence> methods;
+  ReferenceSolution reference_solution;  ///< what was compared with (for --save-reference)
+  std::vector<TraceRecord> trace;        ///< the traced run's steps
+
+  /// One line per method, then the warnings.
+  std::string brief_report() const;
+};
+
+/// @brief The fit of one sweep (exposed for tests; used by run_convergence_study()).
+struct OrderFit {
+  Real order = ErrorMeasures::none;
+  Real constant = ErrorMeasures::none;
+  int used = 0;
+  bool all_at_floor = false;  ///< every point not excluded beforehand is at the round-off floor
+  bool pre_asymptotic = false;  ///< some coarse points were cut as pre-asymptotic
+  std::vector<std::string> excluded;  ///< per point: "" (used) or the reason
+  std::vector<Real> local_slopes;     ///< per point: slope to the previous (coarser) point
+};
+
+/// @brief Least-squares slope of log(error) over log(h) on the asymptotic range.
+/// @param[in] h steps, coarse to fine (h[i] > h[i+1])
+/// @param[in] error errors (any value; non-finite ones are excluded)
+/// @param[in] pre_excluded reasons decided before (divergence), "" for none; may be empty
+/// @param[in] machine_floor errors at or below it are round-off (1e3 eps scale)
+/// @param[in] reference_floor errors at or below it are within the reference's accuracy
+/// @param[in] scale the solution's size: an error >= scale has no correct digit
+/// @param[in] detect_pre_asymptotic cut coarse points whose local slope leaves the steady one
+///            (off for variable-order methods, whose slope over the mean step is not a constant)
+OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
+                   std::vector<std::string> pre_excluded, Real machine_floor,
+                   Real reference_floor, Real scale, bool detect_pre_asymptotic = true);
+
+/// @brief Runs a convergence study.
+/// @param[in] problem the problem (its t_end is replaced by options.t_end if given)
+/// @param[in] file_reference the reference for ReferenceKind::file (ignored otherwise)
+/// Contract:
+/// - the reference is computed (or checked) once, before any run, at every time a run needs;
+/// - runs are independent and their results do not depend on options.jobs (timings aside);
+/// - bad options, methods that the system cannot take and references that lack a needed time
+///   throw InputError before any run; a failing reference run throws SolverError; a failing
+///   or diverging study run is recorded as an excluded point with the reason.
+ConvergenceResult run_convergence_study(const Problem& problem, const ConvergenceOptions& options,
+                                        const ReferenceSolution* file_reference = nullptr);
+
+/// @brief The registry's hand-written fixed-step methods (provider "ordo", not adaptive), in
+/// registry order: the `fixed` selector of `--methods`.
+std::vector<std::string> fixed_step_method_names();
+
+}  // namespace ordo

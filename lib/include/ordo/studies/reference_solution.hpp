@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Reference solutions for convergence studies: the exact solution, a tight SUNDIALS run checked
+// against one at 10x its tolerance, states read from a file, and the pieces of Richardson
+// extrapolation (order from three solutions, extrapolated state).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ordo/problems/problem.hpp"
+#include "ordo/studies/error_norms.hpp"
+
+namespace ordo {
+
+/// Where a study's reference comes from (`--reference`).
+enum class ReferenceKind {
+  analytic,    ///< the problem's exact solution
+  sundials,    ///< a tight SUNDIALS run (ReferenceOptions::method, rtol, atol)
+  richardson,  ///< none: self-convergence from h, h/r, h/r^2 and an extrapolated final state
+  file         ///< states read from a file (CSV or JSON, see docs/convergence.md)
+};
+
+/// "analytic", "sundials", "richardson", "file".
+std::string_view to_string(ReferenceKind kind);
+
+/// @brief How a SUNDIALS reference is computed.
+struct ReferenceOptions {
+  ReferenceKind kind = ReferenceKind::analytic;
+  std::string method = "cvode-bdf";  ///< any adaptive method of the registry
+  Real rtol = 1e-12;                 ///< relative tolerance of the reference run
+  Real atol = 0;      ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
+  std::string linsol;  ///< linear solver of an implicit method ("" = the method's default)
+
+  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  bool is_valid(std::string* why) const;
+  /// The absolute tolerance used for initial state y0.
+  Real scaled_atol(ConstVectorRef y0) const;
+};
+
+/// @brief A reference: states at a sorted set of times, or the exact solution.
+///
+/// Contract:
+/// - state(t, y) writes the reference at t and returns true when it has one there: always for
+///   an exact solution, otherwise only at a stored time (matched within 1e-9 of the time span,
+///   so a time computed as t0 + i h on another path still matches);
+/// - accuracy() estimates the reference's own error per measure (0 for an exact solution; for
+///   SUNDIALS the difference to the run at 10x the tolerance; NaN when unknown).
+class ReferenceSolution {
+ public:
+  ReferenceSolution() = default;
+  /// The exact solution of problem (which must have one: InputError otherwise).
+  static ReferenceSolution analytic(const Problem& problem);
+  /// States at the given times (sorted on construction; times and states of the same length).
+  /// @throws std::invalid_argument on mismatched lengths or sizes.
+  static ReferenceSolution from_states(ReferenceKind kind, std::string description,
+                                       std::vector<Real> times, std::vector<Vector> states);
+
+  ReferenceKind kind() const { return kind_; }
+  /// What it is, e.g. "cvode-bdf rtol 1e-12 atol 1e-14 (checked against rtol 1e-11)".
+  const std::string& description() const { return description_; }
+  bool is_exact() const { return exact_ != nullptr; }
+  bool state(Real t, VectorRef y) const;
+  bool has(Real t) const;
+  const std::vector<Real>& times() const { return times_; }
+  const std::vector<Vector>& states() const { return states_; }
+  const ErrorMeasures& accuracy() const { return accuracy_; }
+  void set_accuracy(const ErrorMeasures& accuracy) { accuracy_ = accuracy; }
+  /// The same reference with the states of the exact solution (if any) stored at times, so it
+  /// can be saved to a file.
+  ReferenceSolution materialized(const std::vector<Real>& times, Index size) const;
+
+ private:
+  const Vector* find(Real t) const;
+  ReferenceKind kind_ = ReferenceKind::analytic;
+  std::string description_;
+  std::shared_ptr<const ExactSolution> exact_;
+  std::vector<Real> times_;
+  std::vector<Vector> states_;
+  Real match_tol_ = 0;
+  ErrorMeasures accuracy_;
+};
+
+/// @brief A SUNDIALS reference at the given times, and its check.
+///
+/// Runs options.method at options.rtol and at 10 rtol (on two threads when parallel is true),
+/// landing exactly on every time (stop times, nothing interpolated). The returned reference is the
+/// tight run; its accuracy() is the difference between the two runs, per measure (max, wrms and
+/// position at t_end; max_times the largest difference under the problem's measure over all
+/// times), a conservative estimate of the reference's error (tolerance proportionality makes the
+/// tight run about 10x better than that).
+/// @param[in] times the times needed, each in (t0, t_end]; t_end is always added
+/// @throws InputError for a method that is not adaptive or unsuitable options; SolverError when
+///         a run fails (the message says it was the reference run)
+ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
+                                     std::vector<Real> times, bool parallel = false);
+
+/// @brief The order p of a method from solutions at steps h0 > h1 > h2, self-convergence: solves
+/// (h0^p - h1^p) / (h1^p - h2^p) = d01 / d12, with d01 = |y_h0 - y_h1|, d12 = |y_h1 - y_h2|.
+/// For a constant ratio r = h0/h1 = h1/h2 this is p = log(d01 / d12) / log(r).
+/// @return p, or NaN when there is no solution in (0, 30] (d01 <= d12, zero differences).
+Real richardson_order(Real h0, Real h1, Real h2, Real d01, Real d12);
+
+/// @brief Richardson extrapolation: y_fine + (y_fine - y_coarse) / ((h_coarse/h_fine)^p - 1).
+Vector richardson_extrapolate(ConstVectorRef y_coarse, ConstVectorRef y_fine, Real h_coarse,
+                              Real h_fine, Real p);
+
+}  // namespace ordo

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Defaults of the Stepper interface's stability capabilities: a method that does not declare a
+// stability model throws when asked for one.
+#include "ordo/steppers/stepper.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ordo {
+
+std::complex<Real> Stepper::stability_increment(std::complex<Real>) const {
+  throw std::logic_error("method '" + std::string(name()) +
+                         "' declares no stability function R(z) (not a Dahlquist-model method)");
+}
+
+Eigen::Matrix2d Stepper::oscillator_increment(Real, Real) const {
+  throw std::logic_error("method '" + std::string(name()) +
+                         "' declares no oscillator amplification matrix");
+}
+
+}  // namespace ordo

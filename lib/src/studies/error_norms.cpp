@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Error measures of convergence studies: max, WRMS and particle-position norms.
+#include "ordo/studies/error_norms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "ordo/core/errors.hpp"
+
+namespace ordo {
+
+std::string_view to_string(ErrorNorm norm) {
+  switch (norm) {
+    case ErrorNorm::max:
+      return "max";
+    case ErrorNorm::wrms:
+      return "wrms";
+    case ErrorNorm::max_times:
+      return "max-times";
+    case ErrorNorm::position:
+      return "position";
+  }
+  return "unknown";
+}
+
+ErrorNorm parse_error_norm(std::string_view text) {
+  for (ErrorNorm n : {ErrorNorm::max, ErrorNorm::wrms, ErrorNorm::max_times, ErrorNorm::position})
+    if (text == to_string(n)) return n;
+  throw InputError("--norm: must be max, wrms, max-times or position (got " +
+                   (text.empty() ? std::string("an empty value") : std::string(text)) + ")");
+}
+
+Real ErrorMeasures::get(ErrorNorm norm) const {
+  switch (norm) {
+    case ErrorNorm::max:
+      return max;
+    case ErrorNorm::wrms:
+      return wrms;
+    case ErrorNorm::max_times:
+      return max_times;
+    case ErrorNorm::position:
+      return position;
+  }
+  return none;
+}
+
+Real max_norm_error(ConstVectorRef y, ConstVectorRef y_ref) {
+  return y.size() == 0 ? Real(0) : (y - y_ref).cwiseAbs().maxCoeff();
+}
+
+Real wrms_error(ConstVectorRef y, ConstVectorRef y_ref, Real rtol, Real atol) {
+  const Index n = y.size();
+  if (n == 0) return 0;
+  Real sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Real e = (y[i] - y_ref[i]) / (atol + rtol * std::abs(y_ref[i]));
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<Real>(n));
+}
+
+ErrorMeasures final_errors(const Problem& problem, ConstVectorRef y, ConstVectorRef y_ref) {
+  ErrorMeasures m;
+  m.max = max_norm_error(y, y_ref);
+  m.wrms = wrms_error(y, y_ref);
+  if (problem.measure == ErrorMeasure::particle_position)
+    m.position = measure_error(problem, y, y_ref);
+  return m;
+}
+
+ErrorNorm default_norm(const Problem& problem) {
+  return problem.measure == ErrorMeasure::particle_position ? ErrorNorm::position
+                                                            : ErrorNorm::max;
+}
+
+}  // namespace ordo

@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Reference solutions: exact, SUNDIALS (checked at 10x the tolerance), stored states, and
+// Richardson extrapolation.
+#include "ordo/studies/reference_solution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/methods/registry.hpp"
+
+namespace ordo {
+
+std::string_view to_string(ReferenceKind kind) {
+  switch (kind) {
+    case ReferenceKind::analytic:
+      return "analytic";
+    case ReferenceKind::sundials:
+      return "sundials";
+    case ReferenceKind::richardson:
+      return "richardson";
+    case ReferenceKind::file:
+      return "file";
+  }
+  return "unknown";
+}
+
+bool ReferenceOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  if (kind == ReferenceKind::sundials) {
+    const MethodInfo* info = nullptr;
+    for (const auto& m : methods())
+      if (m.name == method) info = &m;
+    if (!info) return fail("--reference-method: unknown method '" + method + "'");
+    if (!info->adaptive)
+      return fail("--reference-method: " + method + " is a fixed-step method; give an adaptive one");
+  }
+  if (!(std::isfinite(rtol) && rtol > 0)) return fail("--reference-rtol: must be > 0");
+  if (!(std::isfinite(atol) && atol >= 0)) return fail("--reference-atol: must be >= 0");
+  return true;
+}
+
+Real ReferenceOptions::scaled_atol(ConstVectorRef y0) const {
+  if (atol > 0) return atol;
+  const Real scale = y0.size() ? std::max(Real(1), y0.cwiseAbs().maxCoeff()) : Real(1);
+  return 1e-2 * rtol * scale;
+}
+
+ReferenceSolution ReferenceSolution::analytic(const Problem& problem) {
+  if (!problem.exact)
+    throw InputError("--reference analytic: problem '" + problem.name +
+                     "' has no exact solution (use sundials or richardson)");
+  ReferenceSolution r;
+  r.kind_ = ReferenceKind::analytic;
+  r.description_ = "exact solution";
+  r.exact_ = problem.exact;
+  r.accuracy_.max = r.accuracy_.wrms = r.accuracy_.max_times = 0;
+  if (problem.measure == ErrorMeasure::particle_position) r.accuracy_.position = 0;
+  return r;
+}
+
+ReferenceSolution ReferenceSolution::from_states(ReferenceKind kind, std::string description,
+                                                 std::vector<Real> times,
+                                                 std::vector<Vector> states) {
+  if (times.size() != states.size())
+    throw std::invalid_argument("reference: times and states differ in number");
+  for (const auto& s : states)
+    if (s.size() != states.front().size())
+      throw std::invalid_argument("reference: states of different sizes");
+  std::vector<std::size_t> order(times.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  ReferenceSolution r;
+  r.kind_ = kind;
+  r.description_ = std::move(description);
+  for (std::size_t i : order) {
+    r.times_.push_back(times[i]);
+    r.states_.push_back(std::move(states[i]));
+  }
+  const Real span = r.times_.empty() ? 1 : std::max(std::abs(r.times_.back()), Real(1));
+  r.match_tol_ = 1e-9 * span;
+  return r;
+}
+
+const Vector* ReferenceSolution::find(Real t) const {
+  if (times_.empty()) return nullptr;
+  auto it = std::lower_bound(times_.begin(), times_.end(), t - match_tol_);
+  if (it == times_.end() || std::abs(*it - t) > match_tol_) return nullptr;
+  // the closest stored time within the tolerance
+  auto best = it;
+  for (auto j = it; j != times_.end() && *j <= t + match_tol_; ++j)
+    if (std::abs(*j - t) < std::abs(*best - t)) best = j;
+  return &states_[static_cast<std::size_t>(best - times_.begin())];
+}
+
+bool ReferenceSolution::has(Real t) const { return exact_ || find(t); }
+
+bool ReferenceSolution::state(Real t, VectorRef y) const {
+  if (exact_) {
+    exact_->exact(t, y);
+    return true;
+  }
+  const Vector* s = find(t);
+  if (!s) return false;
+  y = *s;
+  return true;
+}
+
+ReferenceSolution ReferenceSolution::materialized(const std::vector<Real>& times,
+                                                  Index size) const {
+  if (!exact_) return *this;
+  std::vector<Vector> states;
+  for (Real t : times) {
+    Vector y(size);
+    exact_->exact(t, y);
+    states.push_back(std::move(y));
+  }
+  ReferenceSolution r = from_states(kind_, description_, times, std::move(states));
+  r.accuracy_ = accuracy_;
+  return r;
+}
+
+namespace {
+
+/// Sorted, without duplicates (within tol), within (t0, t_end], t_end included.
+std::vector<Real> clean_times(std::vector<Real> times, Real t0, Real t_end) {
+  times.push_back(t_end);
+  std::sort(times.begin(), times.end());
+  const Real tol = 1e-12 * std::max(std::abs(t_end), Real(1));
+  std::vector<Real> out;
+  for (Real t : times) {
+    if (!(t > t0) || t > t_end + tol) continue;
+    if (!out.empty() && t - out.back() <= tol) continue;
+    out.push_back(std::min(t, t_end));
+  }
+  return out;
+}
+
+std::vector<Vector> run_reference(const Problem& problem, const std::string& method,
+                                  IntegratorOptions options, const std::vector<Real>& times) {
+  std::vector<Vector> states;
+  states.reserve(times.size());
+  try {
+    const auto integrator = make_integrator(method, options);
+    integrator->init(*problem.system, problem.t0, problem.y0);
+    for (Real t : times) {
+      integrator->advance_to(t);
+      if (!integrator->state().allFinite())
+        throw SolverError("the state became non-finite at t = " + std::to_string(t));
+      states.push_back(integrator->state());
+    }
+  } catch (const SolverError& e) {
+    std::ostringstream msg;
+    msg << "reference run (" << method << ", rtol " << options.rtol << ") failed: " << e.what();
+    throw SolverError(msg.str());
+  }
+  return states;
+}
+
+std::string format_number(Real x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
+                                     std::vector<Real> times, bool parallel) {
+  std::string why;
+  ReferenceOptions checked = options;
+  checked.kind = ReferenceKind::sundials;
+  if (!checked.is_valid(&why)) throw InputError(why);
+  const MethodInfo& info = method_info(options.method);
+  if (info.needs_split && !problem.system->has_split())
+    throw InputError("--reference-method: " + info.name + " needs a split of f; " + problem.name +
+                     " has none");
+  times = clean_times(std::move(times), problem.t0, problem.t_end);
+
+  IntegratorOptions tight;
+  tight.rtol = options.rtol;
+  tight.atol = options.scaled_atol(problem.y0);
+  tight.linsol = options.linsol;
+  IntegratorOptions loose = tight;
+  loose.rtol *= 10;
+  loose.atol *= 10;
+
+  std::vector<Vector> tight_states, loose_states;
+  if (parallel) {
+    std::exception_ptr failure;
+    std::thread worker([&] {
+      try {
+        loose_states = run_reference(problem, options.method, loose, times);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    });
+    try {
+      tight_states = run_reference(problem, options.method, tight, times);
+    } catch (...) {
+      worker.join();
+      throw;
+    }
+    worker.join();
+    if (failure) std::rethrow_exception(failure);
+  } else {
+    tight_states = run_reference(problem, options.method, tight, times);
+    loose_states = run_reference(problem, options.method, loose, times);
+  }
+
+  ErrorMeasures accuracy = final_errors(problem, loose_states.back(), tight_states.back());
+  accuracy.max_times = 0;
+  for (std::size_t i = 0; i < times.size(); ++i)
+    accuracy.max_times =
+        std::max(accuracy.max_times, measure_error(problem, loose_states[i], tight_states[i]));
+
+  std::string description = options.method + " rtol " + format_number(tight.rtol) + " atol " +
+                            format_number(tight.atol) + " (checked against rtol " +
+                            format_number(loose.rtol) + ")";
+  ReferenceSolution r = ReferenceSolution::from_states(
+      ReferenceKind::sundials, std::move(description), std::move(times), std::move(tight_states));
+  r.set_accuracy(accuracy);
+  return r;
+}
+
+Real richardson_order(Real h0, Real h1, Real h2, Real d01, Real d12) {
+  if (!(d01 > 0) || !(d12 > 0) || !std::isfinite(d01) || !std::isfinite(d12)) return NAN;
+  if (!(h0 > h1 && h1 > h2 && h2 > 0)) return NAN;
+  const Real target = std::log(d01 / d12);
+  // g(p) = log((h0^p - h1^p) / (h1^p - h2^p)), increasing in p; scaled by h1 to avoid under/overflow
+  auto g = [&](Real p) {
+    const Real a = std::pow(h0 / h1, p), c = std::pow(h2 / h1, p);
+    return std::log((a - 1) / (1 - c));
+  };
+  Real lo = 1e-6, hi = 30;
+  if (target <= g(lo) || target >= g(hi)) return NAN;
+  for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
+    const Real mid = 0.5 * (lo + hi);
+    (g(mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Vector richardson_extrapolate(ConstVectorRef y_coarse, ConstVectorRef y_fine, Real h_coarse,
+                              Real h_fine, Real p) {
+  const Real factor = std::pow(h_coarse / h_fine, p) - 1;
+  return y_fine + (y_fine - y_coarse) / factor;
+}
+
+}  // namespace ordo

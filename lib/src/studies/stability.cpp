@@ -1,0 +1,383 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Stability stress tests: stability regions along rays, predicted limits on an estimated
+// spectrum, the growth criterion, and the bracketing/bisection search for the measured limit.
+#include "ordo/studies/stability.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/run.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/scenes/mass_spring.hpp"
+#include "ordo/steppers/stepper_registry.hpp"
+
+namespace ordo {
+namespace {
+
+constexpr Real eps = std::numeric_limits<Real>::epsilon();
+constexpr Real inf = std::numeric_limits<Real>::infinity();
+
+/// The first exit of stable(s) from s = 0+: a grid finds the first unstable point, bisection
+/// the boundary before it.
+template <class Stable>
+Real first_exit(const Stable& stable, Real s_cap) {
+  const Real geometric = std::pow(10.0, 1.0 / 20);
+  Real prev = 0, s = 1e-9;
+  bool exit_found = false;
+  while (s <= s_cap) {
+    if (!stable(s)) {
+      exit_found = true;
+      break;
+    }
+    prev = s;
+    s = s < 1e-2 ? s * geometric : s + std::max(1e-3, 1e-3 * s);
+  }
+  if (!exit_found) return inf;
+  Real lo = prev, hi = s;
+  for (int i = 0; i < 80 && hi - lo > 4 * eps * hi; ++i) {
+    const Real mid = (lo + hi) / 2;
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return lo < stability_interval_floor ? 0.0 : lo;
+}
+
+/// Shortest "%.*g" text that reads back as the same double.
+std::string shortest(Real value) {
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
+bool parse_number(const std::string& text, Real& out) {
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last && std::isfinite(out);
+}
+
+/// Energy scale of a scene: KE0 + SE0 + M |g| D.
+Real scene_energy_scale(const MassSpringSystem& sys, ConstVectorRef y0) {
+  const Scene& scene = sys.scene();
+  const Eigen::Matrix3Xd x = sys.all_positions(y0);
+  const Index nf = sys.free_count();
+  const auto v = y0.tail(3 * nf);
+  Real kinetic = 0, mass = 0;
+  for (Index i = 0; i < nf; ++i) {
+    const Real m = scene.particles[static_cast<std::size_t>(sys.free_particles()[i])].mass;
+    kinetic += 0.5 * m * v.segment<3>(3 * i).squaredNorm();
+    mass += m;
+  }
+  Real spring = 0;
+  for (const Spring& s : scene.springs) {
+    const Real stretch = (x.col(s.b) - x.col(s.a)).norm() - s.rest;
+    spring += 0.5 * s.k * stretch * stretch;
+  }
+  const Real diameter = x.cols() ? (x.rowwise().maxCoeff() - x.rowwise().minCoeff()).norm() : 0;
+  return kinetic + spring + mass * scene.gravity.norm() * diameter;
+}
+
+/// Judges every step of a run against the criterion.
+class CriterionObserver final : public Observer {
+ public:
+  CriterionObserver(const OdeSystem& sys, const StabilityCriterion& c) : sys_(sys), c_(c) {}
+  bool observe(std::int64_t step, Real t, const Vector& y) override {
+    if (step == 0) return true;
+    const Real value = c_.kind == StabilityCriterion::Kind::energy ? sys_.energy(t, y) : y.norm();
+    if (value <= c_.bound()) return true;  // NaN fails too
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s %.6g exceeds the bound %.6g at t = %.6g, step %lld",
+                  c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|", value,
+                  c_.bound(), t, static_cast<long long>(step));
+    message_ = buf;
+    t_ = t;
+    return false;
+  }
+  const std::string& message() const { return message_; }
+  Real t() const { return t_; }
+
+ private:
+  const OdeSystem& sys_;
+  const StabilityCriterion& c_;
+  std::string message_;
+  Real t_ = 0;
+};
+
+}  // namespace
+
+bool dahlquist_stable(const Stepper& method, std::complex<Real> z) {
+  const std::complex<Real> w = method.stability_increment(z);
+  const Real d = 2 * w.real() + std::norm(w);
+  return d <= 16 * eps * (2 * std::abs(w.real()) + std::norm(w));  // false for NaN
+}
+
+bool oscillator_stable(const Stepper& method, Real hw, Real zeta) {
+  const Eigen::Matrix2d e = method.oscillator_increment(hw, zeta);
+  const Real tr = e.trace();
+  const Real p = e(0, 0) * e(1, 1), q = e(0, 1) * e(1, 0);
+  const Real det = p - q;
+  const Real tol = 16 * eps * (std::abs(e(0, 0)) + std::abs(e(1, 1)) + std::abs(p) + std::abs(q));
+  return tr + det <= tol && tr + det >= -2 - tol && det >= -tol && 4 + 2 * tr + det >= -tol;
+}
+
+Real ray_limit(const Stepper& method, std::complex<Real> direction) {
+  const std::complex<Real> u = direction / std::abs(direction);
+  const Real s_cap = 8.0 * method.stages() * method.stages() + 8;
+  return first_exit([&](Real s) { return dahlquist_stable(method, s * u); }, s_cap);
+}
+
+Real oscillator_limit(const Stepper& method, Real zeta) {
+  return first_exit([&](Real s) { return oscillator_stable(method, s, zeta); }, 100.0);
+}
+
+PredictedLimit predict_h_max(const Stepper& method, const Spectrum& spectrum) {
+  PredictedLimit p;
+  Real best = inf;
+  if (method.stability_model() == Stepper::StabilityModel::dahlquist) {
+    p.applicable = true;
+    for (const auto& l : spectrum.eigenvalues) {
+      const Real a = std::abs(l);
+      if (!(a > 0) || l.real() > 0) continue;
+      const Real h = ray_limit(method, l) / a;
+      if (h < best) {
+        best = h;
+        p.limiting_eigenvalue = l;
+      }
+    }
+  } else if (method.stability_model() == Stepper::StabilityModel::oscillator &&
+             !spectrum.modes.empty()) {
+    p.applicable = true;
+    std::map<Real, Real> limit_of_zeta;  // many modes share a damping ratio
+    for (const auto& mode : spectrum.modes) {
+      if (!(mode.kappa < 0) || mode.gamma > 0) continue;
+      const Real w = std::sqrt(-mode.kappa);
+      const Real zeta = -mode.gamma / (2 * w);
+      auto it = limit_of_zeta.find(zeta);
+      if (it == limit_of_zeta.end()) it = limit_of_zeta.emplace(zeta, oscillator_limit(method, zeta)).first;
+      const Real h = it->second / w;
+      if (h < best) {
+        best = h;
+        p.limiting_eigenvalue = {-zeta * w, w * std::sqrt(std::max<Real>(0, 1 - zeta * zeta))};
+      }
+    }
+  }
+  if (best == 0) {
+    p.unstable_for_every_h = true;
+  } else if (std::isfinite(best)) {
+    p.h_max = best;
+  }
+  return p;
+}
+
+Real StabilityCriterion::bound() const {
+  return kind == Kind::energy ? e0 + growth * scale : growth * scale;
+}
+
+std::string StabilityCriterion::kind_name() const {
+  return kind == Kind::energy ? "energy" : "norm";
+}
+
+StabilityCriterion make_criterion(const Problem& problem, Real growth, Real t_end) {
+  StabilityCriterion c;
+  c.growth = growth;
+  const OdeSystem& sys = *problem.system;
+  if (const auto* scene = dynamic_cast<const MassSpringSystem*>(&sys)) {
+    c.kind = StabilityCriterion::Kind::energy;
+    c.e0 = sys.energy(problem.t0, problem.y0);
+    c.scale = scene_energy_scale(*scene, problem.y0);
+    if (!(c.scale > 0)) c.scale = 1;
+    return c;
+  }
+  c.kind = StabilityCriterion::Kind::norm;
+  c.scale = problem.y0.norm();
+  if (problem.exact) {
+    Vector y(sys.size());
+    constexpr int samples = 2000;
+    for (int i = 0; i <= samples; ++i) {
+      const Real t = problem.t0 + (t_end - problem.t0) * i / samples;
+      problem.exact->exact(t, y);
+      c.scale = std::max(c.scale, y.norm());
+    }
+  }
+  if (!(c.scale > 0)) c.scale = 1;
+  return c;
+}
+
+TrialRun run_trial(const Problem& problem, const std::string& method,
+                   const IntegratorOptions& options, const StabilityCriterion& criterion,
+                   Real t_end) {
+  TrialRun trial;
+  const std::unique_ptr<Integrator> integrator = make_integrator(method, options);
+  integrator->init(*problem.system, problem.t0, problem.y0);
+  CriterionObserver observer(*problem.system, criterion);
+  RunOptions run_options;
+  run_options.divergence_factor = inf;  // only non-finite states; the observer does the bound
+  RunResult result;
+  try {
+    result = run_to(*integrator, t_end, &observer, run_options);
+    trial.t = result.t;
+  } catch (const SolverError& e) {
+    trial.solver_failed = true;
+    trial.message = e.what();
+    trial.t = integrator->time();
+  }
+  trial.stats = integrator->stats();
+  if (trial.solver_failed) return trial;
+  if (result.diverged) {
+    trial.message = result.message;
+  } else if (result.stopped_by_observer) {
+    trial.message = observer.message();
+    trial.t = observer.t();
+  } else {
+    trial.stable = true;
+  }
+  return trial;
+}
+
+MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
+                            const StabilityCriterion& criterion, Real t_end,
+                            const MeasureOptions& options, Real h_start) {
+  MeasuredLimit m;
+  const Real span = t_end - problem.t0;
+  const Real h_min = span / static_cast<Real>(std::max<std::int64_t>(1, options.max_steps));
+  auto stable = [&](Real h) {
+    ++m.runs;
+    IntegratorOptions o;
+    o.h = h;
+    return run_trial(problem, method, o, criterion, t_end).stable;
+  };
+  Real h = h_start > 0 ? h_start : span / 1000;
+  h = std::clamp(h, h_min, span);
+  Real lo = 0, hi = 0;
+  if (stable(h)) {
+    lo = h;
+    while (hi == 0) {
+      if (lo >= span) {
+        m.capped = true;
+        m.h_max = lo;
+        return m;
+      }
+      if (m.runs >= options.max_runs) break;
+      h = std::min(2 * lo, span);
+      (stable(h) ? lo : hi) = h;
+    }
+  } else {
+    hi = h;
+    while (lo == 0) {
+      if (hi <= h_min || m.runs >= options.max_runs) {
+        m.h_unstable = hi;
+        return m;  // unstable down to the smallest step tried
+      }
+      h = std::max(hi / 2, h_min);
+      (stable(h) ? lo : hi) = h;
+    }
+  }
+  while (hi > 0 && hi / lo - 1 > options.rel_tol && m.runs < options.max_runs) {
+    const Real mid = std::sqrt(lo * hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  m.h_max = lo;
+  m.h_unstable = hi;
+  return m;
+}
+
+void check_methods(const Problem& problem, const std::vector<std::string>& methods) {
+  if (methods.empty()) throw InputError("no method given");
+  for (const auto& name : methods) {
+    const MethodInfo& info = method_info(name);
+    if (info.needs_second_order && !problem.system->is_second_order())
+      throw InputError(info.name + " needs a second-order system x'' = a(t, x, v); " +
+                       problem.name + " is not one");
+    if (info.needs_split && !problem.system->has_split())
+      throw InputError(info.name + " needs an explicit/implicit split of f; " + problem.name +
+                       " has none");
+  }
+}
+
+ProblemStability study_stability(const Problem& problem, const std::vector<std::string>& methods,
+                                 const StabilityOptions& options) {
+  check_methods(problem, methods);
+  ProblemStability out;
+  out.params = problem.params;
+  out.t_end = options.t_end.value_or(problem.t_end);
+  if (!(out.t_end > problem.t0)) throw InputError("t_end must be > t0");
+  out.h_min = (out.t_end - problem.t0) /
+              static_cast<Real>(std::max<std::int64_t>(1, options.measure.max_steps));
+  out.criterion = make_criterion(problem, options.growth, out.t_end);
+  out.spectrum = estimate_spectrum(*problem.system, problem.t0, problem.y0, options.spectrum);
+  for (const auto& name : methods) {
+    const MethodInfo& info = method_info(name);
+    MethodStability r;
+    r.method = info.name;
+    r.adaptive = info.adaptive;
+    if (!info.adaptive && info.provider == "ordo") {
+      const std::unique_ptr<Stepper> stepper = make_stepper(info.name);
+      const PredictedLimit p = predict_h_max(*stepper, out.spectrum);
+      r.predicted_h_max = p.h_max;
+      r.unstable_for_every_h = p.unstable_for_every_h;
+      const MeasuredLimit m = measure_h_max(problem, info.name, out.criterion, out.t_end,
+                                            options.measure, p.h_max.value_or(0));
+      r.measured_h_max = m.h_max;
+      r.measured_capped = m.capped;
+      r.runs = m.runs;
+      if (r.measured_h_max && r.predicted_h_max) r.ratio = *r.measured_h_max / *r.predicted_h_max;
+    } else {
+      r.work = run_trial(problem, info.name, options.adaptive, out.criterion, out.t_end);
+      r.runs = 1;
+    }
+    out.methods.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<Real> ParameterSweep::values() const {
+  std::vector<Real> v;
+  for (int i = 0; i < count; ++i) {
+    Real x = count == 1 ? lo : lo * std::pow(hi / lo, static_cast<Real>(i) / (count - 1));
+    if (i == count - 1 && count > 1) x = hi;
+    const Real r = std::round(x);
+    if (r != 0 && std::abs(x - r) <= 1e-9 * std::abs(x)) x = r;
+    v.push_back(x);
+  }
+  return v;
+}
+
+ParameterSweep parse_sweep(const std::string& text) {
+  const std::string form = "expected KEY=LO:HI:N, e.g. k=1e2:1e6:9 (got '" + text + "')";
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--sweep: " + form);
+  ParameterSweep s;
+  s.key = text.substr(0, eq);
+  const std::string rest = text.substr(eq + 1);
+  const auto c1 = rest.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : rest.find(':', c1 + 1);
+  if (c2 == std::string::npos || rest.find(':', c2 + 1) != std::string::npos)
+    throw InputError("--sweep: " + form);
+  const std::string lo = rest.substr(0, c1), hi = rest.substr(c1 + 1, c2 - c1 - 1),
+                    n = rest.substr(c2 + 1);
+  if (!parse_number(lo, s.lo) || !parse_number(hi, s.hi))
+    throw InputError("--sweep: LO and HI must be finite numbers (got '" + lo + "' and '" + hi +
+                     "')");
+  if (s.lo == 0 || s.hi == 0 || (s.lo < 0) != (s.hi < 0))
+    throw InputError("--sweep: LO and HI must be non-zero and of one sign for a log-spaced sweep "
+                     "(got '" + lo + "' and '" + hi + "')");
+  Real count = 0;
+  if (!parse_number(n, count) || count != std::floor(count) || count < 1 || count > 1000)
+    throw InputError("--sweep: N must be an integer in [1, 1000] (got '" + n + "')");
+  s.count = static_cast<int>(count);
+  return s;
+}
+
+std::string format_param_value(Real value) { return shortest(value); }
+
+}  // namespace ordo
