@@ -47,31 +47,31 @@ struct Point {
 
 po::options_description stability_options_description() {
   const IntegratorOptions defaults;
-  const std::string rtol_help = "relative tolerance of the adaptive methods (default " +
-                                table_number(defaults.rtol) + ")";
-  const std::string atol_help = "absolute tolerance of the adaptive methods (default " +
-                                table_number(defaults.atol) + ")";
+  const std::string rtol_help =
+      "relative tolerance of the adaptive methods (default " + table_number(defaults.rtol) + ")";
+  const std::string atol_help =
+      "absolute tolerance of the adaptive methods (default " + table_number(defaults.atol) + ")";
   po::options_description options("Options", 100);
   add_problem_options(options);
-  options.add_options()                                                                   //
-      ("methods", po::value<std::string>()->value_name("A,B,..."),                        //
-       "methods from the registry, comma-separated (see `ordo methods`)")                 //
-      ("t-end", po::value<std::string>()->value_name("T"),                                //
-       "end time of every run (default: the problem's)")                                  //
-      ("rel-tol", po::value<std::string>()->value_name("R"),                              //
-       "relative tolerance of the bisection on h (default 1e-3)")                         //
-      ("growth", po::value<std::string>()->value_name("G"),                               //
+  options.add_options()                                                    //
+      ("methods", po::value<std::string>()->value_name("A,B,..."),         //
+       "methods from the registry, comma-separated (see `ordo methods`)")  //
+      ("t-end", po::value<std::string>()->value_name("T"),                 //
+       "end time of every run (default: the problem's)")                   //
+      ("rel-tol", po::value<std::string>()->value_name("R"),               //
+       "relative tolerance of the bisection on h (default 1e-3)")          //
+      ("growth", po::value<std::string>()->value_name("G"),                //
        "instability bound factor (default 10): energy above E0 + G x scale, |y| above G x "
-       "max|y|")                                                                          //
-      ("sweep", po::value<std::string>()->value_name("KEY=LO:HI:N"),                      //
-       "repeat for N log-spaced values of a problem parameter, e.g. k=1e2:1e6:9")         //
-      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())              //
-      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())              //
-      ("max-steps", po::value<std::string>()->value_name("N"),                            //
-       "steps per run (default 1e6): fixed steps below (t_end - t0)/N are not tried")     //
+       "max|y|")                                                                       //
+      ("sweep", po::value<std::string>()->value_name("KEY=LO:HI:N"),                   //
+       "repeat for N log-spaced values of a problem parameter, e.g. k=1e2:1e6:9")      //
+      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())           //
+      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())           //
+      ("max-steps", po::value<std::string>()->value_name("N"),                         //
+       "steps per run (default 1e6): fixed steps below (t_end - t0)/N are not tried")  //
       ("format", po::value<std::string>()->value_name("table|json|csv")->default_value("table"),
-       "output format")                                                                   //
-      ("plot", po::value<std::string>()->value_name("FILE"),                              //
+       "output format")                                                                     //
+      ("plot", po::value<std::string>()->value_name("FILE"),                                //
        "with --sweep: plot h_max against the parameter (log-log) to FILE (png, pdf, svg)")  //
       ("help", "print this help");
   return options;
@@ -183,16 +183,13 @@ std::string plot_command() {
   const std::string base = "python3 " + quote(script);
   if (std::system((base + " --check >/dev/null 2>&1").c_str()) == 0) return base;
   const std::string system_python = "/usr/bin/python3 " + quote(script);
-  if (std::system((system_python + " --check >/dev/null 2>&1").c_str()) == 0)
-    return system_python;
+  if (std::system((system_python + " --check >/dev/null 2>&1").c_str()) == 0) return system_python;
   throw std::runtime_error(
       "--plot: no Python interpreter with matplotlib (tried python3 and /usr/bin/python3; "
       "install python3-matplotlib)");
 }
 
-json optional_number(const std::optional<Real>& v) {
-  return v ? json_number(*v) : json(nullptr);
-}
+json optional_number(const std::optional<Real>& v) { return v ? json_number(*v) : json(nullptr); }
 
 json work_json(const std::optional<TrialRun>& work) {
   if (!work) return nullptr;
@@ -294,7 +291,9 @@ void print_rows(std::ostream& out, const ProblemStability& s, const std::string&
                 const std::optional<Real>& value) {
   for (const MethodStability& m : s.methods) {
     out << std::left << std::setw(18) << m.method << std::setw(12)
-        << (value ? table_number(*value) : param.empty() ? "-" : "base");
+        << (value           ? table_number(*value)
+            : param.empty() ? "-"
+                            : "base");
     if (!m.adaptive) {
       out << std::setw(16) << cell(m.measured_h_max) << std::setw(16)
           << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10) << cell(m.ratio)
@@ -331,7 +330,8 @@ void print_table(std::ostream& out, const std::string& problem, const StabilityR
   out << std::left << std::setw(18) << "method" << std::setw(12)
       << (r.sweep ? r.sweep->key : std::string("param")) << std::setw(16) << "measured_h_max"
       << std::setw(16) << "predicted_h_max" << std::setw(10) << "ratio" << std::setw(12)
-      << "h*omega" << "runs\n";
+      << "h*omega"
+      << "runs\n";
   print_rows(out, b, r.sweep ? r.sweep->key : "", std::nullopt);
   for (const Point& p : sweep) print_rows(out, p.result, r.sweep->key, p.value);
 }
@@ -384,8 +384,7 @@ int cmd_stability(const Invocation& invocation) {
         "norm otherwise), and predicted from the method's stability function on the\n"
         "estimated spectrum of the Jacobian at the initial state. Adaptive and implicit\n"
         "methods report the steps and work they need instead. docs/stability.md.",
-        options,
-        "Methods: `ordo methods`. Exit status: 0 done, 1 failure, 2 bad input.\n");
+        options, "Methods: `ordo methods`. Exit status: 0 done, 1 failure, 2 bad input.\n");
     return exit_ok;
   }
 

@@ -16,6 +16,7 @@
 #include "test_systems.hpp"
 
 using ordo::Real;
+namespace tt = boost::test_tools;
 
 namespace {
 
@@ -27,7 +28,6 @@ Eigen::VectorXcd dense_eigenvalues(const ordo::Problem& p) {
 }
 
 Real max_abs(const Eigen::VectorXcd& v) { return v.cwiseAbs().maxCoeff(); }
-Real max_abs_imag(const Eigen::VectorXcd& v) { return v.imag().cwiseAbs().maxCoeff(); }
 
 /// Every estimated eigenvalue lies within tol |lambda_max| of some dense eigenvalue.
 void check_estimates_are_eigenvalues(const ordo::Spectrum& s, const Eigen::VectorXcd& dense,
@@ -44,17 +44,18 @@ void check_estimates_are_eigenvalues(const ordo::Spectrum& s, const Eigen::Vecto
 BOOST_AUTO_TEST_CASE(arnoldi_is_exact_on_a_small_operator) {
   // Diagonal operator diag(1..6) in a rotated basis would do too; the spectrum is what matters.
   const Eigen::VectorXd d = (Eigen::VectorXd(6) << -7, -3, -1, 0.5, 2, 5).finished();
-  const auto r = ordo::arnoldi([&d](const ordo::Vector& x, ordo::Vector& y) { y = d.cwiseProduct(x); },
-                               6);
+  const auto r =
+      ordo::arnoldi([&d](const ordo::Vector& x, ordo::Vector& y) { y = d.cwiseProduct(x); }, 6);
   BOOST_TEST(r.values.size() == 6u);
   Real largest = 0;
   for (const auto& v : r.values) largest = std::max(largest, std::abs(v));
-  BOOST_TEST(largest == 7.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(largest == 7.0, tt::tolerance(1e-12));
 }
 
 BOOST_AUTO_TEST_CASE(mode_eigenvalues_are_the_roots) {
-  for (const ordo::OscillatorMode m : {ordo::OscillatorMode{-1e4, -2.0}, ordo::OscillatorMode{-1.0, -5.0},
-                                       ordo::OscillatorMode{4.0, 0.0}, ordo::OscillatorMode{-9.0, 0.0}}) {
+  for (const ordo::OscillatorMode m :
+       {ordo::OscillatorMode{-1e4, -2.0}, ordo::OscillatorMode{-1.0, -5.0},
+        ordo::OscillatorMode{4.0, 0.0}, ordo::OscillatorMode{-9.0, 0.0}}) {
     for (const auto& l : ordo::mode_eigenvalues(m)) {
       const std::complex<Real> residual = l * l - m.gamma * l - m.kappa;
       BOOST_TEST(std::abs(residual) <= 1e-12 * (std::abs(m.kappa) + std::abs(l * l)));
@@ -66,8 +67,8 @@ BOOST_AUTO_TEST_CASE(harmonic_is_read_off_exactly) {
   const auto p = ordo::make_problem("harmonic", {{"k", "1e4"}});
   const auto s = ordo::estimate_spectrum(*p.system, p.t0, p.y0);
   BOOST_TEST(s.estimator == "diagonal-modes");
-  BOOST_TEST(s.lambda_max == 100.0, boost::test_tools::tolerance(1e-14));
-  BOOST_TEST(s.omega_max == 100.0, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(s.lambda_max == 100.0, tt::tolerance(1e-14));
+  BOOST_TEST(s.omega_max == 100.0, tt::tolerance(1e-14));
   for (const auto& l : s.eigenvalues) BOOST_TEST(l.real() == 0.0);
 }
 
@@ -77,32 +78,41 @@ BOOST_AUTO_TEST_CASE(damped_and_stiff_decay_match_dense) {
     const auto s = ordo::estimate_spectrum(*p.system, p.t0, p.y0);
     const auto dense = dense_eigenvalues(p);
     BOOST_TEST_CONTEXT(name) {
-      BOOST_TEST(s.lambda_max == max_abs(dense), boost::test_tools::tolerance(1e-12));
+      BOOST_TEST(s.lambda_max == max_abs(dense), tt::tolerance(1e-12));
       check_estimates_are_eigenvalues(s, dense, 1e-12);
     }
   }
 }
 
-// The scenes at rest have stiffness-proportional damping (C = (c/k) K): Arnoldi on K.
+// The scenes at rest have stiffness-proportional damping (C = (c/k) K): Arnoldi on K. The
+// pre-stretched membrane has transverse tension stiffness k (1 - r/l) that C lacks: Arnoldi on J.
 BOOST_AUTO_TEST_CASE(scenes_match_dense_eigen_solve) {
-  const std::pair<const char*, ordo::ParamMap> cases[] = {
-      {"cloth", {{"N", "5"}}},
-      {"cloth", {{"N", "6"}, {"k", "1e5"}, {"bend", "1"}}},
-      {"rope", {{"N", "8"}}},
-      {"membrane", {{"N", "6"}, {"tension", "0.9"}}},
-      {"softbody", {{"N", "3"}}},
-      {"cloth", {{"N", "4"}, {"drag", "0.3"}}},  // C = alpha K + beta I (equal masses)
+  struct Case {
+    const char* name;
+    ordo::ParamMap params;
+    const char* estimator;
   };
-  for (const auto& [name, params] : cases) {
-    const auto p = ordo::make_problem(name, params);
+  const Case cases[] = {
+      {"cloth", {{"N", "5"}}, "stiffness-arnoldi"},
+      {"cloth", {{"N", "6"}, {"k", "1e5"}, {"bend", "1"}}, "stiffness-arnoldi"},
+      {"rope", {{"N", "8"}}, "stiffness-arnoldi"},
+      {"softbody", {{"N", "3"}}, "stiffness-arnoldi"},
+      {"cloth", {{"N", "4"}, {"drag", "0.3"}}, "stiffness-arnoldi"},  // C = alpha K + beta I
+      {"membrane", {{"N", "6"}, {"tension", "0.9"}}, "jacobian-arnoldi"},
+  };
+  for (const auto& c : cases) {
+    const auto p = ordo::make_problem(c.name, c.params);
     const auto s = ordo::estimate_spectrum(*p.system, p.t0, p.y0);
     const auto dense = dense_eigenvalues(p);
-    BOOST_TEST_CONTEXT(name << " " << p.system->size()) {
-      BOOST_TEST(s.estimator == "stiffness-arnoldi");
-      // 80 Krylov vectors against <= 216 unknowns of K: converged to round-off.
-      BOOST_TEST(s.lambda_max == max_abs(dense), boost::test_tools::tolerance(1e-9));
-      BOOST_TEST(s.omega_max == max_abs_imag(dense), boost::test_tools::tolerance(1e-6));
-      check_estimates_are_eigenvalues(s, dense, 1e-8);
+    BOOST_TEST_CONTEXT(c.name << " n = " << p.system->size()) {
+      BOOST_TEST(s.estimator == c.estimator);
+      // The largest Ritz pair is iterated to a relative residual of 1e-10.
+      BOOST_TEST(s.lambda_max == max_abs(dense), tt::tolerance(1e-9));
+      // All modes are underdamped, so |lambda| = w: omega_max is the largest |lambda|.
+      BOOST_TEST(s.omega_max == max_abs(dense), tt::tolerance(1e-9));
+      // Other estimates are kept at a relative residual <= 1e-6 (of lambda_max): for these
+      // nearly normal operators their error is of that order.
+      check_estimates_are_eigenvalues(s, dense, 1e-5);
     }
   }
 }
@@ -117,7 +127,7 @@ BOOST_AUTO_TEST_CASE(cloth_16_omega_max_matches_dense) {
   const Eigen::MatrixXd K = Eigen::MatrixXd(J).block(m, 0, m, m);
   const Eigen::VectorXd kappa = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
   const auto s = ordo::estimate_spectrum(*p.system, p.t0, p.y0);
-  BOOST_TEST(s.omega_max == std::sqrt(-kappa.minCoeff()), boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(s.omega_max == std::sqrt(-kappa.minCoeff()), tt::tolerance(1e-9));
   BOOST_TEST(s.residual <= 1e-9);
 }
 
@@ -139,7 +149,7 @@ BOOST_AUTO_TEST_CASE(non_proportional_scene_uses_jacobian_arnoldi) {
   const auto s = ordo::estimate_spectrum(*p.system, p.t0, p.y0);
   const auto dense = dense_eigenvalues(p);
   BOOST_TEST(s.estimator == "jacobian-arnoldi");
-  BOOST_TEST(s.lambda_max == max_abs(dense), boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(s.lambda_max == max_abs(dense), tt::tolerance(1e-9));
   check_estimates_are_eigenvalues(s, dense, 1e-8);
   BOOST_TEST(!s.modes.empty());
 }
@@ -150,7 +160,7 @@ BOOST_AUTO_TEST_CASE(difference_quotients_without_jacobian) {
   const ordo::Vector y0 = ordo::Vector::Constant(1, 0.3);
   const auto s = ordo::estimate_spectrum(sys, 0.5, y0);
   BOOST_TEST(s.estimator == "jacobian-arnoldi");
-  BOOST_TEST(s.lambda_max == 1.0, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(s.lambda_max == 1.0, tt::tolerance(1e-6));
 }
 
 BOOST_AUTO_TEST_CASE(estimate_is_deterministic) {

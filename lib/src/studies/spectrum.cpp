@@ -225,8 +225,8 @@ Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
       const Vector kd = K.diagonal(), cd = C.diagonal();
       for (Index i = 0; i < K.rows(); ++i) s.modes.push_back({kd[i], cd[i]});
     } else if (Real alpha = 0, beta = 0; fit_proportional(K, C, alpha, beta)) {
-      const RitzEstimate r = arnoldi([&K](const Vector& x, Vector& out) { out = K * x; },
-                                     K.rows(), options);
+      const RitzEstimate r =
+          arnoldi([&K](const Vector& x, Vector& out) { out = K * x; }, K.rows(), options);
       Real max_im = 0, max_abs = 0;
       for (const auto& v : r.values) {
         max_im = std::max(max_im, std::abs(v.imag()));

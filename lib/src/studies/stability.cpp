@@ -51,6 +51,10 @@ Real first_exit(const Stable& stable, Real s_cap) {
 /// Shortest "%.*g" text that reads back as the same double.
 std::string shortest(Real value) {
   char buf[40];
+  if (value == std::round(value) && std::abs(value) < 1e15) {  // whole numbers as integers
+    std::snprintf(buf, sizeof buf, "%.0f", value);
+    return buf;
+  }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, value);
     if (std::strtod(buf, nullptr) == value) break;
@@ -97,8 +101,8 @@ class CriterionObserver final : public Observer {
     if (value <= c_.bound()) return true;  // NaN fails too
     char buf[200];
     std::snprintf(buf, sizeof buf, "%s %.6g exceeds the bound %.6g at t = %.6g, step %lld",
-                  c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|", value,
-                  c_.bound(), t, static_cast<long long>(step));
+                  c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|", value, c_.bound(),
+                  t, static_cast<long long>(step));
     message_ = buf;
     t_ = t;
     return false;
@@ -163,7 +167,8 @@ PredictedLimit predict_h_max(const Stepper& method, const Spectrum& spectrum) {
       const Real w = std::sqrt(-mode.kappa);
       const Real zeta = -mode.gamma / (2 * w);
       auto it = limit_of_zeta.find(zeta);
-      if (it == limit_of_zeta.end()) it = limit_of_zeta.emplace(zeta, oscillator_limit(method, zeta)).first;
+      if (it == limit_of_zeta.end())
+        it = limit_of_zeta.emplace(zeta, oscillator_limit(method, zeta)).first;
       const Real h = it->second / w;
       if (h < best) {
         best = h;
@@ -369,8 +374,10 @@ ParameterSweep parse_sweep(const std::string& text) {
     throw InputError("--sweep: LO and HI must be finite numbers (got '" + lo + "' and '" + hi +
                      "')");
   if (s.lo == 0 || s.hi == 0 || (s.lo < 0) != (s.hi < 0))
-    throw InputError("--sweep: LO and HI must be non-zero and of one sign for a log-spaced sweep "
-                     "(got '" + lo + "' and '" + hi + "')");
+    throw InputError(
+        "--sweep: LO and HI must be non-zero and of one sign for a log-spaced sweep "
+        "(got '" +
+        lo + "' and '" + hi + "')");
   Real count = 0;
   if (!parse_number(n, count) || count != std::floor(count) || count < 1 || count > 1000)
     throw InputError("--sweep: N must be an integer in [1, 1000] (got '" + n + "')");

@@ -26,7 +26,8 @@ class VelocityVerlet final : public Stepper {
   StabilityModel stability_model() const override { return StabilityModel::oscillator; }
   /// With s = h w (the predictor form, which equals the classical one when zeta = 0):
   /// E = [[-s^2/2, s (1 - zeta s)],
-  ///      [-s + s^3/4 + zeta s^2, -2 zeta s - s^2/2 + zeta s^3/2 + 2 zeta^2 s^2]]; undamped: h w <= 2.
+  ///      [-s + s^3/4 + zeta s^2, -2 zeta s - s^2/2 + zeta s^3/2 + 2 zeta^2 s^2]]; undamped: h w
+  ///      <= 2.
   Eigen::Matrix2d oscillator_increment(Real hw, Real zeta) const override;
 
  private:

@@ -25,19 +25,19 @@ struct OscillatorMode {
 
 /// @brief Options of the Krylov eigenvalue estimate.
 struct SpectrumOptions {
-  int krylov_dim = 80;    ///< Arnoldi basis per cycle (capped at the operator's size)
-  int max_cycles = 30;    ///< restarts, each from the Ritz vector of the largest |theta|
-  Real tol = 1e-10;       ///< stop when that Ritz pair's relative residual is below this
-  std::uint64_t seed = 1; ///< the deterministic pseudo-random start vector
+  int krylov_dim = 80;     ///< Arnoldi basis per cycle (capped at the operator's size)
+  int max_cycles = 30;     ///< restarts, each from the Ritz vector of the largest |theta|
+  Real tol = 1e-10;        ///< stop when that Ritz pair's relative residual is below this
+  std::uint64_t seed = 1;  ///< the deterministic pseudo-random start vector
 };
 
 /// @brief Ritz values of an operator from restarted Arnoldi.
 struct RitzEstimate {
   std::vector<std::complex<Real>> values;  ///< all Ritz values of the last cycle
-  std::vector<Real> residuals;  ///< ||A x - theta x|| / max|theta| for each, ||x|| = 1
-  int dim = 0;                  ///< Krylov dimension of the last cycle
-  int cycles = 0;               ///< cycles run
-  bool exact = false;           ///< an invariant subspace was found (the values are exact)
+  std::vector<Real> residuals;             ///< ||A x - theta x|| / max|theta| for each, ||x|| = 1
+  int dim = 0;                             ///< Krylov dimension of the last cycle
+  int cycles = 0;                          ///< cycles run
+  bool exact = false;  ///< an invariant subspace was found (the values are exact)
 };
 
 /// @brief Restarted Arnoldi with full (twice iterated Gram-Schmidt) reorthogonalisation.
@@ -72,7 +72,7 @@ struct Spectrum {
   /// Largest undamped frequency sqrt(-kappa) over the modes (second-order systems), otherwise
   /// the largest |Im lambda|.
   Real omega_max = 0;
-  Real damping_ratio = 0;  ///< zeta of the mode of omega_max (0 without modes)
+  Real damping_ratio = 0;    ///< zeta of the mode of omega_max (0 without modes)
   Real alpha = 0, beta = 0;  ///< "stiffness-arnoldi": C = alpha K + beta I
   Real residual = 0;         ///< relative residual of the largest Ritz pair (0 when exact)
   int krylov_dim = 0;        ///< Arnoldi dimension (0 for "diagonal-modes")

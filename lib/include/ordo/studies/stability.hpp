@@ -49,7 +49,7 @@ Real oscillator_limit(const Stepper& method, Real zeta);
 
 /// @brief A predicted largest stable step.
 struct PredictedLimit {
-  bool applicable = false;  ///< the method declares a stability model usable on the spectrum
+  bool applicable = false;    ///< the method declares a stability model usable on the spectrum
   std::optional<Real> h_max;  ///< null when unstable for every h or when no eigenvalue limits h
   bool unstable_for_every_h = false;
   /// The eigenvalue (Dahlquist) or mode eigenvalue (oscillator) that sets the limit.
@@ -149,7 +149,7 @@ struct MethodStability {
   std::string method;
   bool adaptive = false;
   std::optional<Real> measured_h_max, predicted_h_max, ratio;  ///< ratio = measured / predicted
-  bool unstable_for_every_h = false;  ///< predicted: no h is stable
+  bool unstable_for_every_h = false;                           ///< predicted: no h is stable
   bool measured_capped = false;
   int runs = 0;
   std::optional<TrialRun> work;  ///< adaptive and implicit methods: their one run
