@@ -4,7 +4,8 @@
 # builds, then either runs the main job (`demo`) or the test suite (`test`).
 #   bash scripts/dev.sh demo     # install + build + run the main job
 #   bash scripts/dev.sh test     # install + build + ctest (what CI runs)
-# Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra -D options).
+# Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra -D options),
+# PLOT (demo: the plot file, default convergence.png in the current directory).
 set -euo pipefail
 
 mode=${1:-test}
@@ -35,7 +36,11 @@ cmake --build "$build" -j "$jobs"
 
 case "$mode" in
   demo)
-    "$build/apps/ordo/ordo" run --problem cloth --method cvode-bdf --linsol klu
+    # The main job: the convergence order of every hand-written fixed-step method (the registry's
+    # `fixed` selector) on the stiff rope against a tight CVODE reference; prints the order table
+    # and writes the plot (docs/convergence.md explains the report).
+    "$build/apps/ordo/ordo" converge --problem rope --param k=1e3 --methods fixed \
+      --dt0 1e-3 --levels 8 --reference sundials --jobs "$jobs" --plot "${PLOT:-convergence.png}"
     ;;
   test)
     ctest --test-dir "$build" -LE bench --output-on-failure -j "$jobs"

@@ -46,32 +46,32 @@ po::options_description converge_options_description() {
   auto text = [](const char* name) { return po::value<std::string>()->value_name(name); };
   o.add_options()                                                                            //
       ("methods", text("LIST"),                                                              //
-       "comma-separated methods; `fixed` = every hand-written fixed-step method")           //
-      ("dt0", text("H"), "fixed-step methods: the coarsest step")                           //
+       "comma-separated methods; `fixed` = every hand-written fixed-step method")            //
+      ("dt0", text("H"), "fixed-step methods: the coarsest step")                            //
       ("levels", text("K"), "number of steps (and of tolerances) in the sweep (default 5)")  //
       ("refine", text("R"), "ratio between successive steps, any R > 1 (default 2)")         //
       ("dts", text("LIST"), "fixed-step methods: explicit comma-separated steps")            //
-      ("rtol0", text("R"), "adaptive methods: the loosest rtol (default 1e-3)")             //
+      ("rtol0", text("R"), "adaptive methods: the loosest rtol (default 1e-3)")              //
       ("tol-refine", text("F"), "adaptive methods: ratio between tolerances (default 10)")   //
-      ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")              //
-      ("t-end", text("T"), "end time (default: the problem's)")                             //
+      ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")               //
+      ("t-end", text("T"), "end time (default: the problem's)")                              //
       ("reference", text("KIND|FILE"),
        "analytic, sundials, richardson or a CSV/JSON file (default: analytic when the problem "
-       "has an exact solution, else sundials)")                                          //
-      ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")   //
-      ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")               //
-      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")   //
-      ("error", text("global|local"), "global error at t_end or one-step local error")   //
+       "has an exact solution, else sundials)")                                         //
+      ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")  //
+      ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")              //
+      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")  //
+      ("error", text("global|local"), "global error at t_end or one-step local error")  //
       ("norm", text("NAME"),
-       "fitted measure: max, wrms, max-times, position (default: position for scenes, max)")  //
+       "fitted measure: max, wrms, max-times, position (default: position for scenes, max)")   //
       ("order-tol", text("D"), "verdict pass when |observed - expected| <= D (default 0.15)")  //
-      ("format", text("table|json|csv")->default_value("table"), "output format")            //
-      ("plot", text("FILE"), "draw error vs h and vs work into FILE.png|.svg|.pdf")           //
-      ("jobs", text("J"), "threads for the runs (default 1; results do not depend on it)")    //
-      ("trace", text("FILE.csv"), "write every step of one run: t, h, error estimate, ...")   //
-      ("trace-method", text("M"), "the traced method (default: the first)")                   //
-      ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")      //
-      ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")     //
+      ("format", text("table|json|csv")->default_value("table"), "output format")              //
+      ("plot", text("FILE"), "draw error vs h and vs work into FILE.png|.svg|.pdf")            //
+      ("jobs", text("J"), "threads for the runs (default 1; results do not depend on it)")     //
+      ("trace", text("FILE.csv"), "write every step of one run: t, h, error estimate, ...")    //
+      ("trace-method", text("M"), "the traced method (default: the first)")                    //
+      ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")       //
+      ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")      //
       ("help", "print this help");
   return o;
 }
@@ -86,8 +86,10 @@ std::vector<std::string> split_list(const std::string& flag, const std::string& 
   std::string item;
   std::istringstream in(text);
   while (std::getline(in, item, ','))
-    if (item.empty()) reject(flag, "must be a comma-separated list without empty items", text);
-    else items.push_back(item);
+    if (item.empty())
+      reject(flag, "must be a comma-separated list without empty items", text);
+    else
+      items.push_back(item);
   if (items.empty() || text.back() == ',')
     reject(flag, "must be a comma-separated list without empty items", text);
   return items;
@@ -103,15 +105,21 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   ConvergeRequest r;
   ConvergenceOptions& s = r.study;
   const std::string format = vm["format"].as<std::string>();
-  if (format == "table") r.format = OutputFormat::table;
-  else if (format == "json") r.format = OutputFormat::json;
-  else if (format == "csv") r.format = OutputFormat::csv;
-  else reject("--format", "must be table, json or csv", format);
+  if (format == "table")
+    r.format = OutputFormat::table;
+  else if (format == "json")
+    r.format = OutputFormat::json;
+  else if (format == "csv")
+    r.format = OutputFormat::csv;
+  else
+    reject("--format", "must be table, json or csv", format);
   r.problem = read_problem_spec(vm);
 
   const auto methods = get(vm, "methods");
-  if (!methods) throw InputError("--methods: required (see `ordo methods`; `fixed` selects all "
-                                 "hand-written fixed-step methods)");
+  if (!methods)
+    throw InputError(
+        "--methods: required (see `ordo methods`; `fixed` selects all "
+        "hand-written fixed-step methods)");
   bool any_fixed = false, any_adaptive = false;
   for (const auto& name : split_list("--methods", *methods)) {
     std::vector<std::string> names = {name};
@@ -144,7 +152,8 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   if (dt0 && dts) throw InputError("--dts: cannot be combined with --dt0");
   if (any_fixed) {
     if (dts) {
-      if (vm.count("refine")) throw InputError("--refine: not with --dts (the list gives the steps)");
+      if (vm.count("refine"))
+        throw InputError("--refine: not with --dts (the list gives the steps)");
       for (const auto& item : split_list("--dts", *dts)) s.steps.push_back(positive("--dts", item));
       if (s.steps.size() < 2) reject("--dts", "needs at least 2 steps", *dts);
       for (std::size_t i = 0; i < s.steps.size(); ++i)
@@ -183,10 +192,14 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   if (const auto v = get(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
   if (const auto v = get(vm, "reference")) {
     r.reference_given = true;
-    if (*v == "analytic") s.reference.kind = ReferenceKind::analytic;
-    else if (*v == "sundials") s.reference.kind = ReferenceKind::sundials;
-    else if (*v == "richardson") s.reference.kind = ReferenceKind::richardson;
-    else if (v->empty()) reject("--reference", "must be analytic, sundials, richardson or a file", *v);
+    if (*v == "analytic")
+      s.reference.kind = ReferenceKind::analytic;
+    else if (*v == "sundials")
+      s.reference.kind = ReferenceKind::sundials;
+    else if (*v == "richardson")
+      s.reference.kind = ReferenceKind::richardson;
+    else if (v->empty())
+      reject("--reference", "must be analytic, sundials, richardson or a file", *v);
     else {
       s.reference.kind = ReferenceKind::file;
       r.reference_file = *v;
@@ -199,8 +212,9 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   if (const auto v = get(vm, "reference-method")) {
     try {
       if (!method_info(*v).adaptive)
-        throw InputError(*v + " is a fixed-step method; give an adaptive one (e.g. cvode-bdf, "
-                               "arkode-erk)");
+        throw InputError(*v +
+                         " is a fixed-step method; give an adaptive one (e.g. cvode-bdf, "
+                         "arkode-erk)");
     } catch (const InputError& e) {
       throw InputError(std::string("--reference-method: ") + e.what());
     }
@@ -212,9 +226,12 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     if (!(s.reference.atol >= 0)) reject("--reference-atol", "must be >= 0", *v);
   }
   if (const auto v = get(vm, "error")) {
-    if (*v == "global") s.error = ErrorKind::global;
-    else if (*v == "local") s.error = ErrorKind::local;
-    else reject("--error", "must be global or local", *v);
+    if (*v == "global")
+      s.error = ErrorKind::global;
+    else if (*v == "local")
+      s.error = ErrorKind::local;
+    else
+      reject("--error", "must be global or local", *v);
   }
   if (const auto v = get(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = get(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
@@ -255,7 +272,9 @@ ConvergeRequest read_request(const po::variables_map& vm) {
 }
 
 nlohmann::json point_json(const ConvergencePoint& p) {
-  auto opt = [](const std::string& s) { return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s); };
+  auto opt = [](const std::string& s) {
+    return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s);
+  };
   return {{"h", json_number(p.h)},
           {"requested_h", json_number(p.requested_h)},
           {"tolerance", json_number(p.tolerance)},
@@ -337,8 +356,9 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
   out << "\nerror      " << to_string(r.error) << ", norm " << to_string(r.norm)
       << ", round-off floor " << sci(r.error_floor, 1) << "\n";
   for (const auto& m : r.methods) {
-    out << '\n' << m.method << " (expected order " << m.expected_order << "): " << m.verdict
-        << " - " << m.note << '\n';
+    out << '\n'
+        << m.method << " (expected order " << m.expected_order << "): " << m.verdict << " - "
+        << m.note << '\n';
     out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
     if (m.adaptive) out << std::setw(10) << "rtol";
     out << std::setw(11) << "error" << std::setw(7) << "slope" << std::setw(9) << "steps"
@@ -388,9 +408,9 @@ void print_csv(std::ostream& out, const ConvergenceResult& r) {
       out << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
           << g(m.constant) << ',' << m.verdict << ',' << g(p.h) << ',' << g(p.tolerance) << ','
           << g(p.error) << ',' << g(p.errors.max) << ',' << g(p.errors.wrms) << ','
-          << g(p.errors.max_times) << ',' << g(p.errors.position) << ',' << g(p.local_slope)
-          << ',' << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s)
-          << ',' << g(p.energy_drift) << ',' << csv_field(p.excluded) << '\n';
+          << g(p.errors.max_times) << ',' << g(p.errors.position) << ',' << g(p.local_slope) << ','
+          << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s) << ','
+          << g(p.energy_drift) << ',' << csv_field(p.excluded) << '\n';
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and after the first second.
@@ -408,9 +428,8 @@ class Progress {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed < 1.0) return;
     const std::size_t width = 30, filled = total ? done * width / total : width;
-    std::cerr << "\rordo converge [" << std::string(filled, '#')
-              << std::string(width - filled, '.') << "] " << done << '/' << total << " runs"
-              << std::flush;
+    std::cerr << "\rordo converge [" << std::string(filled, '#') << std::string(width - filled, '.')
+              << "] " << done << '/' << total << " runs" << std::flush;
     drawn_ = true;
   }
 
@@ -445,7 +464,8 @@ int cmd_converge(const Invocation& invocation) {
   ConvergeRequest request = read_request(parse_options(options, invocation.args));
   const Problem problem = build_problem(request.problem);
   if (!request.reference_given)
-    request.study.reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
+    request.study.reference.kind =
+        problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
   std::optional<ReferenceSolution> file_reference;
   if (request.study.reference.kind == ReferenceKind::file)
     file_reference = read_reference_file(request.reference_file, problem.system->size());
@@ -454,7 +474,8 @@ int cmd_converge(const Invocation& invocation) {
   }
   std::optional<AtomicFile> trace_file, reference_out;
   if (!request.trace.empty()) trace_file.emplace(request.trace, "--trace");
-  if (!request.save_reference.empty()) reference_out.emplace(request.save_reference, "--save-reference");
+  if (!request.save_reference.empty())
+    reference_out.emplace(request.save_reference, "--save-reference");
 
   // 2. The study.
   std::optional<Progress> progress;
@@ -473,10 +494,11 @@ int cmd_converge(const Invocation& invocation) {
     trace_file->commit();
   }
   if (reference_out) {
-    const bool json = request.save_reference.size() >= 5 &&
-                      request.save_reference.compare(request.save_reference.size() - 5, 5, ".json") == 0;
-    const std::string text = format_reference(result.reference_solution, state_columns(problem),
-                                              problem.name, json);
+    const bool json =
+        request.save_reference.size() >= 5 &&
+        request.save_reference.compare(request.save_reference.size() - 5, 5, ".json") == 0;
+    const std::string text =
+        format_reference(result.reference_solution, state_columns(problem), problem.name, json);
     std::fputs(text.c_str(), reference_out->get());
     reference_out->commit();
   }

@@ -23,17 +23,18 @@ std::string g17(double x) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 [[noreturn]] void bad_file(const std::string& path, std::size_t line, const std::string& what) {
-  throw InputError("--reference: " + path + (line ? ":" + std::to_string(line) : "") + ": " +
-                   what);
+  throw InputError("--reference: " + path + (line ? ":" + std::to_string(line) : "") + ": " + what);
 }
 
 bool parse_number(std::string_view s, double& value) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(value);
@@ -67,8 +68,9 @@ ReferenceSolution read_csv(const std::string& path, std::istream& in, Index size
       continue;
     }
     if (static_cast<Index>(fields.size()) != size + 1)
-      bad_file(path, number, "expected " + std::to_string(size + 1) + " fields, got " +
-                                 std::to_string(fields.size()));
+      bad_file(
+          path, number,
+          "expected " + std::to_string(size + 1) + " fields, got " + std::to_string(fields.size()));
     double t = 0;
     if (!parse_number(fields[0], t)) bad_file(path, number, "'t' is not a finite number");
     Vector y(size);
@@ -103,8 +105,9 @@ ReferenceSolution read_json(const std::string& path, std::istream& in, Index siz
     const auto& s = j["states"][i];
     if (!t.is_number()) bad_file(path, 0, "t[" + std::to_string(i) + "] is not a number");
     if (!s.is_array() || static_cast<Index>(s.size()) != size)
-      bad_file(path, 0, "states[" + std::to_string(i) + "] must be an array of " +
-                            std::to_string(size) + " numbers");
+      bad_file(path, 0,
+               "states[" + std::to_string(i) + "] must be an array of " + std::to_string(size) +
+                   " numbers");
     Vector y(size);
     for (Index k = 0; k < size; ++k) {
       const auto& v = s[static_cast<std::size_t>(k)];
@@ -165,8 +168,9 @@ std::string format_reference(const ReferenceSolution& reference,
 std::string format_trace(const std::vector<TraceRecord>& trace) {
   std::string out = "t,h,error_estimate,accepted,rejected_before\n";
   for (const auto& r : trace) {
-    out += g17(r.t) + "," + g17(r.h) + "," + (std::isfinite(r.error_estimate) ? g17(r.error_estimate) : "") +
-           "," + (r.accepted ? "1" : "0") + "," + std::to_string(r.rejected_before) + "\n";
+    out += g17(r.t) + "," + g17(r.h) + "," +
+           (std::isfinite(r.error_estimate) ? g17(r.error_estimate) : "") + "," +
+           (r.accepted ? "1" : "0") + "," + std::to_string(r.rejected_before) + "\n";
   }
   return out;
 }
@@ -213,8 +217,7 @@ void draw_plot(const nlohmann::json& study, const std::string& path) {
       throw std::runtime_error("--plot: cannot write temporary files next to " + path);
     }
   }
-  const std::string command =
-      shell_join({python, script, data, image, "--format", ext}) + " 1>&2";
+  const std::string command = shell_join({python, script, data, image, "--format", ext}) + " 1>&2";
   const int status = std::system(command.c_str());
   if (status != 0 || std::rename(image.c_str(), path.c_str()) != 0) {
     cleanup();

@@ -16,6 +16,19 @@
 //   ordo run --problem membrane --param N=8 --method cvode-bdf --linsol klu --out membrane.csv
 //   ordo run --scene apps/ordo/samples/spring_pendulum.toml --method verlet --dt 1e-3 --out p.csv
 //   ordo run --problem cloth --method cvode-bdf --linsol klu
+//   ordo converge --help
+//   ordo converge --problem kepler --methods euler,midpoint,rk4 --dt0 1e-2 --levels 5
+//   ordo converge --problem harmonic --methods rk4,verlet --dt0 1e-2 --levels 7 --refine 3
+//   ordo converge --problem rope --methods fixed --dt0 1e-3 --levels 6 --reference sundials
+//   ordo converge --problem cloth --param N=8 --methods rk4 --dt0 2e-3 --reference richardson
+//   ordo converge --problem kepler --methods midpoint,rk4 --dt0 4e-2 --levels 4 --error local
+//   ordo converge --problem damped --methods rk4-adaptive,cvode-bdf --rtol0 1e-6 --format json
+//   ordo converge --problem stiff-decay --methods euler,rk4 --dts 1e-3,2e-4,1e-4,5e-5 --jobs 2
+//   ordo stability --help
+//   ordo stability --problem harmonic --param k=1e4 --methods rk4,symplectic-euler,verlet
+//   ordo stability --problem stiff-decay --methods euler,midpoint,rk4,cvode-bdf --format json
+//   ordo stability --problem cloth --param N=16 --methods rk4,verlet --sweep k=1e2:1e5:4
+//   ordo stability --scene apps/ordo/samples/spring_pendulum.toml --methods verlet --format csv
 //
 // Each line above is registered as a CTest smoke test (label apps) by apps/ordo/CMakeLists.txt,
 // which reads them from this comment; paths are relative to the repository root. Keep them real

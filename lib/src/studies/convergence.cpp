@@ -27,8 +27,9 @@ constexpr Real eps = std::numeric_limits<Real>::epsilon();
 constexpr Real floor_ulps_global = 1e3;
 /// The same for one step (local errors), whose round-off does not accumulate.
 constexpr Real floor_ulps_local = 1e2;
-/// Points within this factor of the reference's estimated error are not fitted.
-constexpr Real reference_floor_factor = 10;
+/// Points within this factor of the reference's estimated error are not fitted (the estimate is
+/// the error of the run at 10x the tolerance, so about 10x the reference's own).
+constexpr Real reference_floor_factor = 1;
 /// The reference should be this much more accurate than every error measured (else a warning).
 constexpr Real reference_margin = 100;
 /// Reference disagreement beyond amplification * (10 rtol) * scale marks ill-conditioning.
@@ -47,7 +48,7 @@ std::string num(Real x, int digits = 3) {
 /// How far a local slope may stray from the steady one and still count as asymptotic.
 constexpr Real slope_deviation = 0.2;
 /// Errors below this multiple of the floor may show round-off in their local slopes.
-constexpr Real near_floor_factor = 100;
+constexpr Real near_floor_factor = 10;
 
 Real slope(Real h0, Real e0, Real h1, Real e1) {
   if (!(e0 > 0) || !(e1 > 0) || !std::isfinite(e0) || !std::isfinite(e1) || h0 == h1) return nan;
@@ -107,8 +108,8 @@ std::string ConvergenceResult::brief_report() const {
 // ------------------------------------------------------------------------------------ the fit
 
 OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
-                   std::vector<std::string> pre_excluded, Real machine_floor,
-                   Real reference_floor, Real scale, bool detect_pre_asymptotic) {
+                   std::vector<std::string> pre_excluded, Real machine_floor, Real reference_floor,
+                   Real scale, bool detect_pre_asymptotic) {
   const std::size_t n = h.size();
   if (error.size() != n) throw std::invalid_argument("fit_order: h and error differ in length");
   OrderFit fit;
@@ -133,7 +134,8 @@ OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
       why = e == 0 ? "error is exactly 0: at the round-off floor"
                    : "at the round-off floor (error <= " + num(machine_floor) + ")";
     } else if (e <= reference_floor) {
-      why = "within 10x of the reference's own error (error <= " + num(reference_floor) + ")";
+      why =
+          "at the reference's accuracy (error <= its estimated error " + num(reference_floor) + ")";
     } else if (e >= scale) {
       why = "no correct digit: error >= the solution's size " + num(scale) +
             " (unstable or unresolved step)";
@@ -153,8 +155,8 @@ OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
     const Real s_prev = seg(a, b), s_last = seg(b, c);
     if (!(std::isfinite(s_prev) && std::isfinite(s_last))) break;
     if (!(s_last < s_prev - slope_deviation && error[c] <= near_floor)) break;
-    fit.excluded[c] = "approaching the round-off floor: the local slope falls from " +
-                      num(s_prev) + " to " + num(s_last);
+    fit.excluded[c] = "approaching the round-off floor: the local slope falls from " + num(s_prev) +
+                      " to " + num(s_last);
     cand.pop_back();
   }
 
@@ -170,15 +172,15 @@ OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
         steady.push_back(s);
         continue;
       }
-      const Real ref = std::accumulate(steady.begin(), steady.end(), 0.0) /
-                       static_cast<Real>(steady.size());
+      const Real ref =
+          std::accumulate(steady.begin(), steady.end(), 0.0) / static_cast<Real>(steady.size());
       if (std::abs(s - ref) <= slope_deviation) {
         steady.push_back(s);
         continue;
       }
       for (std::size_t k = 0; k <= j; ++k)
-        fit.excluded[cand[k]] = "pre-asymptotic: the local slope " + num(s) +
-                                " is far from the steady " + num(ref);
+        fit.excluded[cand[k]] =
+            "pre-asymptotic: the local slope " + num(s) + " is far from the steady " + num(ref);
       fit.pre_asymptotic = true;
       cand.erase(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(j + 1));
       break;
@@ -242,7 +244,10 @@ class StudyObserver final : public Observer {
  public:
   StudyObserver(const Problem& problem, const ReferenceSolution* reference, Integrator& integrator,
                 std::vector<TraceRecord>* trace)
-      : problem_(problem), reference_(reference), integrator_(integrator), trace_(trace),
+      : problem_(problem),
+        reference_(reference),
+        integrator_(integrator),
+        trace_(trace),
         y_ref_(problem.system->size()) {}
   std::vector<std::int64_t> record_steps;  ///< fixed step: record after these step counts
   std::size_t next = 0;
@@ -339,7 +344,8 @@ void Study::check_inputs() {
   if (kind == ReferenceKind::file && !file_reference_)
     throw InputError("--reference: no reference file given");
   if (kind == ReferenceKind::richardson && norm_ == ErrorNorm::max_times)
-    throw InputError("--norm max-times: not with --reference richardson (it extrapolates t_end only)");
+    throw InputError(
+        "--norm max-times: not with --reference richardson (it extrapolates t_end only)");
 
   bool any_fixed = false, any_adaptive = false;
   for (const auto& name : options_.methods) {
@@ -479,17 +485,18 @@ void Study::make_reference() {
   }
   // The solution's size, for the floors.
   Vector y_end = problem_.y0;
-  if (options_.reference.kind != ReferenceKind::richardson)
-    reference_.state(problem_.t_end, y_end);
-  Real size = std::max(problem_.y0.cwiseAbs().maxCoeff(), y_end.cwiseAbs().maxCoeff());
+  if (options_.reference.kind != ReferenceKind::richardson) reference_.state(problem_.t_end, y_end);
+  // positions only for the particle-position measure (y = [x; v])
+  const Index n_size = norm_ == ErrorNorm::position ? y_end.size() / 2 : y_end.size();
+  Real size = std::max(problem_.y0.head(n_size).cwiseAbs().maxCoeff(),
+                       y_end.head(n_size).cwiseAbs().maxCoeff());
   if (norm_ == ErrorNorm::wrms) size = 1;  // its weights make it relative
   scale_ = size > 0 && std::isfinite(size) ? size : 1;
   machine_floor_ =
       (options_.error == ErrorKind::local ? floor_ulps_local : floor_ulps_global) * eps * scale_;
   const Real acc = reference_.accuracy().get(norm_);
-  reference_floor_ = options_.error == ErrorKind::global && std::isfinite(acc)
-                         ? reference_floor_factor * acc
-                         : 0;
+  reference_floor_ =
+      options_.error == ErrorKind::global && std::isfinite(acc) ? reference_floor_factor * acc : 0;
 }
 
 Vector Study::local_start_state(const Run& run) const {
@@ -601,9 +608,9 @@ RunOutput Study::execute_global(const Run& run) const {
   p.failed_steps = s.failed_steps;
   p.rhs_evals = s.rhs_evals;
   p.wall_s = s.wall_s;
-  p.h = run.adaptive ? (problem_.t_end - problem_.t0) / static_cast<Real>(std::max<std::int64_t>(
-                                                             s.steps, 1))
-                     : run.h;
+  p.h = run.adaptive
+            ? (problem_.t_end - problem_.t0) / static_cast<Real>(std::max<std::int64_t>(s.steps, 1))
+            : run.h;
   if (rr.diverged) {
     p.diverged = true;
     p.excluded = "unstable: " + rr.message;
@@ -683,8 +690,8 @@ void Study::richardson(MethodConvergence& m, const std::vector<std::size_t>& run
   if (!std::isfinite(p_hat))
     m.note = "the self-convergence order is undefined; extrapolated with the expected order";
   m.extrapolated = richardson_extrapolate(yb, yc, hb, hc, p);
-  for (std::size_t i : ok) outputs_[i].point.errors = final_errors(problem_, outputs_[i].y_end,
-                                                                   m.extrapolated);
+  for (std::size_t i : ok)
+    outputs_[i].point.errors = final_errors(problem_, outputs_[i].y_end, m.extrapolated);
 }
 
 void Study::assess(MethodConvergence& m) {
@@ -706,9 +713,13 @@ void Study::assess(MethodConvergence& m) {
   }
   m.fitted_points = fit.used;
   if (result_.ill_conditioned) {
+    for (auto& p : m.points)
+      if (p.excluded.empty()) p.excluded = "ill-conditioned problem: the reference is not trusted";
+    m.fitted_points = 0;
     m.verdict = "ill-conditioned";
-    m.note = "the problem amplifies perturbations at this setting (the two references disagree); "
-             "no order is fitted";
+    m.note =
+        "the problem amplifies perturbations at this setting (the two references disagree); "
+        "no order is fitted";
     return;
   }
   m.observed_order = fit.order;
@@ -763,8 +774,9 @@ void Study::assess(MethodConvergence& m) {
     m.verdict = "exact";
     m.observed_order = nan;
     m.constant = nan;
-    m.note = "exact to round-off: every error is at the round-off floor (the method integrates "
-             "this problem exactly)";
+    m.note =
+        "exact to round-off: every error is at the round-off floor (the method integrates "
+        "this problem exactly)";
     return;
   }
   if (fit.used < 2 || !std::isfinite(fit.order)) {
@@ -776,7 +788,8 @@ void Study::assess(MethodConvergence& m) {
       unstable += p.diverged || starts_with(p.excluded, "no correct digit");
       pre_asym += starts_with(p.excluded, "pre-asymptotic");
       floor += starts_with(p.excluded, "at the round-off") ||
-               starts_with(p.excluded, "within 10x") || starts_with(p.excluded, "approaching");
+               starts_with(p.excluded, "at the reference") ||
+               starts_with(p.excluded, "approaching");
     }
     std::ostringstream s;
     s << "fewer than two points in the asymptotic range (" << unstable << " unstable or "
@@ -785,12 +798,18 @@ void Study::assess(MethodConvergence& m) {
     m.note = s.str();
     return;
   }
-  if (fit.used == 2 && fit.pre_asymptotic) {
+  // Two points give one slope, which cannot show that it is steady: if the coarser points were
+  // unstable or pre-asymptotic, the finest pair may be too.
+  bool coarse_cut = fit.pre_asymptotic;
+  for (const auto& p : m.points) {
+    if (p.excluded.empty()) break;
+    coarse_cut = true;
+  }
+  if (fit.used == 2 && coarse_cut) {
     m.verdict = "pre-asymptotic";
-    m.note = "the local slope is still changing at the finest levels (" +
-             num(fit.order) +
-             " at the finest pair, the coarser ones differ): no steady order yet; refine the "
-             "sweep (smaller --dt0 or more --levels)";
+    m.note = "only the finest pair is usable and its slope " + num(fit.order) +
+             " cannot be shown to be steady (the coarser points are unstable or "
+             "pre-asymptotic): no order yet; refine the sweep (smaller --dt0 or more --levels)";
     m.observed_order = nan;
     m.constant = nan;
     return;
@@ -870,15 +889,14 @@ ConvergenceResult Study::run() {
     if (std::isfinite(acc) && std::isfinite(e_min) && acc * reference_margin > e_min) {
       result_.warnings.push_back("the reference's estimated error " + num(acc) +
                                  " is not 100x below the smallest error " + num(e_min) + " (" +
-                                 where + "); points within 10x of it are not fitted");
+                                 where + "); points at or below it are not fitted");
       const Real tol_scale = 10 * options_.reference.rtol * scale_;
       if (options_.reference.kind == ReferenceKind::sundials &&
           acc > ill_conditioning_amplification * tol_scale) {
         result_.ill_conditioned = true;
         result_.warnings.push_back(
             "ill-conditioned: the references at rtol " + num(options_.reference.rtol) +
-            " and 10x that disagree by " + num(acc) + ", " +
-            num(acc / tol_scale, 2) +
+            " and 10x that disagree by " + num(acc) + ", " + num(acc / tol_scale, 2) +
             " times their tolerance; the problem amplifies round-off at this setting, so no "
             "method can be measured against any reference (see docs/problems.md); shorten "
             "--t-end or choose a smaller or better conditioned problem");
@@ -892,17 +910,17 @@ ConvergenceResult Study::run() {
     for (const auto& m : result_.methods)
       if (m.extrapolated.size()) {
         result_.reference_solution = ReferenceSolution::from_states(
-            ReferenceKind::richardson, "richardson extrapolation of " + m.method,
-            {problem_.t_end}, {m.extrapolated});
+            ReferenceKind::richardson, "richardson extrapolation of " + m.method, {problem_.t_end},
+            {m.extrapolated});
         break;
       }
   } else {
     std::vector<Real> times = reference_times();
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
-    result_.reference_solution =
-        reference_.is_exact() ? reference_.materialized(times, problem_.system->size())
-                              : reference_;
+    result_.reference_solution = reference_.is_exact()
+                                     ? reference_.materialized(times, problem_.system->size())
+                                     : reference_;
   }
   return std::move(result_);
 }

@@ -70,8 +70,7 @@ ErrorMeasures final_errors(const Problem& problem, ConstVectorRef y, ConstVector
 }
 
 ErrorNorm default_norm(const Problem& problem) {
-  return problem.measure == ErrorMeasure::particle_position ? ErrorNorm::position
-                                                            : ErrorNorm::max;
+  return problem.measure == ErrorMeasure::particle_position ? ErrorNorm::position : ErrorNorm::max;
 }
 
 }  // namespace ordo

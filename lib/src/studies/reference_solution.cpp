@@ -40,7 +40,8 @@ bool ReferenceOptions::is_valid(std::string* why) const {
       if (m.name == method) info = &m;
     if (!info) return fail("--reference-method: unknown method '" + method + "'");
     if (!info->adaptive)
-      return fail("--reference-method: " + method + " is a fixed-step method; give an adaptive one");
+      return fail("--reference-method: " + method +
+                  " is a fixed-step method; give an adaptive one");
   }
   if (!(std::isfinite(rtol) && rtol > 0)) return fail("--reference-rtol: must be > 0");
   if (!(std::isfinite(atol) && atol >= 0)) return fail("--reference-atol: must be >= 0");
@@ -144,13 +145,29 @@ std::vector<Real> clean_times(std::vector<Real> times, Real t0, Real t_end) {
   return out;
 }
 
+/// y0 perturbed by a deterministic pattern of relative size rel (absolute abs where y0 is 0):
+/// u_i in [-1, 1] from a fixed hash of i, so runs are reproducible and symmetric scenes lose
+/// their symmetry (a perturbation that keeps a symmetry cannot excite an unstable asymmetric mode).
+Vector perturbed(ConstVectorRef y0, Real rel, Real abs) {
+  Vector y = y0;
+  for (Index i = 0; i < y.size(); ++i) {
+    const Real u = 2 * (std::sin(12.9898 * static_cast<Real>(i + 1)) * 43758.5453 -
+                        std::floor(std::sin(12.9898 * static_cast<Real>(i + 1)) * 43758.5453)) -
+                   1;
+    y[i] += u * std::max(rel * std::abs(y0[i]), abs);
+  }
+  return y;
+}
+
 std::vector<Vector> run_reference(const Problem& problem, const std::string& method,
-                                  IntegratorOptions options, const std::vector<Real>& times) {
+                                  IntegratorOptions options, const std::vector<Real>& times,
+                                  bool perturb) {
   std::vector<Vector> states;
   states.reserve(times.size());
   try {
     const auto integrator = make_integrator(method, options);
-    integrator->init(*problem.system, problem.t0, problem.y0);
+    integrator->init(*problem.system, problem.t0,
+                     perturb ? perturbed(problem.y0, options.rtol, options.atol) : problem.y0);
     for (Real t : times) {
       integrator->advance_to(t);
       if (!integrator->state().allFinite())
@@ -198,13 +215,13 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
     std::exception_ptr failure;
     std::thread worker([&] {
       try {
-        loose_states = run_reference(problem, options.method, loose, times);
+        loose_states = run_reference(problem, options.method, loose, times, true);
       } catch (...) {
         failure = std::current_exception();
       }
     });
     try {
-      tight_states = run_reference(problem, options.method, tight, times);
+      tight_states = run_reference(problem, options.method, tight, times, false);
     } catch (...) {
       worker.join();
       throw;
@@ -212,8 +229,8 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
     worker.join();
     if (failure) std::rethrow_exception(failure);
   } else {
-    tight_states = run_reference(problem, options.method, tight, times);
-    loose_states = run_reference(problem, options.method, loose, times);
+    tight_states = run_reference(problem, options.method, tight, times, false);
+    loose_states = run_reference(problem, options.method, loose, times, true);
   }
 
   ErrorMeasures accuracy = final_errors(problem, loose_states.back(), tight_states.back());
@@ -224,7 +241,7 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
 
   std::string description = options.method + " rtol " + format_number(tight.rtol) + " atol " +
                             format_number(tight.atol) + " (checked against rtol " +
-                            format_number(loose.rtol) + ")";
+                            format_number(loose.rtol) + " from a perturbed y0)";
   ReferenceSolution r = ReferenceSolution::from_states(
       ReferenceKind::sundials, std::move(description), std::move(times), std::move(tight_states));
   r.set_accuracy(accuracy);
@@ -235,7 +252,8 @@ Real richardson_order(Real h0, Real h1, Real h2, Real d01, Real d12) {
   if (!(d01 > 0) || !(d12 > 0) || !std::isfinite(d01) || !std::isfinite(d12)) return NAN;
   if (!(h0 > h1 && h1 > h2 && h2 > 0)) return NAN;
   const Real target = std::log(d01 / d12);
-  // g(p) = log((h0^p - h1^p) / (h1^p - h2^p)), increasing in p; scaled by h1 to avoid under/overflow
+  // g(p) = log((h0^p - h1^p) / (h1^p - h2^p)), increasing in p; scaled by h1 to avoid
+  // under/overflow
   auto g = [&](Real p) {
     const Real a = std::pow(h0 / h1, p), c = std::pow(h2 / h1, p);
     return std::log((a - 1) / (1 - c));

@@ -27,7 +27,8 @@ std::string_view to_string(ErrorKind kind);
 struct TraceRecord {
   Real t = 0;  ///< start of the attempted step
   Real h = 0;  ///< its size
-  Real error_estimate = ErrorMeasures::none;  ///< the controller's error (accept when <= 1); NaN if none
+  Real error_estimate =
+      ErrorMeasures::none;  ///< the controller's error (accept when <= 1); NaN if none
   bool accepted = true;
   std::int64_t rejected_before = 0;  ///< rejected attempts reported only as counts (SUNDIALS)
 };
@@ -35,15 +36,15 @@ struct TraceRecord {
 /// @brief What a convergence study does.
 struct ConvergenceOptions {
   std::vector<std::string> methods;  ///< registry names, in report order
-  std::vector<Real> steps;       ///< fixed-step methods: the requested steps h (any order)
-  std::vector<Real> tolerances;  ///< adaptive methods: rtol of each run
-  Real atol_ratio = 1;           ///< adaptive methods: atol = atol_ratio * rtol
-  std::optional<Real> t_end;     ///< replaces the problem's t_end
-  ReferenceOptions reference;    ///< kind, and the SUNDIALS settings
+  std::vector<Real> steps;           ///< fixed-step methods: the requested steps h (any order)
+  std::vector<Real> tolerances;      ///< adaptive methods: rtol of each run
+  Real atol_ratio = 1;               ///< adaptive methods: atol = atol_ratio * rtol
+  std::optional<Real> t_end;         ///< replaces the problem's t_end
+  ReferenceOptions reference;        ///< kind, and the SUNDIALS settings
   ErrorKind error = ErrorKind::global;
-  std::optional<ErrorNorm> norm;  ///< the fitted measure; default: default_norm(problem)
-  Real order_tol = 0.15;          ///< verdict pass when |observed - expected| <= order_tol
-  int output_times = 10;          ///< number of output times for ErrorNorm::max_times (>= 1)
+  std::optional<ErrorNorm> norm;    ///< the fitted measure; default: default_norm(problem)
+  Real order_tol = 0.15;            ///< verdict pass when |observed - expected| <= order_tol
+  int output_times = 10;            ///< number of output times for ErrorNorm::max_times (>= 1)
   std::optional<Real> local_start;  ///< start of the local-error steps; default t0 + (t_end-t0)/3
   int jobs = 1;                     ///< threads (runs are independent; results do not depend on it)
   /// Called after each finished run with (done, total), serialised by the study.
@@ -57,7 +58,7 @@ struct ConvergenceOptions {
 
 /// @brief One run of a study.
 struct ConvergencePoint {
-  Real h = 0;          ///< the step actually used (fixed) or the mean step t_span / steps (adaptive)
+  Real h = 0;  ///< the step actually used (fixed) or the mean step t_span / steps (adaptive)
   Real requested_h = ErrorMeasures::none;  ///< the step asked for (fixed-step methods)
   Real tolerance = ErrorMeasures::none;    ///< rtol (adaptive methods)
   ErrorMeasures errors;                    ///< every measure
@@ -83,12 +84,12 @@ struct MethodConvergence {
   /// "pre-asymptotic" (the local slope is still changing at the finest levels), "no-fit"
   /// (fewer than two points in the asymptotic range), "ill-conditioned".
   std::string verdict;
-  std::string note;  ///< why, in one sentence
+  std::string note;                      ///< why, in one sentence
   std::vector<ConvergencePoint> points;  ///< coarse to fine
   int fitted_points = 0;
   Real self_convergence_order = ErrorMeasures::none;  ///< richardson: p from the finest three
   Real tolerance_slope = ErrorMeasures::none;  ///< adaptive: slope of log error over log rtol
-  Vector extrapolated;  ///< richardson: the extrapolated final state
+  Vector extrapolated;                         ///< richardson: the extrapolated final state
 
   /// One line: "rk4: expected 4, observed 4.01 (5 of 5 points), pass".
   std::string brief_report() const;
@@ -102,7 +103,7 @@ struct ConvergenceResult {
   ErrorNorm norm = ErrorNorm::max;
   ErrorKind error = ErrorKind::global;
   Real t0 = 0, t_end = 1;
-  Real error_floor = 0;          ///< round-off floor 1e3 eps scale of the fitted measure
+  Real error_floor = 0;              ///< round-off floor 1e3 eps scale of the fitted measure
   ErrorMeasures reference_accuracy;  ///< estimated error of the reference
   bool ill_conditioned = false;
   std::vector<std::string> warnings;
@@ -119,7 +120,7 @@ struct OrderFit {
   Real order = ErrorMeasures::none;
   Real constant = ErrorMeasures::none;
   int used = 0;
-  bool all_at_floor = false;  ///< every point not excluded beforehand is at the round-off floor
+  bool all_at_floor = false;    ///< every point not excluded beforehand is at the round-off floor
   bool pre_asymptotic = false;  ///< some coarse points were cut as pre-asymptotic
   std::vector<std::string> excluded;  ///< per point: "" (used) or the reason
   std::vector<Real> local_slopes;     ///< per point: slope to the previous (coarser) point
@@ -135,8 +136,8 @@ struct OrderFit {
 /// @param[in] detect_pre_asymptotic cut coarse points whose local slope leaves the steady one
 ///            (off for variable-order methods, whose slope over the mean step is not a constant)
 OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
-                   std::vector<std::string> pre_excluded, Real machine_floor,
-                   Real reference_floor, Real scale, bool detect_pre_asymptotic = true);
+                   std::vector<std::string> pre_excluded, Real machine_floor, Real reference_floor,
+                   Real scale, bool detect_pre_asymptotic = true);
 
 /// @brief Runs a convergence study.
 /// @param[in] problem the problem (its t_end is replaced by options.t_end if given)

@@ -30,7 +30,7 @@ struct ReferenceOptions {
   ReferenceKind kind = ReferenceKind::analytic;
   std::string method = "cvode-bdf";  ///< any adaptive method of the registry
   Real rtol = 1e-12;                 ///< relative tolerance of the reference run
-  Real atol = 0;      ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
+  Real atol = 0;       ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
   std::string linsol;  ///< linear solver of an implicit method ("" = the method's default)
 
   /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
@@ -85,7 +85,10 @@ class ReferenceSolution {
 /// @brief A SUNDIALS reference at the given times, and its check.
 ///
 /// Runs options.method at options.rtol and at 10 rtol (on two threads when parallel is true),
-/// landing exactly on every time (stop times, nothing interpolated). The returned reference is the
+/// landing exactly on every time (stop times, nothing interpolated). The check run also starts
+/// from y0 perturbed by a fixed pattern of relative size 10 rtol (absolute 10 atol), so that a
+/// problem that amplifies perturbations (an unstable, symmetry-breaking mode) shows it even where
+/// the solver's own errors keep a symmetry. The returned reference is the
 /// tight run; its accuracy() is the difference between the two runs, per measure (max, wrms and
 /// position at t_end; max_times the largest difference under the problem's measure over all
 /// times), a conservative estimate of the reference's error (tolerance proportionality makes the
