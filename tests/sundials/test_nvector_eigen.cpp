@@ -156,8 +156,8 @@ BOOST_FIXTURE_TEST_CASE(standard_ops_match_nvector_serial, Fixture) {
   BOOST_TEST(close(N_VWrmsNormMask(S(0), S(1), S(2)), N_VWrmsNormMask(O(0), O(1), O(2))));
   BOOST_TEST(close(N_VWSqrSumLocal(S(0), S(1)), N_VWSqrSumLocal(O(0), O(1))));
   BOOST_TEST(close(N_VWSqrSumMaskLocal(S(0), S(1), S(2)), N_VWSqrSumMaskLocal(O(0), O(1), O(2))));
-  BOOST_TEST(close(N_VDotProdLocal(S(0), S(1)), N_VDotProdLocal(O(0), O(1)),
-                   norm2(S(0)) * norm2(S(1))));
+  BOOST_TEST(
+      close(N_VDotProdLocal(S(0), S(1)), N_VDotProdLocal(O(0), O(1)), norm2(S(0)) * norm2(S(1))));
   BOOST_TEST(N_VMaxNormLocal(S(0)) == N_VMaxNormLocal(O(0)));
   BOOST_TEST(N_VMinLocal(S(0)) == N_VMinLocal(O(0)));
 }
@@ -307,7 +307,7 @@ BOOST_AUTO_TEST_CASE(integrations_give_the_same_counters_and_end_states) {
     const char* method;
     const char* linsol;
   };
-  const Case cases[] = {{"arkode-erk", ""},    {"cvode-bdf", "gmres"},  {"cvode-bdf", "klu"},
+  const Case cases[] = {{"arkode-erk", ""},     {"cvode-bdf", "gmres"},  {"cvode-bdf", "klu"},
                         {"cvode-bdf", "dense"}, {"arkode-dirk", "band"}, {"arkode-imex", "klu"}};
   for (const Case& c : cases) {
     IntegratorOptions options;

@@ -29,8 +29,8 @@ struct Case {
   Real t_end;
 };
 
-const Case cases[] = {{"arkode-erk", "", 0.01}, {"cvode-bdf", "gmres", 0.01},
-                      {"cvode-bdf", "klu", 0.01}};
+const Case cases[] = {
+    {"arkode-erk", "", 0.01}, {"cvode-bdf", "gmres", 0.01}, {"cvode-bdf", "klu", 0.01}};
 
 Vector run_once(const Case& c, sd::NVectorKind kind, ordo::IntegrationStats* stats) {
   sd::set_nvector_kind(kind);
@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
     const std::string name = c.method + (c.linsol.empty() ? "" : "+" + c.linsol);
     for (const auto kind : {sd::NVectorKind::ordo, sd::NVectorKind::serial}) {
       const std::string tag = kind == sd::NVectorKind::ordo ? "/ordo" : "/serial";
-      benchmark::RegisterBenchmark((name + tag).c_str(),
-                                   [c, kind](benchmark::State& s) { integrate(s, c, kind); })
-          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark((name + tag).c_str(), [c, kind](benchmark::State& s) {
+        integrate(s, c, kind);
+      })->Unit(benchmark::kMillisecond);
     }
   }
   benchmark::RunSpecifiedBenchmarks();

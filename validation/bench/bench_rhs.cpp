@@ -51,9 +51,7 @@ struct Variant {
   bool general;  ///< ForcePath::general instead of the stencil runs
 };
 
-Variant variant(std::int64_t code) {
-  return {(code & 1) != 0, (code & 2) != 0, (code & 4) != 0};
-}
+Variant variant(std::int64_t code) { return {(code & 1) != 0, (code & 2) != 0, (code & 4) != 0}; }
 
 ordo::MassSpringSystem membrane_system(Index n, const Variant& v) {
   ordo::MembraneParams p;
@@ -90,14 +88,14 @@ RhsBytes rhs_bytes(const ordo::MassSpringSystem& sys) {
                               48.0 * static_cast<double>(sys.stencil_runs());
   bool uniform = true;
   for (const Index p : sys.free_particles()) {
-    uniform = uniform && sys.scene().particles[static_cast<std::size_t>(p)].mass ==
-                             sys.scene().particles[static_cast<std::size_t>(
-                                                       sys.free_particles().front())]
-                                 .mass;
+    uniform =
+        uniform &&
+        sys.scene().particles[static_cast<std::size_t>(p)].mass ==
+            sys.scene().particles[static_cast<std::size_t>(sys.free_particles().front())].mass;
   }
   const double mass_bytes = uniform ? 0.0 : 8 * nf;
-  return {state_bytes, spring_bytes + mass_bytes, state_bytes + spring_bytes + mass_bytes,
-          ff + fp, sys.stencil_springs()};
+  return {state_bytes, spring_bytes + mass_bytes, state_bytes + spring_bytes + mass_bytes, ff + fp,
+          sys.stencil_springs()};
 }
 
 /// Args: N, variant code (1: damped, 2: drag, 4: general path).

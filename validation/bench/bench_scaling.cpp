@@ -27,9 +27,9 @@ void set_counters(benchmark::State& state, std::int64_t n, const ordo::Problem& 
   state.counters["particles"] = static_cast<double>(p.system->size() / 6);
   state.counters["unknowns"] = static_cast<double>(p.system->size());
   state.counters["steps"] = static_cast<double>(steps);
-  state.counters["s_per_step"] = benchmark::Counter(
-      static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
-                                      benchmark::Counter::kInvert);
+  state.counters["s_per_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
 }
 
 constexpr Real rk4_h = 1e-5;  // stable up to N = 256 (omega_max ~ 90 N)
@@ -49,7 +49,7 @@ void rk4(benchmark::State& state) {
   set_counters(state, n, p, integrator.stats().steps);
 }
 
-constexpr Real cvode_t_end = 0.01;
+constexpr Real cvode_t_end = 0.002;  // 20-40 steps: N = 256 (390k unknowns) stays affordable
 
 void cvode_klu(benchmark::State& state) {
   const std::int64_t n = state.range(0);

@@ -97,8 +97,8 @@ int main() {
     JacobianSpy spy(*p.system);
     auto integrator = make_integrator("cvode-bdf", options);
     integrator->init(spy, 0.0, p.y0);
-    integrator->advance_to(1e-4);
-    std::printf("%-18s %8ld %10ld %14ld  (implicit, for comparison)\n", "cvode-bdf+klu",
+    integrator->step(1e-4);  // one step: the Jacobian, its SUNDIALS copy and one factorisation
+    std::printf("%-18s %8ld %10ld %14ld  (implicit, one step, for comparison)\n", "cvode-bdf+klu",
                 spy.pattern_calls(), spy.jacobian_calls(), peak_rss_kb());
   }
   const long implicit_kb = peak_rss_kb();
@@ -109,8 +109,8 @@ int main() {
   std::printf("Jacobian: %ld nonzeros, %.0f kB as CSC (values + row indices)\n",
               static_cast<long>(pattern.nonZeros()), jacobian_kb);
   const long explicit_growth = explicit_kb - start_kb;
-  std::printf("peak RSS growth: explicit runs %ld kB, cvode-bdf+klu %ld kB more\n",
-              explicit_growth, implicit_kb - explicit_kb);
+  std::printf("peak RSS growth: explicit runs %ld kB, cvode-bdf+klu %ld kB more\n", explicit_growth,
+              implicit_kb - explicit_kb);
   if (static_cast<double>(explicit_growth) > jacobian_kb / 4) {
     std::printf("FAIL: explicit runs grew the peak by more than a quarter of the Jacobian\n");
     ok = false;

@@ -209,21 +209,20 @@ void MassSpringSystem::add_run_forces(const SpringRun* runs, std::size_t n_runs,
   // Split into short loops over L1-resident buffers so that each vectorises: the differences
   // (stride-3 loads), the square roots, then magnitudes and force vectors, then two contiguous
   // updates of f.
-  alignas(64) Real dx[run_piece], dy[run_piece], dz[run_piece];
+  alignas(64) Real d[3 * run_piece];  // x_b - x_a, interleaved as x
+  alignas(64) Real w[3 * run_piece];  // (v_b - v_a) * d, componentwise, when damped
   alignas(64) Real len[run_piece];
-  alignas(64) Real dot[run_piece];  // (v_b - v_a).d when damped
+  alignas(64) Real scale[run_piece];
   alignas(64) Real F[3 * run_piece];
   for (std::size_t r = 0; r < n_runs; ++r) {
     const SpringRun& run = runs[r];
     const Index m = run.count;
+    const Index m3 = 3 * m;
     const Real* xa = x + run.a0;
     const Real* xb = xa + run.offset;
+    for (Index i = 0; i < m3; ++i) d[i] = xb[i] - xa[i];
     for (Index s = 0; s < m; ++s) {
-      const Index i = 3 * s;
-      dx[s] = xb[i] - xa[i];
-      dy[s] = xb[i + 1] - xa[i + 1];
-      dz[s] = xb[i + 2] - xa[i + 2];
-      len[s] = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
+      len[s] = d[3 * s] * d[3 * s] + d[3 * s + 1] * d[3 * s + 1] + d[3 * s + 2] * d[3 * s + 2];
     }
     sqrt_in_place(len, m);
     const Real k = run.k;
@@ -231,33 +230,25 @@ void MassSpringSystem::add_run_forces(const SpringRun* runs, std::size_t n_runs,
     if (damped) {
       const Real* va = v + run.a0;
       const Real* vb = va + run.offset;
-      for (Index s = 0; s < m; ++s) {
-        const Index i = 3 * s;
-        dot[s] = (vb[i] - va[i]) * dx[s] + (vb[i + 1] - va[i + 1]) * dy[s] +
-                 (vb[i + 2] - va[i + 2]) * dz[s];
-      }
+      for (Index i = 0; i < m3; ++i) w[i] = (vb[i] - va[i]) * d[i];
       const Real c = run.c;
       for (Index s = 0; s < m; ++s) {
         const Real inv_len = 1 / len[s];
-        const Real mag = k * (len[s] - rest) + c * inv_len * dot[s];
-        const Real scale = mag * inv_len;
-        F[3 * s] = scale * dx[s];
-        F[3 * s + 1] = scale * dy[s];
-        F[3 * s + 2] = scale * dz[s];
+        const Real dot = w[3 * s] + w[3 * s + 1] + w[3 * s + 2];
+        scale[s] = (k * (len[s] - rest) + c * inv_len * dot) * inv_len;
       }
     } else {
-      for (Index s = 0; s < m; ++s) {
-        const Real inv_len = 1 / len[s];
-        const Real scale = k * (len[s] - rest) * inv_len;
-        F[3 * s] = scale * dx[s];
-        F[3 * s + 1] = scale * dy[s];
-        F[3 * s + 2] = scale * dz[s];
-      }
+      for (Index s = 0; s < m; ++s) scale[s] = k * (len[s] - rest) * (1 / len[s]);
+    }
+    for (Index s = 0; s < m; ++s) {
+      F[3 * s] = scale[s] * d[3 * s];
+      F[3 * s + 1] = scale[s] * d[3 * s + 1];
+      F[3 * s + 2] = scale[s] * d[3 * s + 2];
     }
     Real* fa = f + run.a0;
     Real* fb = fa + run.offset;
-    for (Index i = 0; i < 3 * m; ++i) fa[i] += F[i];
-    for (Index i = 0; i < 3 * m; ++i) fb[i] -= F[i];
+    for (Index i = 0; i < m3; ++i) fa[i] += F[i];
+    for (Index i = 0; i < m3; ++i) fb[i] -= F[i];
   }
 }
 
@@ -321,20 +312,34 @@ void MassSpringSystem::add_spring_forces(const Real* x, const Real* v, Real* f) 
   }
 }
 
-void MassSpringSystem::spring_forces(const Real* x, const Real* v, Real* f) const {
-  std::fill(f, f + 3 * free_count(), Real(0));
+template <class Finish>
+void MassSpringSystem::spring_forces(const Real* x, const Real* v, Real* f,
+                                     const Finish& finish) const {
+  const Index n3 = dofs();
+  std::fill(f, f + n3, Real(0));
   if (damped_) {
-    add_run_forces(runs_.data(), runs_.size(), true, x, v, f);
     add_spring_forces<true>(x, v, f);
   } else {
-    add_run_forces(runs_.data(), runs_.size(), false, x, v, f);
     add_spring_forces<false>(x, v, f);
   }
+  // Runs in increasing a0 touch only f[a0, ...): once the runs before a0 are done, f[0, a0) is
+  // final and is finished while it is still in cache (no separate pass over the arrays).
+  constexpr Index min_finish = 3 * 64;
+  Index done = 0;
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    add_run_forces(runs_.data() + r, 1, damped_, x, v, f);
+    const Index next = r + 1 < runs_.size() ? runs_[r + 1].a0 : n3;
+    if (next - done >= min_finish) {
+      finish(done, next);
+      done = next;
+    }
+  }
+  if (done < n3) finish(done, n3);
 }
 
-void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) const {
-  spring_forces(x, v, a);
-  const Index nf = free_count();
+void MassSpringSystem::finish_accelerations(Index i0, Index i1, const Real* v, Real* a) const {
+  const Index p0 = i0 / 3;
+  const Index p1 = i1 / 3;
   const Real* im = inv_mass_.data();
   const Real gx = gravity_[0];
   const Real gy = gravity_[1];
@@ -343,7 +348,7 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
     const Real s = uniform_inv_mass_;
     if (drag_ > 0) {
       const Real sd = drag_ * s;
-      for (Index i = 0; i < nf; ++i) {
+      for (Index i = p0; i < p1; ++i) {
         Real* ai = a + 3 * i;
         const Real* vi = v + 3 * i;
         ai[0] = ai[0] * s + gx - sd * vi[0];
@@ -351,7 +356,7 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
         ai[2] = ai[2] * s + gz - sd * vi[2];
       }
     } else {
-      for (Index i = 0; i < nf; ++i) {
+      for (Index i = p0; i < p1; ++i) {
         Real* ai = a + 3 * i;
         ai[0] = ai[0] * s + gx;
         ai[1] = ai[1] * s + gy;
@@ -361,7 +366,7 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
     return;
   }
   if (drag_ > 0) {
-    for (Index i = 0; i < nf; ++i) {
+    for (Index i = p0; i < p1; ++i) {
       const Real s = im[i];
       const Real sd = drag_ * s;
       Real* ai = a + 3 * i;
@@ -371,7 +376,7 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
       ai[2] = ai[2] * s + gz - sd * vi[2];
     }
   } else {
-    for (Index i = 0; i < nf; ++i) {
+    for (Index i = p0; i < p1; ++i) {
       const Real s = im[i];
       Real* ai = a + 3 * i;
       ai[0] = ai[0] * s + gx;
@@ -383,26 +388,35 @@ void MassSpringSystem::accelerations(const Real* x, const Real* v, Real* a) cons
 
 void MassSpringSystem::rhs(Real, ConstVectorRef y, VectorRef ydot) const {
   const Index n3 = dofs();
-  ydot.head(n3) = y.tail(n3);
-  accelerations(y.data(), y.data() + n3, ydot.data() + n3);
+  const Real* x = y.data();
+  const Real* v = y.data() + n3;
+  Real* xdot = ydot.data();
+  Real* a = ydot.data() + n3;
+  spring_forces(x, v, a, [&](Index i0, Index i1) {
+    std::copy(v + i0, v + i1, xdot + i0);  // x' = v
+    finish_accelerations(i0, i1, v, a);
+  });
 }
 
 void MassSpringSystem::acceleration(Real, ConstVectorRef x, ConstVectorRef v, VectorRef a) const {
-  accelerations(x.data(), v.data(), a.data());
+  spring_forces(x.data(), v.data(), a.data(),
+                [&](Index i0, Index i1) { finish_accelerations(i0, i1, v.data(), a.data()); });
 }
 
 void MassSpringSystem::rhs_implicit(Real, ConstVectorRef y, VectorRef f_implicit) const {
   const Index n3 = dofs();
-  f_implicit.head(n3) = y.tail(n3);
+  const Real* v = y.data() + n3;
+  Real* xdot = f_implicit.data();
   Real* a = f_implicit.data() + n3;
-  spring_forces(y.data(), y.data() + n3, a);
-  const Index nf = free_count();
-  for (Index i = 0; i < nf; ++i) {
-    const Real s = inv_mass_[static_cast<std::size_t>(i)];
-    a[3 * i] *= s;
-    a[3 * i + 1] *= s;
-    a[3 * i + 2] *= s;
-  }
+  const Real* im = inv_mass_.data();
+  spring_forces(y.data(), v, a, [&](Index i0, Index i1) {
+    std::copy(v + i0, v + i1, xdot + i0);
+    for (Index i = i0 / 3; i < i1 / 3; ++i) {
+      a[3 * i] *= im[i];
+      a[3 * i + 1] *= im[i];
+      a[3 * i + 2] *= im[i];
+    }
+  });
 }
 
 void MassSpringSystem::rhs_explicit(Real, ConstVectorRef y, VectorRef f_explicit) const {

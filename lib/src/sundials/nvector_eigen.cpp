@@ -20,7 +20,7 @@ using Content = N_VectorContent_Serial;  // the same layout as NVECTOR_SERIAL's 
 using ConstMap = Eigen::Map<const Vector>;
 
 constexpr std::size_t data_alignment = 64;  // a cache line, and any SIMD width up to AVX-512
-constexpr sunindextype block = 256;        // element block of the fused combinations
+constexpr sunindextype block = 256;         // element block of the fused combinations
 
 std::atomic<NVectorKind> g_kind{NVectorKind::ordo};
 

@@ -121,14 +121,16 @@ class MassSpringSystem final : public SecondOrderSystem {
   };
   void build_runs(ForcePath path);
   /// f += the forces of the runs (compiled for several instruction sets, chosen at load time).
-  static void add_run_forces(const SpringRun* runs, std::size_t n_runs, bool damped,
-                             const Real* x, const Real* v, Real* f);
+  static void add_run_forces(const SpringRun* runs, std::size_t n_runs, bool damped, const Real* x,
+                             const Real* v, Real* f);
   template <bool Damped>
   void add_spring_forces(const Real* x, const Real* v, Real* f) const;
-  /// f = the spring forces on the free particles (3 per particle).
-  void spring_forces(const Real* x, const Real* v, Real* f) const;
-  /// a = the full accelerations (springs, gravity, drag).
-  void accelerations(const Real* x, const Real* v, Real* a) const;
+  /// f = the spring forces on the free particles (3 per particle); finish(i0, i1) is called on
+  /// consecutive ranges covering [0, 3 n) as soon as f[i0, i1) is final (still in cache).
+  template <class Finish>
+  void spring_forces(const Real* x, const Real* v, Real* f, const Finish& finish) const;
+  /// a[i0, i1) = the full accelerations (springs, gravity, drag) from the spring forces in it.
+  void finish_accelerations(Index i0, Index i1, const Real* v, Real* a) const;
   void fill_jacobian(ConstVectorRef y, SparseMatrix& J, bool with_drag) const;
 
   Scene scene_;
