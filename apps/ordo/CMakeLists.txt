@@ -14,7 +14,8 @@ add_executable(ordo_cli
   cmd_methods.cpp
   cmd_run.cpp
   cmd_converge.cpp
-  cmd_stability.cpp)
+  cmd_stability.cpp
+  cmd_bench.cpp)
 set_target_properties(ordo_cli PROPERTIES OUTPUT_NAME ordo)
 target_link_libraries(ordo_cli PRIVATE
   ordo::ordo Boost::program_options nlohmann_json::nlohmann_json ordo_warnings)
@@ -26,6 +27,17 @@ file(READ ${ordo_plot_script} ORDO_PLOT_CONVERGENCE_PY)
 configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_plot_script})
 target_sources(ordo_cli PRIVATE converge_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
+# `ordo bench`: its plotting script compiled in the same way, and the compile flags it reports.
+set(ordo_wp_script ${PROJECT_SOURCE_DIR}/validation/scripts/plot_work_precision.py)
+file(READ ${ordo_wp_script} ORDO_PLOT_WP_PY)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plot_wp_script.cpp CONTENT
+  "#include \"converge_io.hpp\"\nnamespace ordo::cli {\nconst char* const \
+plot_work_precision_script = R\"ORDO_PY(@ORDO_PLOT_WP_PY@)ORDO_PY\";\n}\n" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_wp_script})
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ordo_bt)
+target_sources(ordo_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/plot_wp_script.cpp)
+set_property(SOURCE cmd_bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  ORDO_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ordo_bt}}")
 target_include_directories(ordo_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Build information for --version and the metadata sidecars, on the one file that uses it so a

@@ -184,4 +184,23 @@ void print_help(std::ostream& out, std::string_view usage, std::string_view desc
   if (!epilogue.empty()) out << '\n' << epilogue;
 }
 
+std::optional<std::string> option_value(const boost::program_options::variables_map& vm,
+                                        const char* name) {
+  if (!vm.count(name)) return std::nullopt;
+  return vm[name].as<std::string>();
+}
+
+std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    items.push_back(text.substr(start, comma - start));
+    if (items.back().empty())
+      reject(flag, "must be a comma-separated list without empty items", text);
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
 }  // namespace ordo::cli

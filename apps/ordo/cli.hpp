@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,6 +57,13 @@ Format parse_format(const std::string& text);
 Real parse_real(std::string_view flag, const std::string& text);
 /// @brief An integer (also accepted in exponent form if integral, "1e6"); otherwise InputError.
 std::int64_t parse_integer(std::string_view flag, const std::string& text);
+
+/// The text of an option, or nothing when it was not given.
+std::optional<std::string> option_value(const boost::program_options::variables_map& vm,
+                                        const char* name);
+
+/// The items of a comma-separated list; an empty list or an empty item is rejected naming flag.
+std::vector<std::string> split_list(const std::string& flag, const std::string& text);
 
 /// @brief Throws InputError "<flag>: <requirement> (got <text>)".
 [[noreturn]] void reject(std::string_view flag, std::string_view requirement,

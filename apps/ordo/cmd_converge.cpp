@@ -76,25 +76,6 @@ po::options_description converge_options_description() {
   return o;
 }
 
-std::optional<std::string> get(const po::variables_map& vm, const char* name) {
-  if (!vm.count(name)) return std::nullopt;
-  return vm[name].as<std::string>();
-}
-
-std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
-  std::vector<std::string> items;
-  std::string item;
-  std::istringstream in(text);
-  while (std::getline(in, item, ','))
-    if (item.empty())
-      reject(flag, "must be a comma-separated list without empty items", text);
-    else
-      items.push_back(item);
-  if (items.empty() || text.back() == ',')
-    reject(flag, "must be a comma-separated list without empty items", text);
-  return items;
-}
-
 Real positive(const char* flag, const std::string& text) {
   const Real v = parse_real(flag, text);
   if (!(v > 0)) reject(flag, "must be > 0", text);
@@ -115,7 +96,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     reject("--format", "must be table, json or csv", format);
   r.problem = read_problem_spec(vm);
 
-  const auto methods = get(vm, "methods");
+  const auto methods = option_value(vm, "methods");
   if (!methods)
     throw InputError(
         "--methods: required (see `ordo methods`; `fixed` selects all "
@@ -138,17 +119,17 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   }
 
   std::int64_t levels = 5;
-  if (const auto v = get(vm, "levels")) {
+  if (const auto v = option_value(vm, "levels")) {
     levels = parse_integer("--levels", *v);
     if (levels < 2 || levels > 40) reject("--levels", "must be an integer in [2, 40]", *v);
   }
   Real refine = 2;
-  if (const auto v = get(vm, "refine")) {
+  if (const auto v = option_value(vm, "refine")) {
     refine = parse_real("--refine", *v);
     if (!(refine > 1)) reject("--refine", "must be > 1", *v);
   }
-  const auto dt0 = get(vm, "dt0");
-  const auto dts = get(vm, "dts");
+  const auto dt0 = option_value(vm, "dt0");
+  const auto dts = option_value(vm, "dts");
   if (dt0 && dts) throw InputError("--dts: cannot be combined with --dt0");
   if (any_fixed) {
     if (dts) {
@@ -172,12 +153,12 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   }
   if (any_adaptive) {
     Real rtol0 = 1e-3, tol_refine = 10;
-    if (const auto v = get(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
-    if (const auto v = get(vm, "tol-refine")) {
+    if (const auto v = option_value(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
+    if (const auto v = option_value(vm, "tol-refine")) {
       tol_refine = parse_real("--tol-refine", *v);
       if (!(tol_refine > 1)) reject("--tol-refine", "must be > 1", *v);
     }
-    if (const auto v = get(vm, "atol-ratio")) {
+    if (const auto v = option_value(vm, "atol-ratio")) {
       s.atol_ratio = parse_real("--atol-ratio", *v);
       if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
     }
@@ -189,8 +170,8 @@ ConvergeRequest read_request(const po::variables_map& vm) {
         throw InputError(std::string("--") + flag + ": no adaptive method in --methods");
   }
 
-  if (const auto v = get(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
-  if (const auto v = get(vm, "reference")) {
+  if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
+  if (const auto v = option_value(vm, "reference")) {
     r.reference_given = true;
     if (*v == "analytic")
       s.reference.kind = ReferenceKind::analytic;
@@ -209,7 +190,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   for (const char* flag : {"reference-method", "reference-rtol", "reference-atol"})
     if (vm.count(flag) && !sundials_ref)
       throw InputError(std::string("--") + flag + ": only with --reference sundials");
-  if (const auto v = get(vm, "reference-method")) {
+  if (const auto v = option_value(vm, "reference-method")) {
     try {
       if (!method_info(*v).adaptive)
         throw InputError(*v +
@@ -220,12 +201,13 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     }
     s.reference.method = *v;
   }
-  if (const auto v = get(vm, "reference-rtol")) s.reference.rtol = positive("--reference-rtol", *v);
-  if (const auto v = get(vm, "reference-atol")) {
+  if (const auto v = option_value(vm, "reference-rtol"))
+    s.reference.rtol = positive("--reference-rtol", *v);
+  if (const auto v = option_value(vm, "reference-atol")) {
     s.reference.atol = parse_real("--reference-atol", *v);
     if (!(s.reference.atol >= 0)) reject("--reference-atol", "must be >= 0", *v);
   }
-  if (const auto v = get(vm, "error")) {
+  if (const auto v = option_value(vm, "error")) {
     if (*v == "global")
       s.error = ErrorKind::global;
     else if (*v == "local")
@@ -233,36 +215,36 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     else
       reject("--error", "must be global or local", *v);
   }
-  if (const auto v = get(vm, "norm")) s.norm = parse_error_norm(*v);
-  if (const auto v = get(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
-  if (const auto v = get(vm, "jobs")) {
+  if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
+  if (const auto v = option_value(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
+  if (const auto v = option_value(vm, "jobs")) {
     const std::int64_t jobs = parse_integer("--jobs", *v);
     if (jobs < 1 || jobs > 256) reject("--jobs", "must be an integer in [1, 256]", *v);
     s.jobs = static_cast<int>(jobs);
   }
-  if (const auto v = get(vm, "plot")) {
+  if (const auto v = option_value(vm, "plot")) {
     if (!plot_extension_ok(*v)) reject("--plot", "must name a .png, .svg or .pdf file", *v);
     r.plot = *v;
   }
-  if (const auto v = get(vm, "trace")) {
+  if (const auto v = option_value(vm, "trace")) {
     if (v->empty()) reject("--trace", "must name a file", *v);
     r.trace = *v;
     s.trace_method = s.methods.front();
   }
-  if (const auto v = get(vm, "trace-method")) {
+  if (const auto v = option_value(vm, "trace-method")) {
     if (r.trace.empty()) throw InputError("--trace-method: only with --trace");
     bool found = false;
     for (const auto& m : s.methods) found = found || m == *v;
     if (!found) reject("--trace-method", "must be one of the methods in --methods", *v);
     s.trace_method = *v;
   }
-  if (const auto v = get(vm, "trace-level")) {
+  if (const auto v = option_value(vm, "trace-level")) {
     if (r.trace.empty()) throw InputError("--trace-level: only with --trace");
     const std::int64_t k = parse_integer("--trace-level", *v);
     if (k < 0 || k >= levels) reject("--trace-level", "must be in [0, levels - 1]", *v);
     s.trace_level = static_cast<int>(k);
   }
-  if (const auto v = get(vm, "save-reference")) {
+  if (const auto v = option_value(vm, "save-reference")) {
     if (v->empty()) reject("--save-reference", "must name a file", *v);
     r.save_reference = *v;
   }
@@ -463,12 +445,8 @@ int cmd_converge(const Invocation& invocation) {
   // 1. Every flag, then the problem and the reference file: bad input writes nothing.
   ConvergeRequest request = read_request(parse_options(options, invocation.args));
   const Problem problem = build_problem(request.problem);
-  if (!request.reference_given)
-    request.study.reference.kind =
-        problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
-  std::optional<ReferenceSolution> file_reference;
-  if (request.study.reference.kind == ReferenceKind::file)
-    file_reference = read_reference_file(request.reference_file, problem.system->size());
+  const std::optional<ReferenceSolution> file_reference = resolve_reference(
+      problem, request.reference_given, request.study.reference, request.reference_file);
   if (!request.plot.empty()) {  // is the place writable? (checked before any work)
     AtomicFile probe(request.plot, "--plot");
   }

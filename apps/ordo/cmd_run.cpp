@@ -111,17 +111,12 @@ std::string help_epilogue() {
          "interrupted.\n";
 }
 
-std::optional<std::string> get(const po::variables_map& vm, const char* name) {
-  if (!vm.count(name)) return std::nullopt;
-  return vm[name].as<std::string>();
-}
-
 RunRequest read_request(const po::variables_map& vm) {
   RunRequest r;
   r.format = parse_format(vm["format"].as<std::string>());
   r.problem = read_problem_spec(vm);
 
-  const auto method = get(vm, "method");
+  const auto method = option_value(vm, "method");
   if (!method) throw InputError("--method: required (see `ordo methods`)");
   try {
     r.method = &method_info(*method);
@@ -130,9 +125,9 @@ RunRequest read_request(const po::variables_map& vm) {
   }
   const MethodInfo& info = *r.method;
 
-  const auto dt = get(vm, "dt");
-  const auto rtol = get(vm, "rtol");
-  const auto atol = get(vm, "atol");
+  const auto dt = option_value(vm, "dt");
+  const auto rtol = option_value(vm, "rtol");
+  const auto atol = option_value(vm, "atol");
   if (info.adaptive) {
     if (dt)
       throw InputError("--dt: " + info.name +
@@ -154,7 +149,7 @@ RunRequest read_request(const po::variables_map& vm) {
     if (!(r.options.h > 0)) reject("--dt", "must be > 0", *dt);
   }
 
-  if (const auto linsol = get(vm, "linsol")) {
+  if (const auto linsol = option_value(vm, "linsol")) {
     if (info.linsols.empty()) throw InputError("--linsol: " + info.name + " uses no linear solver");
     std::string accepted;
     bool known = false;
@@ -165,23 +160,23 @@ RunRequest read_request(const po::variables_map& vm) {
     if (!known) reject("--linsol", "must be one of " + accepted + " for " + info.name, *linsol);
     r.options.linsol = *linsol;
   }
-  if (const auto table = get(vm, "table")) {
+  if (const auto table = option_value(vm, "table")) {
     if (table->empty()) reject("--table", "must name an ARKODE Butcher table", *table);
     r.options.table = *table;  // the library checks that the method takes one and the name
   }
-  if (const auto max_steps = get(vm, "max-steps")) {
+  if (const auto max_steps = option_value(vm, "max-steps")) {
     r.options.max_steps = parse_integer("--max-steps", *max_steps);
     if (r.options.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
   }
-  if (const auto t_end = get(vm, "t-end")) {
+  if (const auto t_end = option_value(vm, "t-end")) {
     r.t_end = parse_real("--t-end", *t_end);
     r.t_end_text = *t_end;
   }
-  if (const auto out = get(vm, "out")) {
+  if (const auto out = option_value(vm, "out")) {
     if (out->empty()) reject("--out", "must name a file", *out);
     r.out = *out;
   }
-  if (const auto every = get(vm, "every")) {
+  if (const auto every = option_value(vm, "every")) {
     if (r.out.empty()) throw InputError("--every: only with --out");
     r.every = parse_integer("--every", *every);
     if (r.every < 1) reject("--every", "must be >= 1", *every);

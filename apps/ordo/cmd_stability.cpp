@@ -77,17 +77,9 @@ po::options_description stability_options_description() {
   return options;
 }
 
-std::optional<std::string> get(const po::variables_map& vm, const char* name) {
-  if (!vm.count(name)) return std::nullopt;
-  return vm[name].as<std::string>();
-}
-
 std::vector<std::string> split_methods(const std::string& text) {
   std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item.empty()) reject("--methods", "expected a comma-separated list of method names", text);
+  for (const auto& item : split_list("--methods", text)) {
     for (const auto& seen : out)
       if (seen == item) throw InputError("--methods: '" + item + "' is given twice");
     try {
@@ -97,8 +89,6 @@ std::vector<std::string> split_methods(const std::string& text) {
     }
     out.push_back(item);
   }
-  if (out.empty() || text.back() == ',')
-    reject("--methods", "expected a comma-separated list of method names", text);
   return out;
 }
 
@@ -114,42 +104,42 @@ StabilityRequest read_request(const po::variables_map& vm) {
   else
     reject("--format", "must be table, json or csv", format);
   r.problem = read_problem_spec(vm);
-  const auto methods = get(vm, "methods");
+  const auto methods = option_value(vm, "methods");
   if (!methods) throw InputError("--methods: required (see `ordo methods`)");
   r.methods = split_methods(*methods);
-  if (const auto t_end = get(vm, "t-end")) {
+  if (const auto t_end = option_value(vm, "t-end")) {
     r.options.t_end = parse_real("--t-end", *t_end);
     r.t_end_text = *t_end;
   }
-  if (const auto rel_tol = get(vm, "rel-tol")) {
+  if (const auto rel_tol = option_value(vm, "rel-tol")) {
     r.options.measure.rel_tol = parse_real("--rel-tol", *rel_tol);
     if (!(r.options.measure.rel_tol > 0 && r.options.measure.rel_tol < 1))
       reject("--rel-tol", "must be in (0, 1)", *rel_tol);
   }
-  if (const auto growth = get(vm, "growth")) {
+  if (const auto growth = option_value(vm, "growth")) {
     r.options.growth = parse_real("--growth", *growth);
     if (!(r.options.growth > 0)) reject("--growth", "must be > 0", *growth);
   }
-  if (const auto rtol = get(vm, "rtol")) {
+  if (const auto rtol = option_value(vm, "rtol")) {
     r.options.adaptive.rtol = parse_real("--rtol", *rtol);
     if (!(r.options.adaptive.rtol > 0)) reject("--rtol", "must be > 0", *rtol);
   }
-  if (const auto atol = get(vm, "atol")) {
+  if (const auto atol = option_value(vm, "atol")) {
     r.options.adaptive.atol = parse_real("--atol", *atol);
     if (!(r.options.adaptive.atol >= 0)) reject("--atol", "must be >= 0", *atol);
   }
   r.options.measure.max_steps = 1'000'000;
-  if (const auto max_steps = get(vm, "max-steps")) {
+  if (const auto max_steps = option_value(vm, "max-steps")) {
     r.options.measure.max_steps = parse_integer("--max-steps", *max_steps);
     if (r.options.measure.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
   }
   r.options.adaptive.max_steps = r.options.measure.max_steps;
-  if (const auto sweep = get(vm, "sweep")) {
+  if (const auto sweep = option_value(vm, "sweep")) {
     if (!r.problem.scene.empty())
       throw InputError("--sweep: only with --problem (a scene file has no parameters)");
     r.sweep = parse_sweep(*sweep);
   }
-  if (const auto plot = get(vm, "plot")) {
+  if (const auto plot = option_value(vm, "plot")) {
     if (plot->empty()) reject("--plot", "must name a file", *plot);
     if (!r.sweep) throw InputError("--plot: needs --sweep (h_max is plotted against it)");
     r.plot = *plot;

@@ -19,4 +19,7 @@ int cmd_converge(const Invocation& invocation);
 /// `ordo stability ...`: largest stable step of methods, measured and predicted.
 int cmd_stability(const Invocation& invocation);
 
+/// `ordo bench ...`: work-precision diagram of methods on one problem.
+int cmd_bench(const Invocation& invocation);
+
 }  // namespace ordo::cli

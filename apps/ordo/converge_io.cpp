@@ -179,7 +179,7 @@ bool plot_extension_ok(const std::string& path) {
   return ends_with(path, ".png") || ends_with(path, ".svg") || ends_with(path, ".pdf");
 }
 
-void draw_plot(const nlohmann::json& study, const std::string& path) {
+void draw_plot(const nlohmann::json& study, const std::string& path, const char* script_text) {
   std::vector<std::string> tried;
   std::string python;
   std::vector<std::string> candidates;
@@ -210,7 +210,7 @@ void draw_plot(const nlohmann::json& study, const std::string& path) {
   };
   {
     std::ofstream s(script), d(data);
-    s << plot_convergence_script;
+    s << script_text;
     d << study.dump() << '\n';
     if (!s || !d) {
       cleanup();
@@ -224,6 +224,15 @@ void draw_plot(const nlohmann::json& study, const std::string& path) {
     throw std::runtime_error("--plot: the plotting script failed (" + python + ")");
   }
   cleanup();
+}
+
+std::optional<ReferenceSolution> resolve_reference(const Problem& problem, bool reference_given,
+                                                   ReferenceOptions& reference,
+                                                   const std::string& reference_file) {
+  if (!reference_given)
+    reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
+  if (reference.kind != ReferenceKind::file) return std::nullopt;
+  return read_reference_file(reference_file, problem.system->size());
 }
 
 }  // namespace ordo::cli

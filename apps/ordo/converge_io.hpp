@@ -4,6 +4,7 @@
 // matplotlib script validation/scripts/plot_convergence.py with a Python that can import it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@ namespace ordo::cli {
 ///         state size other than size.
 ReferenceSolution read_reference_file(const std::string& path, Index size);
 
+/// Settles the reference of a study once the problem is known: without --reference, `analytic`
+/// where the problem has an exact solution and `sundials` otherwise; for --reference FILE, the
+/// file read (and checked) now, before any work. Returns the file's reference, if any.
+std::optional<ReferenceSolution> resolve_reference(const Problem& problem, bool reference_given,
+                                                   ReferenceOptions& reference,
+                                                   const std::string& reference_file);
+
 /// @brief The reference as text: CSV with the given state column names, or JSON when json.
 std::string format_reference(const ReferenceSolution& reference,
                              const std::vector<std::string>& columns, const std::string& problem,
@@ -31,11 +39,16 @@ std::string format_trace(const std::vector<TraceRecord>& trace);
 /// The text of validation/scripts/plot_convergence.py, compiled in (plot_script.cpp).
 extern const char* const plot_convergence_script;
 
-/// @brief Draws the plot of a study's JSON into path (.png, .svg or .pdf), atomically.
+/// The text of validation/scripts/plot_work_precision.py, compiled in (`ordo bench --plot`).
+extern const char* const plot_work_precision_script;
+
+/// @brief Draws the plot of a study's JSON into path (.png, .svg or .pdf), atomically, with
+/// script (default: the convergence plot).
 /// Looks for an interpreter that imports matplotlib: $ORDO_PYTHON if set, /usr/bin/python3, then
 /// python3 on PATH.
 /// @throws std::runtime_error naming what was tried when there is none or the script fails.
-void draw_plot(const nlohmann::json& study, const std::string& path);
+void draw_plot(const nlohmann::json& study, const std::string& path,
+               const char* script = plot_convergence_script);
 
 /// @brief True when path ends in .png, .svg or .pdf.
 bool plot_extension_ok(const std::string& path);

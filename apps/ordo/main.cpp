@@ -28,6 +28,7 @@
 //   ordo stability --problem harmonic --param k=1e4 --methods rk4,symplectic-euler,verlet
 //   ordo stability --problem stiff-decay --methods euler,midpoint,rk4,cvode-bdf --format json
 //   ordo stability --problem cloth --param N=16 --methods rk4,verlet --sweep k=1e2:1e5:4
+//   ordo bench --problem kepler --methods rk4,cvode-bdf --dts 2e-2,1e-2,5e-3 --tols 1e-4:1e-8:3
 //   ordo stability --scene apps/ordo/samples/spring_pendulum.toml --methods verlet --format csv
 //
 // Each line above is registered as a CTest smoke test (label apps) by apps/ordo/CMakeLists.txt,
@@ -60,6 +61,8 @@ constexpr Command commands[] = {
      ordo::cli::cmd_converge},
     {"stability", "largest stable step of methods, measured and predicted from the spectrum",
      ordo::cli::cmd_stability},
+    {"bench", "work-precision diagram: error against time and work, cheapest method",
+     ordo::cli::cmd_bench},
 };
 
 void print_usage(std::ostream& out) {

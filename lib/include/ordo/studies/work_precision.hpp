@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Work-precision studies: each method at a sweep of steps (fixed-step methods) or tolerances
+// (adaptive ones), its error against one reference (measured as a convergence study measures it)
+// and its cost: wall time as the median of R repeats after W warm-ups, counters and peak memory.
+// Then the Pareto front over all points and the cheapest point reaching a target error.
+// How it is measured: docs/bench.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ordo/problems/problem.hpp"
+#include "ordo/studies/error_norms.hpp"
+#include "ordo/studies/reference_solution.hpp"
+
+namespace ordo {
+
+/// @brief What a work-precision study does.
+struct WorkPrecisionOptions {
+  std::vector<std::string> methods;  ///< registry names, in report order
+  std::vector<Real> steps;           ///< fixed-step methods: requested h; empty: default_steps()
+  std::vector<Real> tolerances;      ///< adaptive methods: rtol; empty: default_tolerances()
+  Real atol_ratio = 1;               ///< adaptive methods: atol = atol_ratio * rtol (as converge)
+  std::optional<Real> t_end;         ///< replaces the problem's t_end
+  ReferenceOptions reference;        ///< analytic, sundials or file (not richardson)
+  std::optional<ErrorNorm> norm;     ///< final-time measure; default: default_norm(problem)
+  std::string linsol;                ///< implicit SUNDIALS methods ("" = each method's default)
+  int repeat = 3;                    ///< timed runs per setting (the median is reported)
+  int warmup = 1;                    ///< untimed runs before them
+  /// A setting whose first run takes >= budget_s seconds is timed by that run alone (runs = 1):
+  /// first-run effects are noise at that length, and the sweep stays affordable.
+  double budget_s = 2;
+  std::optional<Real> target_error;  ///< default: geometric mean of the smallest and largest error
+  Real tolerance_margin = 1e3;       ///< omit an adaptive point with error > margin * rtol * scale
+  std::int64_t max_steps = 10'000'000;  ///< step budget of one run
+  bool isolate = true;  ///< measure each setting in a forked child (honest peak_rss_kb)
+  /// The clock of the timed region, seconds (tests inject one); default std::steady_clock.
+  std::function<double()> clock;
+  /// Called after each finished setting with (done, total).
+  std::function<void(std::size_t, std::size_t)> progress;
+
+  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  bool is_valid(std::string* why) const;
+};
+
+/// @brief One (method, setting) measurement.
+struct WorkPrecisionPoint {
+  Real h = ErrorMeasures::none;      ///< fixed-step: the step used, span / round(span / h_req)
+  Real rtol = ErrorMeasures::none;   ///< adaptive: the relative tolerance
+  Real atol = ErrorMeasures::none;   ///< adaptive: the absolute tolerance
+  ErrorMeasures errors;              ///< every final-time measure
+  Real error = ErrorMeasures::none;  ///< the selected measure
+  double median_s = 0, min_s = 0, max_s = 0;
+  std::vector<double> times_s;  ///< the timed runs (repeat, or 1 over the budget), in run order
+  std::int64_t steps = 0, failed_steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0,
+               lin_solves = 0;
+  long peak_rss_kb = -1;  ///< peak resident memory of the measuring process (-1: unknown)
+
+  /// "dt=0.001" or "rtol=1e-06".
+  std::string setting() const;
+};
+
+/// @brief The sweep of one method, and every setting it ran with.
+struct MethodWorkPrecision {
+  std::string method;
+  bool adaptive = false;
+  /// Every solver setting, as (key, value) text: kind, order, table, linear solver, controller,
+  /// tolerances or steps, step budget, and what is left to the library's defaults.
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::vector<WorkPrecisionPoint> points;  ///< kept points, coarse to fine
+};
+
+/// @brief A setting that did not give a point, and why.
+struct OmittedSetting {
+  std::string method, setting, reason;
+};
+
+/// @brief A point named by method and index (into MethodWorkPrecision::points).
+struct PointRef {
+  std::size_t method = 0, point = 0;
+};
+
+/// @brief An (error, time) pair for pareto_front() and cheapest_points().
+struct Cost {
+  Real error = 0;
+  double seconds = 0;
+  std::size_t group = 0;  ///< the method it belongs to
+};
+
+/// @brief A whole study.
+struct WorkPrecisionResult {
+  std::string problem;
+  Real t0 = 0, t_end = 1;
+  ErrorNorm norm = ErrorNorm::max;
+  ReferenceKind reference = ReferenceKind::analytic;
+  std::string reference_description;
+  ErrorMeasures reference_accuracy;
+  Real scale = 1;  ///< size of the solution, as the convergence study computes it
+  int repeat = 0, warmup = 0;
+  bool isolated = false;
+  std::string peak_rss_method;  ///< how peak_rss_kb was measured
+  std::vector<MethodWorkPrecision> methods;
+  std::vector<OmittedSetting> omitted;
+  std::vector<PointRef> pareto;  ///< by increasing median time (so decreasing error)
+  Real target_error = ErrorMeasures::none;
+  std::vector<PointRef> cheapest;  ///< per method its cheapest point reaching target_error, by time
+  std::vector<std::string> warnings;
+
+  const WorkPrecisionPoint& at(const PointRef& r) const {
+    return methods[r.method].points[r.point];
+  }
+  /// "to reach error E on P, the cheapest method is M at setting S, taking T s; the next is ...".
+  std::string cheapest_sentence() const;
+};
+
+/// @brief The median (mean of the two middle values for an even count); NaN for none.
+double median(std::vector<double> values);
+
+/// @brief Indices of the non-dominated points: no other point has error <= and time <= with one
+/// of them strictly smaller. Non-finite errors are never on the front. Sorted by time, then error.
+std::vector<std::size_t> pareto_front(const std::vector<Cost>& points);
+
+/// @brief For each group, its cheapest point with error <= target (ties: the smaller error);
+/// the answer sorted by time. Groups that never reach the target are absent.
+std::vector<std::size_t> cheapest_points(const std::vector<Cost>& points, Real target);
+
+/// @brief Default target: the geometric mean of the smallest and largest positive finite error.
+Real default_target_error(const std::vector<Cost>& points);
+
+/// @brief Default steps of a fixed-step method: 6 steps from 0.8 of the predicted stability
+/// limit (estimate_spectrum at t0 and predict_h_max) down by factors of sqrt(2); from span / 64
+/// when the method has no stability model or nothing limits h; never above span / 8.
+std::vector<Real> default_steps(const Problem& problem, const std::string& method);
+
+/// @brief Default tolerances of adaptive methods: 1e-3 down to 1e-7 (5 tolerances).
+std::vector<Real> default_tolerances();
+
+/// @brief Runs a work-precision study.
+/// @param[in] file_reference the reference for ReferenceKind::file (ignored otherwise)
+/// Contract:
+/// - bad options and methods the problem cannot take throw InputError before any run;
+/// - the reference is computed once, before and outside every timed region;
+/// - the timed region of one run is make_integrator(), init() and advance_to(t_end): no
+///   observer, no output, no error computation; the error, the divergence check and the counters
+///   are read after it from the first run of the setting (runs are deterministic);
+/// - each setting runs warmup + repeat times; median_s, min_s and max_s are over the repeat
+///   timed runs; a first run of budget_s or more is the setting's only (timed) run;
+/// - a setting whose run fails (SolverError, exhausted step budget), diverges (non-finite state
+///   or |y| > 1e8 max(1, |y0|)), has an error >= the solution's size (fixed-step), or an error
+///   above tolerance_margin * rtol * scale (adaptive) is listed in omitted with the reason.
+WorkPrecisionResult run_work_precision(const Problem& problem, const WorkPrecisionOptions& options,
+                                       const ReferenceSolution* file_reference = nullptr);
+
+}  // namespace ordo
