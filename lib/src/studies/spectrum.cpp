@@ -257,7 +257,7 @@ Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
       sys.rhs(t, y, f0);
       const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) *
                      std::max<Real>(1, y.size() ? y.norm() : 0);
-      apply = [&](const Vector& x, Vector& out) {
+      apply = [&, e](const Vector& x, Vector& out) {  // e by value: it dies with this block
         const Real xn = x.norm();
         if (xn == 0) {
           out.setZero(n);
