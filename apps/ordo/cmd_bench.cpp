@@ -64,6 +64,7 @@ po::options_description bench_options_description() {
        "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")    //
       ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")         //
       ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")                     //
+      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")         //
       ("norm", text("NAME"), "max, wrms or position (default: position for scenes, max)")      //
       ("target-error", text("E"), "the error of the `cheapest` answer (default: mid-range)")   //
       ("format", text("table|json|csv")->default_value("table"), "output format")              //
@@ -142,26 +143,7 @@ BenchRequest read_request(const po::variables_map& vm) {
   if (const auto v = option_value(vm, "warmup")) s.warmup = count_in("--warmup", *v, 0, 1000);
   if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
   if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
-  if (const auto v = option_value(vm, "reference")) {
-    r.reference_given = true;
-    if (*v == "analytic")
-      s.reference.kind = ReferenceKind::analytic;
-    else if (*v == "sundials")
-      s.reference.kind = ReferenceKind::sundials;
-    else if (*v == "richardson" || v->empty())
-      reject("--reference", "must be analytic, sundials or a file", *v);
-    else {
-      s.reference.kind = ReferenceKind::file;
-      r.reference_file = *v;
-    }
-  }
-  const bool sundials_ref = !r.reference_given || s.reference.kind == ReferenceKind::sundials;
-  for (const char* flag : {"reference-method", "reference-rtol"})
-    if (vm.count(flag) && !sundials_ref)
-      throw InputError(std::string("--") + flag + ": only with --reference sundials");
-  if (const auto v = option_value(vm, "reference-method")) s.reference.method = *v;
-  if (const auto v = option_value(vm, "reference-rtol"))
-    s.reference.rtol = positive_real("--reference-rtol", *v);
+  r.reference_given = read_reference_flags(vm, false, s.reference, r.reference_file);
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
     s.target_error = positive_real("--target-error", *v);

@@ -171,42 +171,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   }
 
   if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
-  if (const auto v = option_value(vm, "reference")) {
-    r.reference_given = true;
-    if (*v == "analytic")
-      s.reference.kind = ReferenceKind::analytic;
-    else if (*v == "sundials")
-      s.reference.kind = ReferenceKind::sundials;
-    else if (*v == "richardson")
-      s.reference.kind = ReferenceKind::richardson;
-    else if (v->empty())
-      reject("--reference", "must be analytic, sundials, richardson or a file", *v);
-    else {
-      s.reference.kind = ReferenceKind::file;
-      r.reference_file = *v;
-    }
-  }
-  const bool sundials_ref = s.reference.kind == ReferenceKind::sundials || !r.reference_given;
-  for (const char* flag : {"reference-method", "reference-rtol", "reference-atol"})
-    if (vm.count(flag) && !sundials_ref)
-      throw InputError(std::string("--") + flag + ": only with --reference sundials");
-  if (const auto v = option_value(vm, "reference-method")) {
-    try {
-      if (!method_info(*v).adaptive)
-        throw InputError(*v +
-                         " is a fixed-step method; give an adaptive one (e.g. cvode-bdf, "
-                         "arkode-erk)");
-    } catch (const InputError& e) {
-      throw InputError(std::string("--reference-method: ") + e.what());
-    }
-    s.reference.method = *v;
-  }
-  if (const auto v = option_value(vm, "reference-rtol"))
-    s.reference.rtol = positive("--reference-rtol", *v);
-  if (const auto v = option_value(vm, "reference-atol")) {
-    s.reference.atol = parse_real("--reference-atol", *v);
-    if (!(s.reference.atol >= 0)) reject("--reference-atol", "must be >= 0", *v);
-  }
+  r.reference_given = read_reference_flags(vm, true, s.reference, r.reference_file);
   if (const auto v = option_value(vm, "error")) {
     if (*v == "global")
       s.error = ErrorKind::global;

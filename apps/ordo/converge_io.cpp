@@ -12,6 +12,7 @@
 
 #include "cli.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/methods/registry.hpp"
 
 namespace ordo::cli {
 namespace {
@@ -233,6 +234,51 @@ std::optional<ReferenceSolution> resolve_reference(const Problem& problem, bool 
     reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
   if (reference.kind != ReferenceKind::file) return std::nullopt;
   return read_reference_file(reference_file, problem.system->size());
+}
+
+bool read_reference_flags(const boost::program_options::variables_map& vm, bool allow_richardson,
+                          ReferenceOptions& reference, std::string& reference_file) {
+  const std::string kinds = allow_richardson ? "analytic, sundials, richardson or a file"
+                                             : "analytic, sundials or a file";
+  const auto v = option_value(vm, "reference");
+  if (v) {
+    if (*v == "analytic")
+      reference.kind = ReferenceKind::analytic;
+    else if (*v == "sundials")
+      reference.kind = ReferenceKind::sundials;
+    else if (*v == "richardson" && allow_richardson)
+      reference.kind = ReferenceKind::richardson;
+    else if (v->empty() || *v == "richardson")
+      reject("--reference", "must be " + kinds, *v);
+    else {
+      reference.kind = ReferenceKind::file;
+      reference_file = *v;
+    }
+  }
+  const bool sundials_ref = !v || reference.kind == ReferenceKind::sundials;
+  for (const char* flag : {"reference-method", "reference-rtol", "reference-atol"})
+    if (vm.count(flag) && !sundials_ref)
+      throw InputError(std::string("--") + flag + ": only with --reference sundials");
+  if (const auto m = option_value(vm, "reference-method")) {
+    try {
+      if (!method_info(*m).adaptive)
+        throw InputError(*m +
+                         " is a fixed-step method; give an adaptive one (e.g. cvode-bdf, "
+                         "arkode-erk)");
+    } catch (const InputError& e) {
+      throw InputError(std::string("--reference-method: ") + e.what());
+    }
+    reference.method = *m;
+  }
+  if (const auto r = option_value(vm, "reference-rtol")) {
+    reference.rtol = parse_real("--reference-rtol", *r);
+    if (!(reference.rtol > 0)) reject("--reference-rtol", "must be > 0", *r);
+  }
+  if (const auto a = option_value(vm, "reference-atol")) {
+    reference.atol = parse_real("--reference-atol", *a);
+    if (!(reference.atol >= 0)) reject("--reference-atol", "must be >= 0", *a);
+  }
+  return v.has_value();
 }
 
 }  // namespace ordo::cli

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <boost/program_options/variables_map.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ordo/studies/convergence.hpp"
@@ -20,6 +21,12 @@ namespace ordo::cli {
 /// @throws InputError "--reference: FILE:LINE: ..." for an unreadable or malformed file, or a
 ///         state size other than size.
 ReferenceSolution read_reference_file(const std::string& path, Index size);
+
+/// Reads --reference, --reference-method, --reference-rtol and --reference-atol (shared by
+/// `converge` and `bench`; `bench` takes no richardson) into `reference` and, for a file, its
+/// path. @return whether --reference was given. Bad values throw InputError naming the flag.
+bool read_reference_flags(const boost::program_options::variables_map& vm, bool allow_richardson,
+                          ReferenceOptions& reference, std::string& reference_file);
 
 /// Settles the reference of a study once the problem is known: without --reference, `analytic`
 /// where the problem has an exact solution and `sundials` otherwise; for --reference FILE, the
