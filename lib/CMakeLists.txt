@@ -19,7 +19,7 @@ target_link_libraries(ordo
   PRIVATE
     SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
     SUNDIALS::sunmatrixband SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense
-    SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr
+    SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::KLU
     $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>
     $<BUILD_INTERFACE:ordo_warnings>)
 target_compile_definitions(ordo PRIVATE ORDO_VERSION="${PROJECT_VERSION}")

@@ -104,6 +104,7 @@ function(ordo_cli_check name)
 endfunction()
 
 set(summary_keys "method,problem,steps,failed_steps,rhs_evals,jac_evals,lin_setups,lin_solves")
+string(APPEND summary_keys ",factorizations,lin_iters,lin_fallbacks,matrix_nonzeros,factor_nonzeros")
 string(APPEND summary_keys ",wall_s,t_end,error,energy_drift,diverged,params")
 set(sidecar_keys "ordo_version,git_describe,compiler,build_type,sundials_version,eigen_version")
 string(APPEND sidecar_keys ",command_line,argv,method,integrator_options,problem,summary")
@@ -126,6 +127,10 @@ ordo_cli_check(run_scene STATUS 0 CSV scene.csv CSV_HEADER "^t,x1,y1,z1,x2,y2,z2
   STDOUT "\nproblem +spring-pendulum\n"
   ARGS run --scene apps/ordo/samples/spring_pendulum.toml --method cvode-bdf --linsol dense
        --out scene.csv --every 20)
+ordo_cli_check(run_implicit_linsol_ordering STATUS 0 JSON_KEYS ${summary_keys}
+  STDOUT "\"diverged\": false" JSON_FILE implicit.csv.json JSON_FILE_KEYS ${sidecar_keys}
+  ARGS run --problem membrane --param N=4 --method implicit-euler --dt 1e-2 --linsol klu
+       --ordering colamd --t-end 0.05 --out implicit.csv --format json)
 ordo_cli_check(run_out_particle_columns STATUS 0 CSV particles.csv
   CSV_HEADER "^t,x5,y5,z5,x6,y6,z6,x9,y9,z9,x10,y10,z10,vx5,vy5,vz5,.*,vz10$"
   ARGS run --problem membrane --param N=4 --method cvode-bdf --linsol klu --t-end 0.05
@@ -197,6 +202,17 @@ ordo_cli_check(linsol_not_used STATUS 2 ${bad} STDERR "^ordo run: --linsol: rk4 
   ARGS ${ok_run} --linsol klu)
 ordo_cli_check(linsol_unknown STATUS 2 ${bad} STDERR "^ordo run: --linsol: must be one of"
   ARGS run --problem harmonic --method cvode-bdf --linsol lu --out bad.csv)
+ordo_cli_check(ordering_not_used STATUS 2 ${bad} STDERR "^ordo run: --ordering: rk4 uses no linear solver"
+  ARGS ${ok_run} --ordering amd)
+ordo_cli_check(ordering_unknown STATUS 2 ${bad} STDERR "^ordo run: --ordering: must be amd or colamd \\(got metis\\)"
+  ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --ordering metis --out bad.csv)
+ordo_cli_check(ordering_without_klu STATUS 2 ${bad} STDERR "^ordo run: --ordering: --linsol gmres uses no KLU"
+  ARGS run --problem harmonic --method cvode-bdf --linsol gmres --ordering amd --out bad.csv)
+ordo_cli_check(linsol_not_for_implicit_euler STATUS 2 ${bad}
+  STDERR "^ordo run: --linsol: must be one of klu, reduced-klu, reduced-cg for implicit-euler"
+  ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --linsol gmres --out bad.csv)
+ordo_cli_check(linsol_reduced_needs_second_order STATUS 2 ${bad} STDERR "^ordo run: .*reduced-klu"
+  ARGS run --problem stiff-decay --method implicit-midpoint --dt 1e-2 --linsol reduced-klu --out bad.csv)
 ordo_cli_check(table_not_taken STATUS 2 ${bad} STDERR "^ordo run: .*--table"
   ARGS run --problem harmonic --method cvode-bdf --table ARK324L2SA_ERK_4_2_3 --out bad.csv)
 ordo_cli_check(option_unknown STATUS 2 ${bad} STDERR "^ordo run: --frobnicate: unknown option"

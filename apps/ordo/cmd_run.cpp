@@ -79,7 +79,9 @@ po::options_description run_options_description() {
       ("t-end", po::value<std::string>()->value_name("T"),                              //
        "end time (default: the problem's)")                                             //
       ("linsol", po::value<std::string>()->value_name("NAME"),                          //
-       "linear solver of an implicit SUNDIALS method (see `ordo methods`)")             //
+       "linear solver of an implicit method (see `ordo methods`)")                      //
+      ("ordering", po::value<std::string>()->value_name("amd|colamd"),                  //
+       "KLU's fill-reducing ordering for klu and reduced-klu (default amd)")            //
       ("table", po::value<std::string>()->value_name("NAME"),                           //
        "ARKODE Butcher table (arkode-erk, arkode-dirk)")                                //
       ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())  //
@@ -159,6 +161,17 @@ RunRequest read_request(const po::variables_map& vm) {
     }
     if (!known) reject("--linsol", "must be one of " + accepted + " for " + info.name, *linsol);
     r.options.linsol = *linsol;
+  }
+  if (const auto ordering = option_value(vm, "ordering")) {
+    if (info.linsols.empty())
+      throw InputError("--ordering: " + info.name + " uses no linear solver");
+    if (*ordering != "amd" && *ordering != "colamd")
+      reject("--ordering", "must be amd or colamd", *ordering);
+    const std::string& l = r.options.linsol;
+    if (l == "dense" || l == "band" || l == "gmres")
+      throw InputError("--ordering: --linsol " + l +
+                       " uses no KLU (only klu, reduced-klu and reduced-cg do)");
+    r.options.ordering = *ordering;
   }
   if (const auto table = option_value(vm, "table")) {
     if (table->empty()) reject("--table", "must name an ARKODE Butcher table", *table);
@@ -245,6 +258,8 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
                                 {"h_max", json_number(o.h_max)},
                                 {"max_steps", o.max_steps},
                                 {"linsol", o.linsol},
+                                {"ordering", o.ordering},
+                                {"newton_tol", json_number(o.newton_tol)},
                                 {"table", o.table}};
   meta["run_options"] = {{"divergence_factor", json_number(r.run_options.divergence_factor)}};
   meta["problem"] = {{"name", problem.name},
@@ -267,15 +282,15 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
 int cmd_run(const Invocation& invocation) {
   const po::options_description options = run_options_description();
   if (wants_help(invocation.args)) {
-    print_help(
-        std::cout,
-        "ordo run (--problem NAME [--param k=v ...] | --scene FILE) --method M\n"
-        "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--linsol L] [--table NAME]\n"
-        "           [--max-steps N] [--out FILE.csv [--every K]] [--format table|json]",
-        "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
-        "the work counters, the final error where the problem has an exact solution,\n"
-        "and the energy drift E(t_end) - E(t0) where the system has an energy.",
-        options, help_epilogue());
+    print_help(std::cout,
+               "ordo run (--problem NAME [--param k=v ...] | --scene FILE) --method M\n"
+               "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--linsol L]\n"
+               "           [--ordering amd|colamd] [--table NAME] [--max-steps N]\n"
+               "           [--out FILE.csv [--every K]] [--format table|json]",
+               "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
+               "the work counters, the final error where the problem has an exact solution,\n"
+               "and the energy drift E(t_end) - E(t0) where the system has an energy.",
+               options, help_epilogue());
     return exit_ok;
   }
 

@@ -28,7 +28,8 @@ struct RunSummary {
 };
 
 /// @brief Exactly the keys method, problem, steps, failed_steps, rhs_evals, jac_evals,
-/// lin_setups, lin_solves, wall_s, t_end, error, energy_drift, diverged, params.
+/// lin_setups, lin_solves, factorizations, lin_iters, lin_fallbacks, matrix_nonzeros,
+/// factor_nonzeros, wall_s, t_end, error, energy_drift, diverged, params.
 nlohmann::json to_json(const RunSummary& summary);
 
 /// @brief One "key  value" line per JSON key, values aligned.

@@ -10,3 +10,8 @@ endif()
 ordo_add_test(FOLDER sundials SOURCE test_membrane_linear_solvers.cpp TIMEOUT 300)
 ordo_add_test(FOLDER sundials SOURCE test_nvector_eigen.cpp LIBS SUNDIALS::nvecserial)
 target_include_directories(sundials_test_nvector_eigen PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+ordo_add_test(FOLDER sundials SOURCE test_reduced_linear_solvers.cpp TIMEOUT 300)
+ordo_add_test(FOLDER sundials SOURCE test_solver_settings.cpp
+              LIBS SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+                   SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr)
+target_include_directories(sundials_test_solver_settings PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/linear/newton_system.hpp"
 #include "sundials_test_systems.hpp"
 
 namespace {
@@ -209,6 +210,8 @@ BOOST_AUTO_TEST_CASE(linear_solvers_agree_on_stiff_heat_equation) {
   for (const ArkodeMethod method : {ArkodeMethod::dirk, ArkodeMethod::imex}) {
     const auto reference = run(method, tolerances(rtol, "dense"), heat, heat.y0(), t_end);
     for (const auto& linsol : sundials_linsol_names()) {
+      // the reduced solvers need y = [x; v] (tests/sundials/test_reduced_linear_solvers.cpp)
+      if (is_reduced_linsol(linsol)) continue;
       for (const bool analytic : {true, false}) {
         // klu needs the analytic Jacobian; IMEX needs the split that the wrapper hides
         if (!analytic && (linsol == "klu" || method == ArkodeMethod::imex)) continue;

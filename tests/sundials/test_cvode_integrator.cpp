@@ -5,6 +5,8 @@
 #define BOOST_TEST_MODULE cvode_integrator
 #include "ordo/sundials/cvode_integrator.hpp"
 
+#include "ordo/linear/newton_system.hpp"
+
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>
@@ -46,7 +48,8 @@ BOOST_AUTO_TEST_CASE(names_are_the_registry_ids) {
   BOOST_TEST(CvodeIntegrator(CvodeMethod::bdf, {}).name() == "cvode-bdf");
   BOOST_TEST(CvodeIntegrator(CvodeMethod::adams, {}).name() == "cvode-adams");
   const auto names = sundials_linsol_names();
-  BOOST_TEST(names == (std::vector<std::string>{"dense", "band", "klu", "gmres"}),
+  BOOST_TEST(names == (std::vector<std::string>{"dense", "band", "klu", "gmres", "reduced-klu",
+                                                "reduced-cg"}),
              boost::test_tools::per_element());
 }
 
@@ -105,6 +108,8 @@ BOOST_AUTO_TEST_CASE(linear_solvers_agree_on_stiff_heat_equation) {
     const auto reference = run(method, tolerances(rtol, "dense"), heat, heat.y0(), t_end);
     BOOST_TEST(max_error(heat, t_end, reference.state()) < 10 * rtol);
     for (const auto& linsol : sundials_linsol_names()) {
+      // the reduced solvers need y = [x; v] (tests/sundials/test_reduced_linear_solvers.cpp)
+      if (is_reduced_linsol(linsol)) continue;
       for (const bool analytic : {true, false}) {
         if (!analytic && linsol == "klu") continue;  // klu needs the analytic Jacobian
         const OdeSystem& sys = analytic ? static_cast<const OdeSystem&>(heat) : heat_dq;

@@ -8,6 +8,9 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include "ordo/linear/newton_system.hpp"
+#include "ordo/problems/problem.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -57,6 +60,7 @@ BOOST_AUTO_TEST_CASE(steps_do_not_allocate_for_any_method_and_linear_solver) {
   const sundials_test::Heat heat;
   const sundials_test::WithoutJacobian heat_dq(heat);
   for (const auto& linsol : sundials_linsol_names()) {
+    if (is_reduced_linsol(linsol)) continue;  // first-order heat: below, on a membrane
     for (const bool bdf : {true, false}) {
       IntegratorOptions options;
       options.linsol = linsol;
@@ -70,6 +74,23 @@ BOOST_AUTO_TEST_CASE(steps_do_not_allocate_for_any_method_and_linear_solver) {
       ArkodeIntegrator integrator(method, options);
       const long n = count_after_warm_up(integrator, heat, heat.y0(), 0.01, 0.1).allocations;
       BOOST_TEST(n == 0, integrator.name() << " " << linsol << ": " << n << " allocations");
+    }
+  }
+  // The reduced solvers on a second-order system: K, C and the reduced matrix are refilled in
+  // place, KLU refactorises on its fixed pattern, CG works in preallocated vectors.
+  const ordo::Problem membrane = ordo::make_problem("membrane", {{"N", "6"}, {"c", "1"}});
+  for (const std::string linsol : {"reduced-klu", "reduced-cg"}) {
+    IntegratorOptions options;
+    options.linsol = linsol;
+    CvodeIntegrator cvode(CvodeMethod::bdf, options);
+    ArkodeIntegrator dirk(ArkodeMethod::dirk, options);
+    ArkodeIntegrator imex(ArkodeMethod::imex, options);
+    for (Integrator* integrator :
+         {static_cast<Integrator*>(&cvode), static_cast<Integrator*>(&dirk),
+          static_cast<Integrator*>(&imex)}) {
+      const long n =
+          count_after_warm_up(*integrator, *membrane.system, membrane.y0, 0.01, 0.05).allocations;
+      BOOST_TEST(n == 0, integrator->name() << " " << linsol << ": " << n << " allocations");
     }
   }
   // Difference-quotient Jacobians: SUNDIALS' dense DQ routines (cvLsDenseDQJac, arkLsDenseDQJac)

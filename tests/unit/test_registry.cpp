@@ -1,23 +1,41 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The method registry: the methods the issue names with their theoretical orders, construction
-// of every one of them, and clear errors for bad names and options.
+// of every one of them, the options that reach the hand-written implicit methods, and clear
+// errors for bad names and options.
 #define BOOST_TEST_MODULE registry
 #include "ordo/methods/registry.hpp"
 
+#include <algorithm>
 #include <boost/test/unit_test.hpp>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/problems/problem.hpp"
+#include "ordo/steppers/implicit_steppers.hpp"
 
 BOOST_AUTO_TEST_SUITE(registry)
 
 BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
-  const std::map<std::string, int> expected = {
-      {"euler", 1},        {"symplectic-euler", 1}, {"const-accel", 1},    {"midpoint", 2},
-      {"rk4", 4},          {"verlet", 2},           {"euler-adaptive", 1}, {"midpoint-adaptive", 2},
-      {"rk4-adaptive", 4}, {"cvode-bdf", 5},        {"cvode-adams", 12},   {"arkode-erk", 4},
-      {"arkode-dirk", 4},  {"arkode-imex", 4}};
+  const std::map<std::string, int> expected = {{"euler", 1},
+                                               {"symplectic-euler", 1},
+                                               {"const-accel", 1},
+                                               {"midpoint", 2},
+                                               {"rk4", 4},
+                                               {"verlet", 2},
+                                               {"euler-adaptive", 1},
+                                               {"midpoint-adaptive", 2},
+                                               {"rk4-adaptive", 4},
+                                               {"cvode-bdf", 5},
+                                               {"cvode-adams", 12},
+                                               {"arkode-erk", 4},
+                                               {"arkode-dirk", 4},
+                                               {"arkode-imex", 4},
+                                               {"implicit-euler", 1},
+                                               {"implicit-euler-1", 1},
+                                               {"implicit-midpoint", 2}};
   BOOST_TEST(ordo::methods().size() >= expected.size());
   for (const auto& [name, order] : expected)
     BOOST_TEST(ordo::method_info(name).order == order, name);
@@ -71,6 +89,84 @@ BOOST_AUTO_TEST_CASE(bad_options_are_input_errors) {
   options.linsol.clear();
   options.rtol = -1;
   BOOST_CHECK_THROW(ordo::make_integrator("cvode-bdf", options), ordo::InputError);
+}
+
+BOOST_AUTO_TEST_CASE(implicit_hand_written_methods_are_fixed_step_with_newton_linsols) {
+  const std::vector<std::string> newton_linsols = {"klu", "reduced-klu", "reduced-cg"};
+  for (const char* name : {"implicit-euler", "implicit-euler-1", "implicit-midpoint"}) {
+    const ordo::MethodInfo& info = ordo::method_info(name);
+    BOOST_TEST(info.provider == "ordo");
+    BOOST_TEST((info.kind == ordo::MethodKind::implicit_method));
+    BOOST_TEST(!info.adaptive);
+    BOOST_TEST(info.linsols == newton_linsols, boost::test_tools::per_element());
+  }
+  for (const char* name : {"cvode-bdf", "cvode-adams", "arkode-dirk", "arkode-imex"}) {
+    const auto& l = ordo::method_info(name).linsols;
+    for (const char* reduced : {"reduced-klu", "reduced-cg"})
+      BOOST_TEST((std::find(l.begin(), l.end(), reduced) != l.end()), name << " " << reduced);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(make_integrator_passes_the_newton_options_through) {
+  // linsol, ordering and newton_tol reach the stepper; the run then uses that linear solver.
+  const ordo::Problem p = ordo::make_problem("harmonic");
+  ordo::IntegratorOptions options;
+  options.h = 1e-2;
+  options.linsol = "reduced-cg";
+  options.ordering = "colamd";
+  options.newton_tol = 1e-10;
+  auto integrator = ordo::make_integrator("implicit-midpoint", options);
+  const auto& fixed = dynamic_cast<const ordo::FixedStepIntegrator&>(*integrator);
+  const auto& stepper = dynamic_cast<const ordo::NewtonStepper&>(fixed.stepper());
+  BOOST_TEST(stepper.options().linsol == "reduced-cg");
+  BOOST_TEST(stepper.options().ordering == "colamd");
+  BOOST_TEST(stepper.options().newton_tol == 1e-10);
+  integrator->init(*p.system, p.t0, p.y0);
+  integrator->advance_to(1.0);
+  BOOST_TEST(stepper.linsol() == "reduced-cg");
+  const ordo::IntegrationStats s = integrator->stats();
+  BOOST_TEST(s.steps == 100);
+  BOOST_TEST(s.jac_evals >= 100);
+  BOOST_TEST(s.lin_setups >= 100);
+  BOOST_TEST(s.lin_solves == s.rhs_evals);
+  BOOST_TEST(s.lin_iters > 0);
+  // the defaults: klu on a first-order system, reduced-klu on a second-order one
+  options.linsol.clear();
+  options.ordering.clear();
+  for (const auto& [problem, linsol] :
+       {std::pair<std::string, std::string>{"stiff-decay", "klu"}, {"harmonic", "reduced-klu"}}) {
+    const ordo::Problem q = ordo::make_problem(problem);
+    auto i = ordo::make_integrator("implicit-euler", options);
+    i->init(*q.system, q.t0, q.y0);
+    const auto& st = dynamic_cast<const ordo::FixedStepIntegrator&>(*i).stepper();
+    BOOST_TEST(dynamic_cast<const ordo::NewtonStepper&>(st).linsol() == linsol);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(linsol_and_ordering_are_checked_for_the_implicit_methods) {
+  ordo::IntegratorOptions options;
+  options.h = 0.1;
+  for (const char* linsol : {"dense", "band", "gmres", "superlu"}) {
+    options.linsol = linsol;
+    BOOST_CHECK_THROW(ordo::make_integrator("implicit-euler", options), ordo::InputError);
+  }
+  for (const char* linsol : {"klu", "reduced-klu", "reduced-cg"}) {
+    options.linsol = linsol;
+    BOOST_CHECK_NO_THROW(ordo::make_integrator("implicit-euler-1", options));
+  }
+  options.linsol.clear();
+  options.ordering = "colamd";
+  BOOST_CHECK_NO_THROW(ordo::make_integrator("implicit-euler", options));
+  BOOST_CHECK_THROW(ordo::make_integrator("rk4", options), ordo::InputError);  // no solver
+  options.ordering = "metis";
+  BOOST_CHECK_THROW(ordo::make_integrator("implicit-euler", options), ordo::InputError);
+  options.ordering = "amd";
+  options.linsol = "gmres";
+  BOOST_CHECK_THROW(ordo::make_integrator("cvode-bdf", options), ordo::InputError);  // no KLU
+  options = {};
+  options.h = 0.1;
+  options.newton_tol = 0;
+  BOOST_CHECK_THROW(ordo::make_integrator("implicit-midpoint", options), ordo::InputError);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

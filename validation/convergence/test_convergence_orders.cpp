@@ -3,7 +3,8 @@
 // (docs/problems.md), against analytic references where they exist, SUNDIALS references
 // elsewhere, and Richardson self-convergence; local orders p + 1. Each sweep is chosen inside
 // the method's asymptotic range on that problem (the stiff scenes need small steps for the
-// methods that are unstable on undamped springs: euler, const-accel).
+// methods that are unstable on undamped springs, euler and const-accel, and for the damping
+// implicit Euler methods).
 #define BOOST_TEST_MODULE convergence_orders
 #include "ordo/studies/convergence.hpp"
 
@@ -64,7 +65,8 @@ ordo::ConvergenceResult check(const std::string& problem, const ordo::ParamMap& 
 }
 
 const std::vector<std::string> all_fixed = {
-    "euler", "symplectic-euler", "const-accel", "midpoint", "rk4", "verlet"};
+    "euler",  "symplectic-euler", "const-accel",      "midpoint",         "rk4",
+    "verlet", "implicit-euler",   "implicit-euler-1", "implicit-midpoint"};
 constexpr auto analytic = ordo::ReferenceKind::analytic;
 constexpr auto sundials = ordo::ReferenceKind::sundials;
 constexpr auto richardson = ordo::ReferenceKind::richardson;
@@ -75,7 +77,8 @@ BOOST_AUTO_TEST_CASE(small_problems_analytic_and_richardson) {
   for (const char* p : {"harmonic", "kepler", "damped"})
     for (auto ref : {analytic, richardson}) check(p, {}, {all_fixed, 1e-2, 5}, ref);
   // x'' = g: every method of order >= 2, and const-accel, integrates the parabola exactly
-  const std::vector<std::string> exact = {"const-accel", "midpoint", "rk4", "verlet"};
+  const std::vector<std::string> exact = {"const-accel", "midpoint", "rk4", "verlet",
+                                          "implicit-midpoint"};
   for (auto ref : {analytic, richardson})
     check("projectile", {}, {all_fixed, 1e-2, 4}, ref, ordo::ErrorKind::global, exact);
 }
@@ -84,8 +87,12 @@ BOOST_AUTO_TEST_CASE(local_orders_are_p_plus_1) {
   for (const char* p : {"harmonic", "kepler"})
     for (auto ref : {analytic, richardson})
       check(p, {}, {all_fixed, 4e-2, 4}, ref, ordo::ErrorKind::local);
-  check("rope", {}, {{"symplectic-euler", "midpoint", "rk4", "verlet"}, 2e-3, 4}, sundials,
-        ordo::ErrorKind::local);
+  check("rope", {},
+        {{"symplectic-euler", "midpoint", "rk4", "verlet", "implicit-euler", "implicit-euler-1",
+          "implicit-midpoint"},
+         2e-3,
+         4},
+        sundials, ordo::ErrorKind::local);
 }
 
 BOOST_AUTO_TEST_CASE(rope) {
@@ -116,4 +123,23 @@ BOOST_AUTO_TEST_CASE(membrane_n16) {
   // range lies below errors of 1e-10, which a rtol 1e-12 reference cannot resolve (a rtol 1e-14
   // one takes 80 s). Checked by self-convergence only.
   check("membrane", n16, {{"rk4"}, 2e-4, 3}, richardson);
+}
+
+BOOST_AUTO_TEST_CASE(implicit_methods_on_stiff_problems) {
+  // stiff-decay (lambda = -1e4, h lambda from -10 to -0.6): every explicit method is unstable at
+  // the coarse end; the A-stable implicit ones have their order over the whole sweep (backward
+  // Euler's error is h cos t / (2 |lambda|), the linearly implicit step's h sin t: both order 1).
+  for (auto ref : {analytic, richardson})
+    check("stiff-decay", {}, {{"implicit-euler", "implicit-euler-1", "implicit-midpoint"}, 1e-3, 5},
+          ref);
+  // The scenes: the midpoint rule does not damp, and is asymptotic where the explicit methods
+  // are. The Euler methods damp a mode of frequency w by exp(-h w^2 t / 2), which is first order
+  // in h only once h w^2 t << 1: on the rope (w_max ~ 280) that needs h <~ 1e-5 (at 1e-4 to
+  // 2.5e-5 the local slopes are 0.98, 0.74, 0.89 while the stiff modes die out).
+  for (auto ref : {sundials, richardson}) {
+    check("rope", {}, {{"implicit-midpoint"}, 1e-3, 5}, ref);
+    check("cloth", {{"N", "8"}}, {{"implicit-midpoint"}, 1e-3, 4}, ref);
+  }
+  check("rope", {}, {{"implicit-euler", "implicit-euler-1"}, 1.25e-5, 3}, sundials);
+  check("membrane", {{"N", "16"}}, {{"implicit-midpoint"}, 1e-3, 3}, sundials);
 }

@@ -31,6 +31,16 @@ void OdeSystem::implicit_jacobian(Real, ConstVectorRef, SparseMatrix&) const {
 void OdeSystem::acceleration(Real, ConstVectorRef, ConstVectorRef, VectorRef) const {
   absent(*this, "second-order structure");
 }
+void OdeSystem::acceleration_jacobian_pattern(SparseMatrix&, SparseMatrix&) const {
+  absent(*this, "acceleration Jacobian blocks");
+}
+void OdeSystem::acceleration_jacobian(Real, ConstVectorRef, SparseMatrix&, SparseMatrix&) const {
+  absent(*this, "acceleration Jacobian blocks");
+}
+void OdeSystem::implicit_acceleration_jacobian(Real, ConstVectorRef, SparseMatrix&,
+                                               SparseMatrix&) const {
+  absent(*this, "acceleration Jacobian blocks of the implicit part");
+}
 Real OdeSystem::energy(Real, ConstVectorRef) const { absent(*this, "energy"); }
 
 void SecondOrderSystem::rhs(Real t, ConstVectorRef y, VectorRef ydot) const {
@@ -40,12 +50,19 @@ void SecondOrderSystem::rhs(Real t, ConstVectorRef y, VectorRef ydot) const {
 }
 
 std::string IntegrationStats::brief_report() const {
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "steps %lld, failed %lld, rhs %lld, jac %lld, setups %lld, solves %lld, %.3e s",
-                static_cast<long long>(steps), static_cast<long long>(failed_steps),
-                static_cast<long long>(rhs_evals), static_cast<long long>(jac_evals),
-                static_cast<long long>(lin_setups), static_cast<long long>(lin_solves), wall_s);
+  char buf[320];
+  int n = std::snprintf(buf, sizeof buf,
+                        "steps %lld, failed %lld, rhs %lld, jac %lld, setups %lld, solves %lld",
+                        static_cast<long long>(steps), static_cast<long long>(failed_steps),
+                        static_cast<long long>(rhs_evals), static_cast<long long>(jac_evals),
+                        static_cast<long long>(lin_setups), static_cast<long long>(lin_solves));
+  if (factorizations > 0 || lin_iters > 0) {
+    n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n),
+                       ", factorizations %lld, lin iters %lld, fallbacks %lld",
+                       static_cast<long long>(factorizations), static_cast<long long>(lin_iters),
+                       static_cast<long long>(lin_fallbacks));
+  }
+  std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ", %.3e s", wall_s);
   return buf;
 }
 

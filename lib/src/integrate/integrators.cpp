@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The Integrator base (timing), options check, the fixed-step driver and step doubling.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "core/setting_text.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
@@ -31,6 +33,9 @@ bool IntegratorOptions::is_valid(std::string* why) const {
   if (!nonnegative(h_init)) return fail("initial step must be >= 0 and finite");
   if (!nonnegative(h_max)) return fail("maximum step must be >= 0 and finite");
   if (max_steps <= 0) return fail("max_steps must be > 0");
+  if (!(std::isfinite(newton_tol) && newton_tol > 0)) return fail("newton_tol must be > 0");
+  if (!ordering.empty() && ordering != "amd" && ordering != "colamd")
+    return fail("--ordering " + ordering + ": unknown KLU ordering (valid: amd, colamd)");
   return true;
 }
 
@@ -96,6 +101,7 @@ IntegrationStats FixedStepIntegrator::stats() const {
   IntegrationStats s;
   s.steps = steps_;
   s.rhs_evals = stepper_->rhs_evals();
+  stepper_->linear_stats(s);  // Jacobians and linear solves of implicit methods
   s.wall_s = wall_s_;
   return s;
 }
@@ -212,8 +218,31 @@ IntegrationStats StepDoublingIntegrator::stats() const {
   s.steps = steps_;
   s.failed_steps = failed_;
   s.rhs_evals = stepper_->rhs_evals() + extra_evals_;
+  stepper_->linear_stats(s);
   s.wall_s = wall_s_;
   return s;
+}
+
+// ---------------------------------------------------------------- settings
+
+using detail::setting_text;
+
+std::vector<std::pair<std::string, std::string>> FixedStepIntegrator::settings() const {
+  return {{"method", std::string(name())}, {"h", setting_text(h_)}};
+}
+
+std::vector<std::pair<std::string, std::string>> StepDoublingIntegrator::settings() const {
+  return {{"method", name_},
+          {"order", std::to_string(stepper_->order())},
+          {"rtol", setting_text(options_.rtol)},
+          {"atol", setting_text(options_.atol)},
+          {"h_init", setting_text(options_.h_init)},
+          {"h_max", setting_text(options_.h_max)},
+          {"max_steps", std::to_string(options_.max_steps)},
+          {"error_norm", "wrms"},
+          {"safety", setting_text(safety)},
+          {"growth_max", setting_text(growth_max)},
+          {"shrink_min", setting_text(shrink_min)}};
 }
 
 }  // namespace ordo

@@ -13,7 +13,9 @@ namespace ordo {
 namespace {
 
 std::vector<MethodInfo> build_registry() {
-  const std::vector<std::string> linsols = {"dense", "band", "klu", "gmres"};
+  const std::vector<std::string> linsols = {"dense", "band",        "klu",
+                                            "gmres", "reduced-klu", "reduced-cg"};
+  const std::vector<std::string> newton_linsols = {"klu", "reduced-klu", "reduced-cg"};
   std::vector<MethodInfo> m;
   auto add = [&m](MethodInfo info) { m.push_back(std::move(info)); };
   constexpr auto ex = MethodKind::explicit_method;
@@ -40,6 +42,12 @@ std::vector<MethodInfo> build_registry() {
   add({"midpoint", "ordo", ex, false, 2, false, false, {}, "explicit midpoint rule"});
   add({"rk4", "ordo", ex, false, 4, false, false, {}, "classical fourth-order Runge-Kutta"});
   add({"verlet", "ordo", ex, false, 2, true, false, {}, "velocity Verlet (Stormer-Verlet)"});
+  add({"implicit-euler", "ordo", im, false, 1, false, false, newton_linsols,
+       "backward Euler, simplified Newton to newton_tol"});
+  add({"implicit-euler-1", "ordo", im, false, 1, false, false, newton_linsols,
+       "linearly implicit Euler, one Newton step per step (Baraff-Witkin cloth step)"});
+  add({"implicit-midpoint", "ordo", im, false, 2, false, false, newton_linsols,
+       "implicit midpoint rule (symplectic), simplified Newton to newton_tol"});
   add({"euler-adaptive",
        "ordo",
        ex,
@@ -133,11 +141,24 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
                             : "does not accept linear solver '" + options.linsol + "'") +
                        " (--linsol)");
   }
+  if (!options.ordering.empty()) {
+    // KLU's ordering applies to the KLU-based solvers: klu, reduced-klu, and reduced-cg's
+    // direct fallback; the default solver of a method with linear solvers may be one of them.
+    const std::string& l = options.linsol;
+    if (info.linsols.empty() || l == "dense" || l == "band" || l == "gmres")
+      throw InputError("method '" + info.name + "' " +
+                       (info.linsols.empty() ? std::string("takes no linear solver")
+                                             : "with linear solver '" + l + "' uses no KLU") +
+                       " (--ordering)");
+  }
   if (!options.table.empty() && name != "arkode-erk" && name != "arkode-dirk")
     throw InputError("method '" + info.name + "' takes no Butcher table (--table)");
 
   if (info.provider == "ordo") {
-    if (!info.adaptive) return std::make_unique<FixedStepIntegrator>(make_stepper(name), options.h);
+    if (!info.adaptive) {
+      const NewtonOptions newton{options.linsol, options.ordering, options.newton_tol};
+      return std::make_unique<FixedStepIntegrator>(make_stepper(name, newton), options.h);
+    }
     const std::string base(name.substr(0, name.size() - std::string_view("-adaptive").size()));
     return std::make_unique<StepDoublingIntegrator>(make_stepper(base), options);
   }

@@ -434,10 +434,8 @@ void MassSpringSystem::rhs_explicit(Real, ConstVectorRef y, VectorRef f_explicit
 // ---------------------------------------------------------------------------------------------
 // Jacobian
 
-void MassSpringSystem::jacobian_pattern(SparseMatrix& J) const {
+std::vector<std::vector<Index>> MassSpringSystem::coupled_particles() const {
   const Index nf = free_count();
-  const Index n3 = 3 * nf;
-  const Index n = 2 * n3;
   // Free particles coupled through a spring (each with itself, so every x column is non-empty).
   std::vector<std::vector<Index>> nbr(static_cast<std::size_t>(nf));
   for (Index p = 0; p < nf; ++p) nbr[static_cast<std::size_t>(p)].push_back(p);
@@ -447,12 +445,20 @@ void MassSpringSystem::jacobian_pattern(SparseMatrix& J) const {
     nbr[static_cast<std::size_t>(pa)].push_back(pb);
     nbr[static_cast<std::size_t>(pb)].push_back(pa);
   }
-  std::size_t nnz_x = 0;
   for (auto& list : nbr) {
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
-    nnz_x += 9 * list.size();
   }
+  return nbr;
+}
+
+void MassSpringSystem::jacobian_pattern(SparseMatrix& J) const {
+  const Index nf = free_count();
+  const Index n3 = 3 * nf;
+  const Index n = 2 * n3;
+  const auto nbr = coupled_particles();
+  std::size_t nnz_x = 0;
+  for (const auto& list : nbr) nnz_x += 9 * list.size();
   const std::size_t nnz_c = damped_ ? nnz_x : (drag_ > 0 ? static_cast<std::size_t>(n3) : 0);
 
   std::vector<StorageIndex> outer(static_cast<std::size_t>(n) + 1);
@@ -481,6 +487,82 @@ void MassSpringSystem::jacobian_pattern(SparseMatrix& J) const {
   }
   outer[static_cast<std::size_t>(n)] = static_cast<StorageIndex>(inner.size());
   detail::set_pattern(J, n, outer, inner);
+}
+
+void MassSpringSystem::acceleration_jacobian_pattern(SparseMatrix& K, SparseMatrix& C) const {
+  const Index nf = free_count();
+  const Index n3 = 3 * nf;
+  const auto nbr = coupled_particles();
+  std::vector<StorageIndex> outer(static_cast<std::size_t>(n3) + 1);
+  std::vector<StorageIndex> inner;
+  for (Index q = 0; q < nf; ++q) {
+    for (int c = 0; c < 3; ++c) {
+      outer[static_cast<std::size_t>(3 * q + c)] = static_cast<StorageIndex>(inner.size());
+      for (const Index p : nbr[static_cast<std::size_t>(q)]) {
+        for (int r = 0; r < 3; ++r) inner.push_back(3 * p + r);
+      }
+    }
+  }
+  outer[static_cast<std::size_t>(n3)] = static_cast<StorageIndex>(inner.size());
+  detail::set_pattern(K, n3, outer, inner);
+  if (damped_) {
+    C = K;  // the same particle blocks
+  } else {
+    // The drag diagonal, or no entries at all.
+    const Index per_column = drag_ > 0 ? 1 : 0;
+    std::vector<StorageIndex> c_outer(static_cast<std::size_t>(n3) + 1);
+    std::vector<StorageIndex> c_inner;
+    for (Index j = 0; j < n3; ++j) {
+      c_outer[static_cast<std::size_t>(j)] = static_cast<StorageIndex>(c_inner.size());
+      if (per_column > 0) c_inner.push_back(j);
+    }
+    c_outer[static_cast<std::size_t>(n3)] = static_cast<StorageIndex>(c_inner.size());
+    detail::set_pattern(C, n3, c_outer, c_inner);
+  }
+}
+
+void MassSpringSystem::mass_diagonal(VectorRef m) const {
+  if (m.size() != dofs()) throw std::invalid_argument("MassSpringSystem::mass_diagonal: bad size");
+  for (Index i = 0; i < free_count(); ++i)
+    m.segment<3>(3 * i).setConstant(mass_[static_cast<std::size_t>(i)]);
+}
+
+template <class AddBlocks, class AddDrag>
+void MassSpringSystem::accumulate_jacobian(ConstVectorRef y, bool with_drag, const AddBlocks& add,
+                                           const AddDrag& add_drag) const {
+  const Index n3 = dofs();
+  const bool damped = damped_;
+  const Real* x = y.data();
+  const Real* v = y.data() + n3;
+  Matrix3 Kd;
+  Matrix3 Cd = Matrix3::Zero();
+  for (std::size_t s = 0; s < ff_a_.size(); ++s) {
+    const Index a = ff_a_[s];
+    const Index b = ff_b_[s];
+    const Vector3 d(x[b] - x[a], x[b + 1] - x[a + 1], x[b + 2] - x[a + 2]);
+    const Vector3 w(v[b] - v[a], v[b + 1] - v[a + 1], v[b + 2] - v[a + 2]);
+    spring_blocks(d, w, ff_k_[s], ff_rest_[s], ff_c_[s], damped, Kd, Cd);
+    const Real ima = inv_mass_[static_cast<std::size_t>(a / 3)];
+    const Real imb = inv_mass_[static_cast<std::size_t>(b / 3)];
+    // dF_a/dx_b = Kd = -dF_a/dx_a; F_b = -F_a (likewise for v and Cd).
+    add(a, a, Kd, Cd, -ima);
+    add(a, b, Kd, Cd, ima);
+    add(b, a, Kd, Cd, imb);
+    add(b, b, Kd, Cd, -imb);
+  }
+  for (std::size_t s = 0; s < fp_a_.size(); ++s) {
+    const Index a = fp_a_[s];
+    const Real* p = fp_anchor_.data() + 3 * s;
+    const Vector3 d(p[0] - x[a], p[1] - x[a + 1], p[2] - x[a + 2]);
+    const Vector3 w(-v[a], -v[a + 1], -v[a + 2]);
+    spring_blocks(d, w, fp_k_[s], fp_rest_[s], fp_c_[s], damped, Kd, Cd);
+    add(a, a, Kd, Cd, -inv_mass_[static_cast<std::size_t>(a / 3)]);
+  }
+  if (with_drag && drag_ > 0) {
+    for (Index i = 0; i < free_count(); ++i) {
+      add_drag(3 * i, drag_ * inv_mass_[static_cast<std::size_t>(i)]);
+    }
+  }
 }
 
 void MassSpringSystem::fill_jacobian(ConstVectorRef y, SparseMatrix& J, bool with_drag) const {
@@ -525,46 +607,65 @@ void MassSpringSystem::fill_jacobian(ConstVectorRef y, SparseMatrix& J, bool wit
       }
     }
   };
+  const auto add_drag = [&](Index row, Real sd) {
+    const Index rel = damped ? locate(row, row) : 0;
+    for (int c = 0; c < 3; ++c) {
+      // Damped: the diagonal of the self C block; otherwise the entry after the identity.
+      const StorageIndex k = outer[n3 + row + c] + 1 + rel + (damped ? c : 0);
+      if (inner[k] != n3 + row + c) bad_pattern();
+      val[k] -= sd;
+    }
+  };
+  accumulate_jacobian(y, with_drag, add, add_drag);
+}
 
-  const Real* x = y.data();
-  const Real* v = y.data() + n3;
-  Matrix3 Kd;
-  Matrix3 Cd = Matrix3::Zero();
-  for (std::size_t s = 0; s < ff_a_.size(); ++s) {
-    const Index a = ff_a_[s];
-    const Index b = ff_b_[s];
-    const Vector3 d(x[b] - x[a], x[b + 1] - x[a + 1], x[b + 2] - x[a + 2]);
-    const Vector3 w(v[b] - v[a], v[b + 1] - v[a + 1], v[b + 2] - v[a + 2]);
-    spring_blocks(d, w, ff_k_[s], ff_rest_[s], ff_c_[s], damped, Kd, Cd);
-    const Real ima = inv_mass_[static_cast<std::size_t>(a / 3)];
-    const Real imb = inv_mass_[static_cast<std::size_t>(b / 3)];
-    // dF_a/dx_b = Kd = -dF_a/dx_a; F_b = -F_a (likewise for v and Cd).
-    add(a, a, Kd, Cd, -ima);
-    add(a, b, Kd, Cd, ima);
-    add(b, a, Kd, Cd, imb);
-    add(b, b, Kd, Cd, -imb);
+void MassSpringSystem::fill_blocks(ConstVectorRef y, SparseMatrix& K, SparseMatrix& C,
+                                   bool with_drag) const {
+  const Index n3 = dofs();
+  if (y.size() != 2 * n3 || K.rows() != n3 || K.cols() != n3 || !K.isCompressed() ||
+      C.rows() != n3 || C.cols() != n3 || !C.isCompressed()) {
+    bad_pattern();
   }
-  for (std::size_t s = 0; s < fp_a_.size(); ++s) {
-    const Index a = fp_a_[s];
-    const Real* p = fp_anchor_.data() + 3 * s;
-    const Vector3 d(p[0] - x[a], p[1] - x[a + 1], p[2] - x[a + 2]);
-    const Vector3 w(-v[a], -v[a + 1], -v[a + 2]);
-    spring_blocks(d, w, fp_k_[s], fp_rest_[s], fp_c_[s], damped, Kd, Cd);
-    add(a, a, Kd, Cd, -inv_mass_[static_cast<std::size_t>(a / 3)]);
-  }
-
-  if (with_drag && drag_ > 0) {
-    for (Index i = 0; i < nf; ++i) {
-      const Real sd = drag_ * inv_mass_[static_cast<std::size_t>(i)];
-      const Index rel = damped ? locate(3 * i, 3 * i) : 0;
+  const StorageIndex* outer = K.outerIndexPtr();
+  const StorageIndex* inner = K.innerIndexPtr();
+  const bool damped = damped_;
+  const Index nnz_c = damped ? K.nonZeros() : (drag_ > 0 ? n3 : 0);
+  if (C.nonZeros() != nnz_c) bad_pattern();
+  Real* kval = K.valuePtr();
+  Real* cval = C.valuePtr();
+  std::fill(kval, kval + K.nonZeros(), Real(0));
+  std::fill(cval, cval + C.nonZeros(), Real(0));
+  const auto locate = [&](Index row, Index col) -> Index {
+    const StorageIndex* begin = inner + outer[col];
+    const StorageIndex* end = inner + outer[col + 1];
+    const StorageIndex* it = std::lower_bound(begin, end, static_cast<StorageIndex>(row));
+    if (it == end || *it != row || end - it < 3) bad_pattern();
+    return it - begin;
+  };
+  const auto add = [&](Index row, Index col, const Matrix3& Kd, const Matrix3& Cd, Real s) {
+    const Index rel = locate(row, col);
+    for (int c = 0; c < 3; ++c) {
+      Real* kcol = kval + outer[col + c] + rel;
+      for (int r = 0; r < 3; ++r) kcol[r] += s * Kd(r, c);
+    }
+    if (damped) {  // C has K's pattern
       for (int c = 0; c < 3; ++c) {
-        // Damped: the diagonal of the self C block; otherwise the entry after the identity.
-        const StorageIndex k = outer[n3 + 3 * i + c] + 1 + rel + (damped ? c : 0);
-        if (inner[k] != n3 + 3 * i + c) bad_pattern();
-        val[k] -= sd;
+        Real* ccol = cval + outer[col + c] + rel;
+        for (int r = 0; r < 3; ++r) ccol[r] += s * Cd(r, c);
       }
     }
-  }
+  };
+  const auto add_drag = [&](Index row, Real sd) {
+    for (int c = 0; c < 3; ++c) {
+      const Index j = row + c;
+      if (damped) {
+        cval[outer[j] + locate(row, row) + c] -= sd;
+      } else {
+        cval[j] -= sd;  // C is the diagonal
+      }
+    }
+  };
+  accumulate_jacobian(y, with_drag, add, add_drag);
 }
 
 void MassSpringSystem::jacobian(Real, ConstVectorRef y, SparseMatrix& J) const {
@@ -573,6 +674,16 @@ void MassSpringSystem::jacobian(Real, ConstVectorRef y, SparseMatrix& J) const {
 
 void MassSpringSystem::implicit_jacobian(Real, ConstVectorRef y, SparseMatrix& J) const {
   fill_jacobian(y, J, false);
+}
+
+void MassSpringSystem::acceleration_jacobian(Real, ConstVectorRef y, SparseMatrix& K,
+                                             SparseMatrix& C) const {
+  fill_blocks(y, K, C, true);
+}
+
+void MassSpringSystem::implicit_acceleration_jacobian(Real, ConstVectorRef y, SparseMatrix& K,
+                                                      SparseMatrix& C) const {
+  fill_blocks(y, K, C, false);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Linear solvers of the SUNDIALS adapters: dense, band and KLU on a SUNMatrix filled from ordo's
-// sparse Jacobian (or by SUNDIALS' difference quotients), and matrix-free GMRES.
+// sparse Jacobian (or by SUNDIALS' difference quotients), matrix-free GMRES, and the reduced
+// solvers (ordo::NewtonSystem behind a shell SUNLinearSolver).
 #include "sundials/detail/linear_system.hpp"
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include <sunlinsol/sunlinsol_band.h>
@@ -15,17 +18,23 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "core/setting_text.hpp"
 #include "ordo/core/errors.hpp"
 #include "sundials/detail/check.hpp"
+#include "sundials/detail/reduced_linear_solver.hpp"
 
 namespace ordo::sundials_detail {
 namespace {
 
-constexpr std::array<std::string_view, 4> linsol_ids = {"dense", "band", "klu", "gmres"};
+constexpr std::array<std::string_view, 6> linsol_ids = {"dense", "band",        "klu",
+                                                        "gmres", "reduced-klu", "reduced-cg"};
 
-/// KLU fill-reducing ordering: 0 = AMD (SUNDIALS' default is 1 = COLAMD; AMD gives about half
-/// the fill and 3x faster factorisations on ordo's cloth Jacobians).
-constexpr int klu_ordering_amd = 0;
+/// SUNLinSol_KLUSetOrdering's codes: 0 AMD, 1 COLAMD (SUNDIALS' default). AMD gives about half
+/// the fill and 3x faster factorisations on ordo's cloth Jacobians (docs/performance.md).
+int klu_ordering_code(KluOrdering ordering) { return ordering == KluOrdering::amd ? 0 : 1; }
+
+/// SPGMR's Krylov dimension: SUNDIALS 6.4's default, set explicitly.
+constexpr int gmres_krylov_dimension = 5;
 
 std::string joined_linsol_names() {
   std::string s;
@@ -52,28 +61,85 @@ void validate_linsol_name(std::string_view name, std::string_view method) {
 
 Linsol resolve_linsol(std::string_view name, const OdeSystem& sys, std::string_view method) {
   validate_linsol_name(name, method);
-  if (name.empty()) return sys.has_jacobian() ? Linsol::klu : Linsol::dense;
+  if (name.empty()) {
+    if (sys.is_second_order() && (sys.has_acceleration_jacobian() || sys.has_jacobian()))
+      return Linsol::reduced_klu;
+    return sys.has_jacobian() ? Linsol::klu : Linsol::dense;
+  }
   const auto kind = static_cast<Linsol>(std::find(linsol_ids.begin(), linsol_ids.end(), name) -
                                         linsol_ids.begin());
   if (kind == Linsol::klu && !sys.has_jacobian()) {
     throw InputError("--linsol klu needs an analytic Jacobian; system " + std::string(sys.name()) +
                      " has none");
   }
+  if (kind == Linsol::reduced_klu || kind == Linsol::reduced_cg) parse_newton_linsol(name, sys);
   return kind;
+}
+
+bool is_iterative(Linsol kind) {
+  return kind == Linsol::gmres || kind == Linsol::reduced_klu || kind == Linsol::reduced_cg;
+}
+
+void append_requested_linear_solver_settings(Settings& s, const std::string& linsol,
+                                             const std::string& ordering) {
+  s.emplace_back("linsol", linsol.empty() ? "default" : linsol);
+  if (linsol.empty() || linsol == "klu" || linsol == "reduced-klu")
+    s.emplace_back("klu_ordering", ordering.empty() ? "amd" : ordering);
+}
+
+void LinearSystem::append_settings(Settings& s, bool solution_scaling) const {
+  const auto add = [&s](std::string key, std::string value) {
+    s.emplace_back(std::move(key), std::move(value));
+  };
+  add("linsol", std::string(to_string(kind_)));
+  if (kind_ == Linsol::klu || kind_ == Linsol::reduced_klu)
+    add("klu_ordering", std::string(to_string(ordering_)));
+  if (kind_ == Linsol::gmres) {
+    add("jacobian", "difference-quotient jacobian-vector products");
+    add("gmres_max_krylov_dim", std::to_string(gmres_krylov_dimension));
+    add("gmres_gram_schmidt", "modified");
+    add("gmres_max_restarts", "0");
+    add("preconditioner", "none");
+  } else if (reduced()) {
+    add("jacobian", "analytic, reduced (ordo NewtonSystem)");
+  } else {
+    add("jacobian", analytic_ ? "analytic" : "difference-quotient");
+  }
+  if (is_iterative(kind_)) {
+    // sqrt(N), as SUNDIALS computes it
+    add("ls_norm_factor", detail::setting_text(std::sqrt(static_cast<Real>(sys_->size()))));
+  }
+  add("linear_solution_scaling", solution_scaling ? "true" : "false");
 }
 
 void LinearSystem::reset() noexcept {
   solver_.reset();
   matrix_.reset();
+  newton_.reset();
 }
 
 void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N_Vector y,
-                          SUNContext ctx, std::string_view method) {
+                          SUNContext ctx, std::string_view method, KluOrdering ordering,
+                          bool scale_for_gamma) {
   reset();
   kind_ = kind;
   sys_ = &sys;
   which_ = which;
+  ordering_ = ordering;
   const auto n = static_cast<sunindextype>(sys.size());
+  if (kind == Linsol::reduced_klu || kind == Linsol::reduced_cg) {
+    analytic_ = false;  // ordo evaluates K and C itself, in reduced_setup()
+    jac_ = SparseMatrix();
+    nnz_ = 0;
+    newton_ = std::make_unique<NewtonSystem>(
+        sys, kind == Linsol::reduced_klu ? NewtonLinsol::reduced_klu : NewtonLinsol::reduced_cg,
+        which == JacobianOf::f ? JacobianPart::full : JacobianPart::implicit_part, ordering);
+    scale_for_gamma_ = scale_for_gamma && kind == Linsol::reduced_klu;
+    last_iterations_ = 0;
+    weights_.resize(sys.size());
+    solver_ = make_shell_linear_solver(ctx, &last_iterations_);
+    return;
+  }
   const bool has_jac = sys.has_jacobian();
   analytic_ = has_jac && kind != Linsol::gmres;
 
@@ -128,14 +194,87 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
       solver_.reset(SUNLinSol_KLU(y, matrix_.get(), ctx));
       check_created(solver_.get(), "SUNLinSol_KLU", method);
       Diagnostics no_messages;  // SUNLinSol functions report through their flag only
-      check(SUNLinSol_KLUSetOrdering(solver_.get(), klu_ordering_amd), "SUNLinSol_KLUSetOrdering",
+      check(SUNLinSol_KLUSetOrdering(solver_.get(), klu_ordering_code(ordering)),
+            "SUNLinSol_KLUSetOrdering", method, plain_flag_name, no_messages);
+      break;
+    }
+    case Linsol::gmres: {
+      // SUNDIALS 6.4's defaults, set explicitly: Krylov dimension 5, modified Gram-Schmidt, no
+      // restarts, no preconditioner.
+      solver_.reset(SUNLinSol_SPGMR(y, SUN_PREC_NONE, gmres_krylov_dimension, ctx));
+      check_created(solver_.get(), "SUNLinSol_SPGMR", method);
+      Diagnostics no_messages;  // SUNLinSol functions report through their flag only
+      check(SUNLinSol_SPGMRSetGSType(solver_.get(), SUN_MODIFIED_GS), "SUNLinSol_SPGMRSetGSType",
+            method, plain_flag_name, no_messages);
+      check(SUNLinSol_SPGMRSetMaxRestarts(solver_.get(), 0), "SUNLinSol_SPGMRSetMaxRestarts",
             method, plain_flag_name, no_messages);
       break;
     }
-    case Linsol::gmres:
-      solver_.reset(SUNLinSol_SPGMR(y, SUN_PREC_NONE, 0, ctx));  // maxl 0: SUNDIALS' default, 5
-      check_created(solver_.get(), "SUNLinSol_SPGMR", method);
+    case Linsol::reduced_klu:
+    case Linsol::reduced_cg:
+      break;  // built above
+  }
+}
+
+int LinearSystem::reduced_setup(Real t, N_Vector y, bool jok, bool& jcur, Real gamma) {
+  const std::int64_t evaluations = newton_->stats().jac_evals;
+  const bool ok = newton_->setup(t, as_const_eigen(y), gamma, jok);
+  jcur = newton_->stats().jac_evals != evaluations;
+  return ok ? 0 : 1;
+}
+
+int LinearSystem::reduced_solve(N_Vector r, N_Vector z, Real gamma, Real tol) {
+  const std::int64_t iterations = newton_->stats().cg_iterations;
+  const N_Vector scaling = shell_scaling_vector(solver_.get());
+  const Vector* weights = nullptr;
+  if (scaling != nullptr) {
+    weights_ = as_const_eigen(scaling);
+    weights = &weights_;
+  }
+  auto z_map = as_eigen(z);
+  // tol 0 would mean "CG's default" to NewtonSystem; SUNDIALS' tolerance is always > 0 here.
+  const bool solved = newton_->solve(as_const_eigen(r), z_map, gamma,
+                                     tol > 0 ? tol : std::numeric_limits<Real>::min(), weights);
+  last_iterations_ = static_cast<int>(newton_->stats().cg_iterations - iterations);
+  const Real gamma_setup = newton_->setup_gamma();
+  if (scale_for_gamma_ && gamma != gamma_setup && gamma_setup != 0) {
+    z_map *= 2 / (1 + gamma / gamma_setup);
+  }
+  return solved ? 0 : 1;
+}
+
+void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
+  switch (kind_) {
+    case Linsol::dense:
+      s.factorizations = setups;
+      if (matrix_) s.matrix_nonzeros = SM_ROWS_D(matrix_.get()) * SM_COLUMNS_D(matrix_.get());
       break;
+    case Linsol::band:
+      s.factorizations = setups;
+      if (matrix_) {
+        s.matrix_nonzeros = SM_COLUMNS_B(matrix_.get()) *
+                            (SM_UBAND_B(matrix_.get()) + SM_LBAND_B(matrix_.get()) + 1);
+      }
+      break;
+    case Linsol::klu: {
+      s.factorizations = setups;
+      s.matrix_nonzeros = colptr_.empty() ? 0 : colptr_.back();
+      const auto* numeric = solver_ ? SUNLinSol_KLUGetNumeric(solver_.get()) : nullptr;
+      if (numeric != nullptr) s.factor_nonzeros = numeric->lnz + numeric->unz + numeric->nzoff;
+      break;
+    }
+    case Linsol::gmres:
+      break;
+    case Linsol::reduced_klu:
+    case Linsol::reduced_cg: {
+      const NewtonStats& ns = newton_->stats();
+      s.jac_evals = ns.jac_evals;
+      s.factorizations = ns.factorizations;
+      s.lin_fallbacks = ns.cg_fallbacks;
+      s.matrix_nonzeros = ns.matrix_nonzeros;
+      s.factor_nonzeros = ns.factor_nonzeros;
+      break;
+    }
   }
 }
 
@@ -220,7 +359,9 @@ void LinearSystem::fill(Real t, N_Vector y, SUNMatrix A) {
       break;
     }
     case Linsol::gmres:
-      break;  // matrix-free: never called
+    case Linsol::reduced_klu:
+    case Linsol::reduced_cg:
+      break;  // no SUNMatrix: never called
   }
 }
 

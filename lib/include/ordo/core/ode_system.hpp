@@ -59,6 +59,27 @@ class OdeSystem {
   virtual bool acceleration_depends_on_velocity() const { return true; }
   ///@}
 
+  /// @name Jacobian blocks of a second-order system: J = [[0, I], [K, C]], K = da/dx, C = da/dv.
+  /// The reduced Newton solvers (NewtonSystem, --linsol reduced-klu | reduced-cg) use them and
+  /// never build J; without them they cut K and C out of jacobian(). Patterns as jacobian()'s:
+  /// built once, values refilled in place.
+  ///@{
+  virtual bool has_acceleration_jacobian() const { return false; }
+  /// @param[out] K, C resized to (n/2) x (n/2), compressed, every structural nonzero present
+  /// (C may have no entries when a does not depend on v).
+  virtual void acceleration_jacobian_pattern(SparseMatrix& K, SparseMatrix& C) const;
+  /// K and C of f at (t, y = [x; v]).
+  virtual void acceleration_jacobian(Real t, ConstVectorRef y, SparseMatrix& K,
+                                     SparseMatrix& C) const;
+  /// K and C of the implicit part, for a split whose f_I = [v; a_I(t, x, v)].
+  virtual void implicit_acceleration_jacobian(Real t, ConstVectorRef y, SparseMatrix& K,
+                                              SparseMatrix& C) const;
+  /// @brief The diagonal mass matrix M of a = M^{-1} F(t, x, v) (size n/2; default all ones).
+  /// For forces from a potential and a dissipation function (springs, linear drag) M K and M C
+  /// are symmetric, which the reduced CG solver relies on.
+  virtual void mass_diagonal(VectorRef m) const { m.setOnes(); }
+  ///@}
+
   /// @name A conserved or dissipated energy, for drift reports.
   ///@{
   virtual bool has_energy() const { return false; }

@@ -17,6 +17,12 @@ struct IntegrationStats {
   std::int64_t jac_evals = 0;     ///< Jacobian evaluations (analytic or difference quotient)
   std::int64_t lin_setups = 0;    ///< linear-solver setups (factorisations for direct solvers)
   std::int64_t lin_solves = 0;    ///< linear solves (Newton iterations)
+  // Linear-solver detail where the integrator knows it (0 otherwise):
+  std::int64_t factorizations = 0;   ///< numeric LU factorisations (KLU, reduced-klu)
+  std::int64_t lin_iters = 0;        ///< inner iterations of iterative solvers (CG, GMRES)
+  std::int64_t lin_fallbacks = 0;    ///< reduced-cg solves that fell back to a direct solve
+  std::int64_t matrix_nonzeros = 0;  ///< nonzeros of the matrix the linear solver works on
+  std::int64_t factor_nonzeros = 0;  ///< nonzeros of the LU factors (KLU's L + U)
   double wall_s = 0.0;            ///< wall time spent inside the integrator, seconds
 
   /// One line, e.g. "steps 100, failed 0, rhs 400, jac 0, setups 0, solves 0, 1.2e-03 s".

@@ -15,6 +15,9 @@ namespace ordo {
 /// except for a last step shortened to land on t_stop; a would-be final step shorter than
 /// 1e-9 h is merged into the one before it (which is then at most h (1 + 1e-9) long). After a
 /// shortened step the grid restarts at t_stop.
+/// stats() adds the stepper's Jacobian and linear-solver counters (Stepper::linear_stats) to its
+/// steps and RHS evaluations. A step the stepper cannot take (an implicit method's Newton
+/// iteration failing) throws its SolverError; time() and state() stay at the last step taken.
 class FixedStepIntegrator final : public Integrator {
  public:
   /// @param[in] stepper the method; @param[in] h the step, > 0.
@@ -25,6 +28,8 @@ class FixedStepIntegrator final : public Integrator {
   Real time() const override { return t_; }
   const Vector& state() const override { return y_; }
   IntegrationStats stats() const override;
+  /// {"method", name()}, {"h", the step}.
+  std::vector<std::pair<std::string, std::string>> settings() const override;
   const Stepper& stepper() const { return *stepper_; }
 
  protected:

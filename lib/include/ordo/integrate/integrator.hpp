@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "ordo/core/ode_system.hpp"
 #include "ordo/core/stats.hpp"
@@ -20,8 +22,14 @@ struct IntegratorOptions {
   Real h_init = 0;   ///< initial step of adaptive methods; 0 lets the method estimate it
   Real h_max = 0;    ///< largest step of adaptive methods; 0 means unbounded
   std::int64_t max_steps = 10'000'000;  ///< budget of accepted + failed steps per integration
-  std::string linsol;  ///< implicit SUNDIALS methods: dense, band, klu, gmres ("" = default)
-  std::string table;   ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
+  /// Implicit methods: dense, band, klu, gmres, reduced-klu, reduced-cg ("" = the method's
+  /// default); see each method's documentation for what it accepts.
+  std::string linsol;
+  std::string ordering;  ///< KLU's ordering for klu and reduced-klu: amd, colamd ("" = amd)
+  /// Hand-written implicit methods: Newton stops when the correction's max norm is below
+  /// newton_tol * (1 + |y|_inf).
+  Real newton_tol = 1e-12;
+  std::string table;  ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
 
   /// @return true when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why) const;
@@ -54,6 +62,21 @@ class Integrator {
   virtual Real time() const = 0;
   virtual const Vector& state() const = 0;
   virtual IntegrationStats stats() const = 0;
+
+  /// @brief Every setting that shapes the run, as (key, value) text in a fixed order, so that a
+  /// report can state how a result was obtained and it can be reproduced elsewhere.
+  ///
+  /// - Before init(): the settings as configured (from the options); settings that depend on the
+  ///   system (the linear solver when options.linsol is "", the Jacobian source) are given as
+  ///   requested ("default") or left out.
+  /// - After init(): the settings in use, e.g. "linsol" = the resolved solver ("reduced-klu",
+  ///   "klu", "gmres", "dense", ...), and "klu_ordering" wherever a KLU factorisation is used.
+  /// - Keys are snake_case and stable; values are plain text (numbers in the shortest form that
+  ///   reads back to the same double, booleans "true"/"false"). The SUNDIALS adapters report
+  ///   every solver option they set (docs/methods.md, "SUNDIALS solver settings"), the
+  ///   fixed-step and step-doubling integrators their few own.
+  /// The default (for integrators that report nothing) is empty.
+  virtual std::vector<std::pair<std::string, std::string>> settings() const { return {}; }
 
  protected:
   /// The step itself; implementations count everything but wall time.

@@ -34,6 +34,9 @@ class StepDoublingIntegrator final : public Integrator {
   Real time() const override { return t_; }
   const Vector& state() const override { return y_; }
   IntegrationStats stats() const override;
+  /// method, the stepper's order, rtol, atol, h_init, h_max, max_steps, error_norm (wrms),
+  /// safety, growth_max, shrink_min.
+  std::vector<std::pair<std::string, std::string>> settings() const override;
   /// The step size the controller proposes for the next step.
   Real proposed_step() const { return h_; }
 

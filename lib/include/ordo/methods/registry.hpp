@@ -23,7 +23,7 @@ struct MethodInfo {
   int order = 0;          ///< theoretical global order (the maximum order for variable-order)
   bool needs_second_order = false;   ///< needs y = [x; v] structure (symplectic methods)
   bool needs_split = false;          ///< needs f = f_E + f_I (IMEX)
-  std::vector<std::string> linsols;  ///< linear solvers it accepts (implicit SUNDIALS methods)
+  std::vector<std::string> linsols;  ///< linear solvers it accepts (--linsol; implicit methods)
   std::string description;
 };
 
@@ -39,7 +39,10 @@ const MethodInfo& method_info(std::string_view name);
 
 /// @brief Creates an integrator for a registered method.
 /// @throws InputError for an unknown method or options the method cannot use (missing --dt for
-///         a fixed-step method, a linear solver it does not accept).
+///         a fixed-step method, a linear solver it does not accept, a KLU ordering for a method
+///         or linear solver without KLU).
+/// The hand-written implicit methods (implicit-euler, implicit-euler-1, implicit-midpoint) take
+/// options.linsol, options.ordering and options.newton_tol (NewtonOptions).
 std::unique_ptr<Integrator> make_integrator(std::string_view name,
                                             const IntegratorOptions& options);
 

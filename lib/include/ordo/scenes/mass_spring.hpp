@@ -78,6 +78,18 @@ class MassSpringSystem final : public SecondOrderSystem {
   void jacobian_pattern(SparseMatrix& J) const override;
   void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const override;
 
+  bool has_acceleration_jacobian() const override { return true; }
+  /// K: the 3x3 blocks of each free particle with itself and its spring neighbours; C: the same
+  /// pattern when some spring is damped, else the diagonal when drag > 0, else no entries.
+  void acceleration_jacobian_pattern(SparseMatrix& K, SparseMatrix& C) const override;
+  void acceleration_jacobian(Real t, ConstVectorRef y, SparseMatrix& K,
+                             SparseMatrix& C) const override;
+  /// K and C of f_I (C without the drag term).
+  void implicit_acceleration_jacobian(Real t, ConstVectorRef y, SparseMatrix& K,
+                                      SparseMatrix& C) const override;
+  /// The particle masses, three entries each.
+  void mass_diagonal(VectorRef m) const override;
+
   bool has_split() const override { return true; }
   void rhs_explicit(Real t, ConstVectorRef y, VectorRef f_explicit) const override;
   void rhs_implicit(Real t, ConstVectorRef y, VectorRef f_implicit) const override;
@@ -131,7 +143,15 @@ class MassSpringSystem final : public SecondOrderSystem {
   void spring_forces(const Real* x, const Real* v, Real* f, const Finish& finish) const;
   /// a[i0, i1) = the full accelerations (springs, gravity, drag) from the spring forces in it.
   void finish_accelerations(Index i0, Index i1, const Real* v, Real* a) const;
+  /// For each free particle, the sorted free particles it shares a spring with (itself included).
+  std::vector<std::vector<Index>> coupled_particles() const;
+  /// Calls add(row, col, Kd, Cd, s) for every 3x3 block dF_row/dx_col = s Kd (and s Cd for v) of
+  /// the springs, and add_drag(row, c_drag/m) for every particle when with_drag.
+  template <class AddBlocks, class AddDrag>
+  void accumulate_jacobian(ConstVectorRef y, bool with_drag, const AddBlocks& add,
+                           const AddDrag& add_drag) const;
   void fill_jacobian(ConstVectorRef y, SparseMatrix& J, bool with_drag) const;
+  void fill_blocks(ConstVectorRef y, SparseMatrix& K, SparseMatrix& C, bool with_drag) const;
 
   Scene scene_;
   std::string name_;

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/core/stats.hpp"
 
 namespace ordo {
 
@@ -18,8 +19,12 @@ namespace ordo {
 /// - init(sys) sizes the workspace for sys and must be called before step() and again whenever
 ///   the system changes; step() then does not allocate.
 /// - step() reads y (size n) and writes y_next (size n); they must not alias.
-/// - One step costs at most stages() evaluations of f (or of the acceleration, for methods that
-///   need second-order structure); rhs_evals() counts those actually made since init().
+/// - An explicit step costs at most stages() evaluations of f (or of the acceleration, for
+///   methods that need second-order structure); rhs_evals() counts those actually made since
+///   init(). An implicit method (implicit_steppers.hpp) evaluates f once per Newton iteration:
+///   stages() is then the number of stages of its formula, rhs_evals() still counts every
+///   evaluation.
+/// - A step that cannot be taken (Newton does not converge) throws SolverError.
 /// - Methods with needs_second_order() require sys.is_second_order(); init() throws
 ///   std::invalid_argument otherwise.
 ///
@@ -45,6 +50,10 @@ class Stepper {
   virtual void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) = 0;
   /// Evaluations of f (or of the acceleration) since the last init().
   std::int64_t rhs_evals() const { return rhs_evals_; }
+  /// @brief Adds the method's Jacobian and linear-solver counters since the last init() to
+  /// stats (jac_evals, lin_setups, lin_solves, factorizations, ...). Explicit methods have none:
+  /// the default does nothing.
+  virtual void linear_stats(IntegrationStats& stats) const;
 
   /// @name Linear stability
   ///@{

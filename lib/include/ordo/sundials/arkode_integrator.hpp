@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ordo/integrate/integrator.hpp"
@@ -35,11 +36,19 @@ enum class ArkodeMethod {
 ///   sys.rhs_implicit() implicitly with the Jacobian sys.implicit_jacobian(); options.table must
 ///   be empty.
 /// - Implicit stages are solved by Newton iteration with options.linsol, exactly as for
-///   CvodeIntegrator ("dense", "band", "klu", "gmres"; default klu with a Jacobian, else dense).
+///   CvodeIntegrator (sundials_linsol_names(); default reduced-klu for a second-order system with
+///   a Jacobian, else klu with a Jacobian, else dense). For IMEX the reduced solvers use the
+///   blocks of f_I's Jacobian (sys.implicit_acceleration_jacobian(), or cut out of
+///   sys.implicit_jacobian()).
 ///
-/// Settings, set explicitly so that a run is reproducible from its options: the table (by name,
-/// see table()), scalar rtol and atol, h_init (0: ARKODE's estimate), h_max (0: unbounded),
-/// ARKODE's defaults for the step controller (PID), the Newton iteration and everything else.
+/// Settings, set explicitly so that a run is reproducible from its options on any SUNDIALS
+/// version: the table (by name, see table()), scalar rtol and atol, h_init (0: ARKODE's
+/// estimate), h_max (0: unbounded), and every other option that shapes the steps at SUNDIALS
+/// 6.4.1's default value: the step controller (ARKStep: PID k1 = 0.58, k2 = 0.21, k3 = 0.1,
+/// safety 0.96, bias 1.5, growth 20; ERKStep: PI k1 = 0.8, k2 = 0.31, safety 0.99, bias 1.2,
+/// growth 25) and its bounds, failure limits, the Newton iteration and the linear-solver
+/// interface. settings() lists them all; the table is in docs/methods.md, "SUNDIALS solver
+/// settings".
 /// Note: with those defaults (linear-solver setups lagged up to 20 steps, a convergence-rate
 /// estimate carried across stages) arkode-dirk can be much less accurate than rtol on undamped
 /// oscillatory problems (measured on a harmonic oscillator: 6-40000 rtol, against ~1.5 rtol with
@@ -69,6 +78,12 @@ class ArkodeIntegrator final : public Integrator {
   Real time() const override;
   const Vector& state() const override;
   IntegrationStats stats() const override;
+  /// @brief Every setting as (key, value) text (see Integrator::settings()): method, SUNDIALS
+  /// version, table, tolerances, h_init, h_max, the controller and its parameters, failure
+  /// limits; for arkode-dirk and arkode-imex also the Newton and linear-solver interface
+  /// options, and after init() the resolved "linsol", "klu_ordering" (klu, reduced-klu), the
+  /// Jacobian source and the linear solver's own options.
+  std::vector<std::pair<std::string, std::string>> settings() const override;
 
   /// The Butcher table(s) in use, e.g. "ARKODE_ZONNEVELD_5_3_4" or, for arkode-imex,
   /// "ARKODE_ARK436L2SA_ERK_6_3_4 + ARKODE_ARK436L2SA_DIRK_6_3_4".
@@ -91,7 +106,8 @@ std::vector<std::string> arkode_erk_table_names();
 /// arkode-dirk, e.g. "ARKODE_SDIRK_5_3_4".
 std::vector<std::string> arkode_dirk_table_names();
 
-/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres"}.
+/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres",
+/// "reduced-klu", "reduced-cg"}.
 /// (Declared identically in cvode_integrator.hpp.)
 std::vector<std::string> sundials_linsol_names();
 

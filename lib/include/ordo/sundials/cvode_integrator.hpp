@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ordo/integrate/integrator.hpp"
@@ -26,15 +27,23 @@ enum class CvodeMethod {
 ///   sys.has_jacobian(), otherwise SUNDIALS' difference quotient.
 /// - "band": band LU with bandwidths read from sys.jacobian_pattern() (full bandwidth without a
 ///   Jacobian); analytic Jacobian or difference quotient likewise.
-/// - "klu": sparse LU (KLU, AMD ordering) on the pattern of sys.jacobian_pattern(); needs an
-///   analytic Jacobian (InputError otherwise).
+/// - "klu": sparse LU (KLU; ordering options.ordering, default AMD) on the pattern of
+///   sys.jacobian_pattern(); needs an analytic Jacobian (InputError otherwise).
 /// - "gmres": matrix-free restarted GMRES (maxl 5, no preconditioner), Jacobian-vector products
 ///   by difference quotients.
-/// - "" (default): "klu" when sys.has_jacobian(), otherwise "dense".
+/// - "reduced-klu", "reduced-cg": ordo's solvers of the reduced 3n x 3n Newton system of a
+///   second-order system, (I - gamma C - gamma^2 K) dv = r2 + gamma K r1 (ordo::NewtonSystem,
+///   docs/linear_solvers.md), by KLU or block-Jacobi preconditioned CG; need is_second_order()
+///   and an analytic Jacobian (InputError otherwise).
+/// - "" (default): "reduced-klu" for a second-order system with an analytic Jacobian, else
+///   "klu" when sys.has_jacobian(), otherwise "dense".
 ///
-/// Settings, set explicitly so that a run is reproducible from its options: scalar rtol and atol,
-/// maximum order 5 (BDF) / 12 (Adams), h_init (0: CVODE's estimate), h_max (0: unbounded), no
-/// minimum step, CVODE's defaults for everything else.
+/// Settings, set explicitly so that a run is reproducible from its options on any SUNDIALS
+/// version: scalar rtol and atol, maximum order 5 (BDF) / 12 (Adams), h_init (0: CVODE's
+/// estimate), h_max (0: unbounded), and every other option that shapes the steps (step-size
+/// bounds, error-test and convergence-failure limits, Newton iteration, linear-solver setup and
+/// Jacobian frequencies, ...) at SUNDIALS 6.4.1's default value. settings() lists them all; the
+/// table is in docs/methods.md, "SUNDIALS solver settings".
 ///
 /// Contract (in addition to Integrator's):
 /// - step(t_stop) is one internal CVODE step (CV_ONE_STEP) with the stop time t_stop: it never
@@ -72,8 +81,13 @@ class CvodeIntegrator final : public Integrator {
   Real time() const override;
   const Vector& state() const override;
   IntegrationStats stats() const override;
+  /// @brief Every setting as (key, value) text (see Integrator::settings()): method, SUNDIALS
+  /// version, tolerances, h_init, h_max, max order, the step-size controller's bounds, failure
+  /// limits, Newton and linear-solver interface options; after init() also the resolved "linsol",
+  /// "klu_ordering" (klu, reduced-klu), the Jacobian source and the linear solver's own options.
+  std::vector<std::pair<std::string, std::string>> settings() const override;
 
-  /// The linear solver in use since the last init() ("dense", "band", "klu", "gmres"; "" before).
+  /// The linear solver in use since the last init() (one of sundials_linsol_names(); "" before).
   std::string_view linsol() const;
 
  protected:
@@ -84,7 +98,8 @@ class CvodeIntegrator final : public Integrator {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres"}.
+/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres",
+/// "reduced-klu", "reduced-cg"}.
 /// (Declared identically in arkode_integrator.hpp.)
 std::vector<std::string> sundials_linsol_names();
 

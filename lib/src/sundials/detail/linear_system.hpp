@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The linear systems of SUNDIALS' Newton iterations, shared by CVODE and ARKODE: choice of the
-// linear solver (dense, band, klu, gmres), the SUNMatrix and SUNLinearSolver, and the copy of
-// ordo's sparse Eigen Jacobian into the SUNMatrix (dense, band or CSC).
+// linear solver (dense, band, klu, gmres, reduced-klu, reduced-cg), the SUNMatrix and
+// SUNLinearSolver, the copy of ordo's sparse Eigen Jacobian into the SUNMatrix (dense, band or
+// CSC), and for the reduced solvers the ordo::NewtonSystem behind a shell SUNLinearSolver.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <sundials/sundials_context.h>
@@ -14,22 +17,36 @@
 #include <sundials/sundials_nvector.h>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/core/stats.hpp"
+#include "ordo/linear/newton_system.hpp"
 #include "sundials/detail/nvector_eigen.hpp"
 
 namespace ordo::sundials_detail {
 
-enum class Linsol { dense, band, klu, gmres };
+enum class Linsol { dense, band, klu, gmres, reduced_klu, reduced_cg };
 
-/// "dense", "band", "klu", "gmres".
+/// "dense", "band", "klu", "gmres", "reduced-klu", "reduced-cg".
 std::string_view to_string(Linsol kind);
 /// Every linear solver name, in the order of the enum.
 std::vector<std::string> linsol_names();
 /// @throws InputError unless name is "" or one of linsol_names().
 void validate_linsol_name(std::string_view name, std::string_view method);
-/// @brief The linear solver to use: name, or the default for sys when name is "" (klu when the
-/// system has a Jacobian, otherwise dense).
-/// @throws InputError for klu on a system without an analytic Jacobian.
+/// @brief The linear solver to use: name, or the default for sys when name is "" (reduced-klu
+/// for a second-order system with an analytic Jacobian, else klu when the system has a Jacobian,
+/// otherwise dense).
+/// @throws InputError for klu on a system without an analytic Jacobian, a reduced solver on a
+///         system without second-order structure or Jacobian.
 Linsol resolve_linsol(std::string_view name, const OdeSystem& sys, std::string_view method);
+
+/// True for the solvers SUNDIALS sees as iterative (gmres and the reduced solvers' shell).
+bool is_iterative(Linsol kind);
+
+/// A report's settings: (key, value) text.
+using Settings = std::vector<std::pair<std::string, std::string>>;
+/// @brief Appends the linear solver as requested, before init() resolved it: "linsol" (the
+/// name or "default") and "klu_ordering" where a KLU may be used.
+void append_requested_linear_solver_settings(Settings& s, const std::string& linsol,
+                                             const std::string& ordering);
 
 /// Which Jacobian the matrix holds: of f (CVODE, DIRK) or of the implicit part f_I (IMEX).
 enum class JacobianOf { f, f_implicit };
@@ -42,10 +59,14 @@ enum class JacobianOf { f, f_implicit };
 /// the matrix; the pattern arrays are copied on every fill because SUNMatZero clears them.
 class LinearSystem {
  public:
-  /// @brief Creates the matrix (none for gmres) and the linear solver.
+  /// @brief Creates the matrix (none for gmres and the reduced solvers) and the linear solver.
   /// @param[in] y a template vector of the system's size
+  /// @param[in] ordering KLU's ordering (klu, reduced-klu)
+  /// @param[in] scale_for_gamma reduced-klu: scale each solution by 2 / (1 + gamma / gamma_setup)
+  ///            when gamma changed since the setup, as SUNDIALS does for its direct solvers with
+  ///            BDF and ARKODE (CVODE's Adams methods do not)
   void create(Linsol kind, const OdeSystem& sys, JacobianOf which, N_Vector y, SUNContext ctx,
-              std::string_view method);
+              std::string_view method, KluOrdering ordering, bool scale_for_gamma);
   /// Releases matrix and solver (the solver memory using them must be freed first).
   void reset() noexcept;
 
@@ -54,6 +75,28 @@ class LinearSystem {
   SUNLinearSolver solver() const { return solver_.get(); }
   /// True when a Jacobian callback should be attached (analytic Jacobian and a matrix).
   bool analytic() const { return analytic_; }
+  /// True for reduced-klu and reduced-cg: attach reduced_setup / reduced_solve as the
+  /// preconditioner functions.
+  bool reduced() const { return newton_ != nullptr; }
+  KluOrdering ordering() const { return ordering_; }
+
+  /// @brief The Newton matrix for gamma at (t, y) (reduced solvers; the preconditioner setup).
+  /// @param[in] jok true when SUNDIALS allows reusing the last Jacobian
+  /// @param[out] jcur true when the Jacobian was evaluated
+  /// @return 0, or 1 (recoverable: SUNDIALS retries with a smaller step) for a singular matrix
+  int reduced_setup(Real t, N_Vector y, bool jok, bool& jcur, Real gamma);
+  /// @brief z = (I - gamma J)^{-1} r (reduced solvers; the preconditioner solve).
+  /// @return 0, or 1 when CG did not reach tol and no fallback was possible
+  int reduced_solve(N_Vector r, N_Vector z, Real gamma, Real tol);
+
+  /// @brief Appends the settings of the solver in use: "linsol", "klu_ordering" (klu,
+  /// reduced-klu), "jacobian" (its source), GMRES's options, "ls_norm_factor" (iterative
+  /// solvers) and "linear_solution_scaling".
+  void append_settings(Settings& s, bool solution_scaling) const;
+
+  /// @brief Fills the linear-solver detail of s: factorisations (direct solvers: the setups
+  /// given), fallbacks, matrix and factor nonzeros; for the reduced solvers also jac_evals.
+  void add_stats(IntegrationStats& s, long setups) const;
 
   /// @brief Evaluates the analytic Jacobian at (t, y) and writes it into A, a matrix of the kind
   /// of matrix(). Called from the solver's Jacobian callback; does not allocate.
@@ -74,6 +117,12 @@ class LinearSystem {
                                       ///< diagonal was added; empty when the patterns agree)
   MatrixPtr matrix_;
   LinearSolverPtr solver_;
+  KluOrdering ordering_ = KluOrdering::amd;
+  // Reduced solvers:
+  std::unique_ptr<NewtonSystem> newton_;
+  bool scale_for_gamma_ = false;
+  int last_iterations_ = 0;  ///< CG iterations of the last solve, read by the shell solver
+  Vector weights_;           ///< the scaling vector SUNDIALS last gave, as a plain vector
 };
 
 }  // namespace ordo::sundials_detail

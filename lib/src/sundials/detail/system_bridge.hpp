@@ -43,6 +43,30 @@ struct SystemBridge {
     auto* self = static_cast<SystemBridge*>(user_data);
     return self->diag.guard("jacobian()", [&] { self->linear.fill(t, y, A); });
   }
+  /// CVLsPrecSetupFn / ARKLsPrecSetupFn (same signature) of the reduced solvers: the Newton
+  /// matrix for gamma, reusing the Jacobian when SUNDIALS allows (jok).
+  static int reduced_setup(sunrealtype t, N_Vector y, N_Vector /*fy*/, sunbooleantype jok,
+                           sunbooleantype* jcur, sunrealtype gamma, void* user_data) noexcept {
+    auto* self = static_cast<SystemBridge*>(user_data);
+    int result = 0;
+    const int thrown = self->diag.guard("reduced linear solver setup", [&] {
+      bool evaluated = false;
+      result = self->linear.reduced_setup(t, y, jok != SUNFALSE, evaluated, gamma);
+      *jcur = evaluated ? SUNTRUE : SUNFALSE;
+    });
+    return thrown != 0 ? thrown : result;
+  }
+  /// CVLsPrecSolveFn / ARKLsPrecSolveFn of the reduced solvers: z = (I - gamma J)^{-1} r.
+  static int reduced_solve(sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r,
+                           N_Vector z, sunrealtype gamma, sunrealtype delta, int /*lr*/,
+                           void* user_data) noexcept {
+    auto* self = static_cast<SystemBridge*>(user_data);
+    int result = 0;
+    const int thrown = self->diag.guard("reduced linear solver solve", [&] {
+      result = self->linear.reduced_solve(r, z, gamma, delta);
+    });
+    return thrown != 0 ? thrown : result;
+  }
 };
 
 }  // namespace ordo::sundials_detail

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The hand-written implicit one-step methods: backward Euler and the implicit midpoint rule,
+// solved by a simplified Newton iteration, and the linearly implicit Euler step of Baraff and
+// Witkin (one Newton step per step). Their linear systems (I - gamma J) dy = r go through
+// ordo::NewtonSystem (KLU, or the reduced 3n x 3n systems of second-order systems).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "ordo/linear/newton_system.hpp"
+#include "ordo/steppers/stepper.hpp"
+
+namespace ordo {
+
+/// @brief What the implicit steppers need besides the system: the linear solver and the Newton
+/// tolerance (IntegratorOptions::linsol, ordering, newton_tol).
+struct NewtonOptions {
+  /// "klu", "reduced-klu", "reduced-cg", or "" for the default: reduced-klu for a second-order
+  /// system (sys.is_second_order()) with a Jacobian, klu otherwise.
+  std::string linsol;
+  std::string ordering;     ///< KLU's ordering: "amd", "colamd" or "" (amd)
+  Real newton_tol = 1e-12;  ///< Newton stops when |dy|_inf <= newton_tol (1 + |y|_inf)
+};
+
+/// @brief The Newton machinery shared by the implicit steppers: the NewtonSystem built by
+/// init(), the workspace, and the solver counters.
+///
+/// Contract (in addition to Stepper's):
+/// - The constructor checks the options (InputError for an unknown linear solver or ordering,
+///   or a newton_tol that is not > 0): bad options fail before any system is seen.
+/// - init(sys) builds the NewtonSystem for sys (InputError when the system has no analytic
+///   Jacobian, or a reduced solver is asked for a system without second-order structure); step()
+///   then allocates nothing except in KLU's first factorisation (and a first CG fallback).
+/// - rhs_evals() counts every evaluation of f, one per Newton iteration; stages() is the number
+///   of stages of the formula (1), not a bound on the evaluations of a step.
+/// - step() throws SolverError when Newton does not converge in max_newton_iterations, when an
+///   iterate is not finite, or when the Newton matrix is singular (a fixed-step method cannot
+///   reduce its step; the driver reports the failure).
+class NewtonStepper : public Stepper {
+ public:
+  static constexpr int max_newton_iterations = 30;  ///< give up after this many iterations
+  static constexpr int iterations_per_setup = 8;    ///< re-setup after this many on one matrix
+  static constexpr Real max_contraction = 0.5;      ///< re-setup when theta exceeds this
+  static constexpr Real roundoff_ulps = 1e3;        ///< the floor: 1e3 eps (1 + |y|_inf)
+
+  explicit NewtonStepper(NewtonOptions options);
+  ~NewtonStepper() override;
+
+  void init(const OdeSystem& sys) override;
+  /// Jacobian evaluations, setups, solves and the linear solver's counters since init().
+  void linear_stats(IntegrationStats& stats) const override;
+
+  const NewtonOptions& options() const { return options_; }
+  /// The linear solver in use ("klu", "reduced-klu", "reduced-cg"); empty before init().
+  std::string_view linsol() const;
+  /// Newton iterations since init() (equal to rhs_evals() for the Newton methods).
+  std::int64_t newton_iterations() const { return newton_iterations_; }
+
+ protected:
+  /// @brief Solves z = gamma f(t_f, y + z) by simplified Newton and returns with z_ holding z.
+  /// @param[in] scale the solution is y + scale z: its correction, scale |dz|_inf, is tested
+  /// Contract: the Newton matrix I - gamma J is set up at (t_f, y) and re-set up at the current
+  /// iterate when the contraction theta = |dz_k| / |dz_{k-1}| exceeds max_contraction or after
+  /// iterations_per_setup iterations on one matrix. Converged when scale |dz|_inf <= newton_tol
+  /// (1 + |y + scale z|_inf), or when a correction below the round-off floor no longer contracts.
+  void solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma, ConstVectorRef y,
+                   Real scale);
+  /// Sets up I - gamma J with J at (t_jac, y_jac); SolverError naming (t, h) when it is singular.
+  void setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h);
+  /// The linear solve of one Newton step: (I - gamma J) dz_ = r_, J of the last setup.
+  void linear_solve(Real gamma, Real y_norm);
+
+  NewtonSystem& newton() { return *newton_; }
+
+  NewtonOptions options_;
+  KluOrdering ordering_ = KluOrdering::amd;
+  std::unique_ptr<NewtonSystem> newton_;
+  Vector z_, dz_, r_, f_, y_stage_;
+  std::int64_t newton_iterations_ = 0;
+};
+
+/// @brief Backward (implicit) Euler: y_{n+1} = y_n + h f(t_n + h, y_{n+1}).
+///
+/// Order 1, 1 stage, no embedded method. Solved for z = y_{n+1} - y_n by simplified Newton
+/// (NewtonStepper::solve_stage, gamma = h, the matrix at (t_n + h, y_n)); each iteration costs
+/// one f evaluation and one linear solve. R(z) = 1 / (1 - z): A-stable and L-stable (stable for
+/// every h on y' = lambda y, Re lambda <= 0; stiff components are damped, R(-inf) = 0), so it
+/// also damps undamped oscillations (|R(i w h)| < 1: energy decays).
+/// Reference: Hairer, Wanner, Solving ODEs II, sec. IV.3 and IV.8 (simplified Newton).
+class ImplicitEuler final : public NewtonStepper {
+ public:
+  explicit ImplicitEuler(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  std::string_view name() const override { return "implicit-euler"; }
+  int order() const override { return 1; }
+  int stages() const override { return 1; }
+  void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z / (1 - z).
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
+};
+
+/// @brief Linearly implicit Euler, one Newton step of backward Euler per step:
+/// y_{n+1} = y_n + (I - h J(t_n, y_n))^{-1} h f(t_n, y_n).
+///
+/// Order 1, 1 stage, exactly 1 f evaluation, 1 Jacobian, 1 setup and 1 linear solve per step.
+/// For a second-order system it is the large-step cloth scheme of Baraff and Witkin:
+/// dv = (I - h C - h^2 K)^{-1} (h a_n + h^2 K v_n), v_{n+1} = v_n + dv, x_{n+1} = x_n + h v_{n+1},
+/// K = da/dx, C = da/dv at (t_n, x_n, v_n). On a linear autonomous system it equals backward Euler.
+/// R(z) = 1 / (1 - z): A- and L-stable on linear problems. The linear solve is accurate to
+/// newton_tol (1 + |y_n|_inf) for the iterative solver (reduced-cg), exact for the direct ones.
+/// Reference: D. Baraff, A. Witkin, Large steps in cloth simulation, SIGGRAPH 1998, sec. 4-5;
+/// Hairer, Wanner, Solving ODEs II, sec. IV.9 (linearly implicit Euler, Rosenbrock order 1).
+class LinearlyImplicitEuler final : public NewtonStepper {
+ public:
+  explicit LinearlyImplicitEuler(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  std::string_view name() const override { return "implicit-euler-1"; }
+  int order() const override { return 1; }
+  int stages() const override { return 1; }
+  void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z / (1 - z).
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
+};
+
+/// @brief The implicit midpoint rule: y_{n+1} = y_n + h f(t_n + h/2, (y_n + y_{n+1}) / 2).
+///
+/// Order 2, 1 stage (the Gauss method with s = 1), no embedded method. Solved for the stage
+/// Y = y_n + (h/2) f(t_n + h/2, Y) by simplified Newton (gamma = h/2, the matrix at
+/// (t_n + h/2, y_n)); then y_{n+1} = 2 Y - y_n. R(z) = (1 + z/2) / (1 - z/2): A-stable, |R| = 1
+/// on the imaginary axis (no damping of undamped oscillations; R(-inf) = -1, stiff components
+/// are not damped either). Symplectic and symmetric; it conserves every quadratic invariant
+/// (the energy of a linear oscillator, the angular momentum of Kepler's problem) up to the
+/// Newton tolerance.
+/// Reference: Hairer, Lubich, Wanner, Geometric Numerical Integration, sec. IV.2 and VI.4.
+class ImplicitMidpoint final : public NewtonStepper {
+ public:
+  explicit ImplicitMidpoint(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  std::string_view name() const override { return "implicit-midpoint"; }
+  int order() const override { return 2; }
+  int stages() const override { return 1; }
+  void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
+  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
+  /// R(z) - 1 = z / (1 - z/2).
+  std::complex<Real> stability_increment(std::complex<Real> z) const override;
+};
+
+}  // namespace ordo

@@ -1,0 +1,530 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// NewtonSystem: (I - gamma J) dy = r by KLU on the full matrix, or for y = [x; v] by the reduced
+// 3n x 3n matrix A = I - gamma C - gamma^2 K with KLU or block-Jacobi preconditioned CG.
+#include "ordo/linear/newton_system.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "linear/klu_factorization.hpp"
+#include "ordo/core/errors.hpp"
+
+namespace ordo {
+namespace {
+
+using StorageIndex = SparseMatrix::StorageIndex;
+
+constexpr std::array<std::string_view, 3> linsol_ids = {"klu", "reduced-klu", "reduced-cg"};
+
+/// CG iterations before a solve falls back to LU: enough for the reduced sheets at the steps
+/// where CG pays (docs/performance.md), few enough that a hopeless solve costs less than an LU.
+Index max_cg_iterations(Index m) { return std::clamp<Index>(2 * m, 25, 500); }
+
+/// A CSC pattern with sorted rows, built column by column.
+struct Pattern {
+  std::vector<StorageIndex> colptr{0};
+  std::vector<StorageIndex> rowind;
+
+  /// Position of (row, col) in the pattern; the entry must exist.
+  StorageIndex slot(Index row, Index col) const {
+    const auto* begin = rowind.data() + colptr[static_cast<std::size_t>(col)];
+    const auto* end = rowind.data() + colptr[static_cast<std::size_t>(col) + 1];
+    const auto* it = std::lower_bound(begin, end, static_cast<StorageIndex>(row));
+    return static_cast<StorageIndex>(it - rowind.data());
+  }
+};
+
+/// Rows of column j of a compressed matrix.
+template <class F>
+void for_each_in_column(const SparseMatrix& A, Index j, const F& f) {
+  const StorageIndex* outer = A.outerIndexPtr();
+  const StorageIndex* inner = A.innerIndexPtr();
+  for (StorageIndex k = outer[j]; k < outer[j + 1]; ++k) f(inner[k], k);
+}
+
+void require_same_pattern(const SparseMatrix& A, Index rows, Index nnz, const OdeSystem& sys,
+                          const char* what) {
+  if (A.rows() != rows || A.cols() != rows || !A.isCompressed() || A.nonZeros() != nnz) {
+    throw SolverError("system " + std::string(sys.name()) + ": " + what +
+                      " changed the pattern given by its pattern function");
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(NewtonLinsol kind) { return linsol_ids[static_cast<std::size_t>(kind)]; }
+
+bool is_reduced_linsol(std::string_view name) {
+  return name == "reduced-klu" || name == "reduced-cg";
+}
+
+NewtonLinsol parse_newton_linsol(std::string_view name, const OdeSystem& sys) {
+  const auto* it = std::find(linsol_ids.begin(), linsol_ids.end(), name);
+  if (it == linsol_ids.end()) {
+    throw InputError("--linsol " + std::string(name) +
+                     ": unknown linear solver (valid: klu, reduced-klu, reduced-cg)");
+  }
+  const auto kind = static_cast<NewtonLinsol>(it - linsol_ids.begin());
+  if (kind == NewtonLinsol::klu) {
+    if (!sys.has_jacobian()) {
+      throw InputError("--linsol klu needs an analytic Jacobian; system " +
+                       std::string(sys.name()) + " has none");
+    }
+  } else if (!sys.is_second_order() || !(sys.has_acceleration_jacobian() || sys.has_jacobian())) {
+    throw InputError("--linsol " + std::string(name) +
+                     " needs a second-order system x'' = a(t, x, v) with an analytic Jacobian; "
+                     "system " +
+                     std::string(sys.name()) + " is not one");
+  }
+  return kind;
+}
+
+KluOrdering parse_klu_ordering(std::string_view name) {
+  if (name.empty() || name == "amd") return KluOrdering::amd;
+  if (name == "colamd") return KluOrdering::colamd;
+  throw InputError("--ordering " + std::string(name) +
+                   ": unknown KLU ordering (valid: amd, colamd)");
+}
+
+std::string_view to_string(KluOrdering ordering) {
+  return ordering == KluOrdering::amd ? "amd" : "colamd";
+}
+
+struct NewtonSystem::Impl {
+  const OdeSystem* sys = nullptr;
+  NewtonLinsol kind = NewtonLinsol::klu;
+  JacobianPart part = JacobianPart::full;
+  KluOrdering ordering = KluOrdering::amd;
+  bool reduced = false;
+  bool native_blocks = false;  // K, C from acceleration_jacobian(), not cut out of J
+  Index n = 0;                 // full size
+  Index m = 0;                 // size of the matrix solved with (n or n/2)
+
+  SparseMatrix J;  // the full Jacobian (klu; reduced solvers of systems without blocks)
+  SparseMatrix K, C;
+  Index nnz_j = 0, nnz_k = 0, nnz_c = 0;
+  std::vector<StorageIndex> k_of_j, c_of_j;  // J entry -> K / C value (-1: not in that block)
+
+  // The matrix solved with: CSC, values refilled by assemble().
+  Pattern a;
+  std::vector<Real> a_values;
+  std::vector<StorageIndex> slot_diag;       // per column
+  std::vector<StorageIndex> slot_j;          // klu: per J entry
+  std::vector<StorageIndex> slot_k, slot_c;  // reduced: per K / C entry
+  Real gamma_setup = 0;
+  Real gamma_assembled = std::numeric_limits<Real>::quiet_NaN();
+  bool jacobian_valid = false;
+
+  linear_detail::KluFactorization klu;
+  bool factored = false;  // klu holds the factorisation of the current a_values
+
+  // CG: M-inner products, block-Jacobi preconditioner on blocks of `block` unknowns.
+  Vector mass;
+  Index block = 3;
+  std::vector<StorageIndex> block_slots;  // block*block slots per diagonal block (-1: absent)
+  std::vector<Real> block_inverse;        // block*block per diagonal block, column-major
+  bool preconditioner_ok = false;
+  Vector b, res, z, p, q;
+
+  NewtonStats stats;
+
+  void build_full_pattern();
+  void build_reduced_pattern();
+  void evaluate(Real t, ConstVectorRef y);
+  void assemble(Real gamma);
+  void build_preconditioner();
+  bool direct_factor();
+  bool cg(ConstVectorRef rhs, VectorRef x, Real tol, const Vector* weights);
+  void multiply(const Vector& in, Vector& out) const;
+};
+
+void NewtonSystem::Impl::build_full_pattern() {
+  sys->jacobian_pattern(J);
+  J.makeCompressed();
+  if (J.rows() != n || J.cols() != n) {
+    throw InputError("system " + std::string(sys->name()) + ": jacobian_pattern() is " +
+                     std::to_string(J.rows()) + " x " + std::to_string(J.cols()) + ", expected " +
+                     std::to_string(n) + " x " + std::to_string(n));
+  }
+  nnz_j = J.nonZeros();
+}
+
+void NewtonSystem::Impl::build_reduced_pattern() {
+  const auto from_columns = [](Index size, const std::vector<std::vector<StorageIndex>>& cols,
+                               SparseMatrix& out) {
+    std::vector<StorageIndex> outer{0};
+    std::vector<StorageIndex> inner;
+    for (const auto& col : cols) {
+      inner.insert(inner.end(), col.begin(), col.end());
+      outer.push_back(static_cast<StorageIndex>(inner.size()));
+    }
+    std::vector<Real> zeros(inner.size(), Real(0));
+    out = Eigen::Map<const SparseMatrix>(size, size, static_cast<Index>(inner.size()), outer.data(),
+                                         inner.data(), zeros.data());
+  };
+  if (native_blocks) {
+    sys->acceleration_jacobian_pattern(K, C);
+    K.makeCompressed();
+    C.makeCompressed();
+    if (K.rows() != m || K.cols() != m || C.rows() != m || C.cols() != m) {
+      throw InputError("system " + std::string(sys->name()) +
+                       ": acceleration_jacobian_pattern() blocks are not " + std::to_string(m) +
+                       " x " + std::to_string(m));
+    }
+  } else {
+    // Cut K (rows m.., columns ..m) and C (rows m.., columns m..) out of J = [[0, I], [K, C]].
+    build_full_pattern();
+    std::vector<std::vector<StorageIndex>> kcols(static_cast<std::size_t>(m));
+    std::vector<std::vector<StorageIndex>> ccols(static_cast<std::size_t>(m));
+    for (Index j = 0; j < n; ++j) {
+      for_each_in_column(J, j, [&](StorageIndex row, StorageIndex) {
+        const bool x_column = j < m;
+        if (row < m && (x_column || row != j - m)) {
+          throw InputError("system " + std::string(sys->name()) +
+                           ": its Jacobian is not of the form [[0, I], [K, C]] (entry " +
+                           std::to_string(row) + ", " + std::to_string(j) + ")");
+        }
+        if (row >= m) {
+          auto& cols = x_column ? kcols : ccols;
+          cols[static_cast<std::size_t>(x_column ? j : j - m)].push_back(row - m);
+        }
+      });
+    }
+    for (auto* cols : {&kcols, &ccols}) {
+      for (auto& col : *cols) {
+        std::sort(col.begin(), col.end());
+        col.erase(std::unique(col.begin(), col.end()), col.end());
+      }
+    }
+    from_columns(m, kcols, K);
+    from_columns(m, ccols, C);
+    k_of_j.assign(static_cast<std::size_t>(nnz_j), -1);
+    c_of_j.assign(static_cast<std::size_t>(nnz_j), -1);
+    for (Index j = 0; j < n; ++j) {
+      for_each_in_column(J, j, [&](StorageIndex row, StorageIndex k) {
+        if (row < m) return;
+        const SparseMatrix& B = j < m ? K : C;
+        const Index col = j < m ? j : j - m;
+        const StorageIndex* begin = B.innerIndexPtr() + B.outerIndexPtr()[col];
+        const StorageIndex* end = B.innerIndexPtr() + B.outerIndexPtr()[col + 1];
+        const auto pos =
+            static_cast<StorageIndex>(std::lower_bound(begin, end, row - m) - B.innerIndexPtr());
+        (j < m ? k_of_j : c_of_j)[static_cast<std::size_t>(k)] = pos;
+      });
+    }
+  }
+  nnz_k = K.nonZeros();
+  nnz_c = C.nonZeros();
+}
+
+void NewtonSystem::Impl::evaluate(Real t, ConstVectorRef y) {
+  const bool implicit = part == JacobianPart::implicit_part;
+  if (reduced && native_blocks) {
+    if (implicit) {
+      sys->implicit_acceleration_jacobian(t, y, K, C);
+    } else {
+      sys->acceleration_jacobian(t, y, K, C);
+    }
+    require_same_pattern(K, m, nnz_k, *sys, "acceleration_jacobian()");
+    require_same_pattern(C, m, nnz_c, *sys, "acceleration_jacobian()");
+    return;
+  }
+  if (implicit) {
+    sys->implicit_jacobian(t, y, J);
+  } else {
+    sys->jacobian(t, y, J);
+  }
+  require_same_pattern(J, n, nnz_j, *sys, "jacobian()");
+  if (!reduced) return;
+  const Real* jv = J.valuePtr();
+  Real* kv = K.valuePtr();
+  Real* cv = C.valuePtr();
+  for (Index k = 0; k < nnz_j; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (k_of_j[i] >= 0) kv[k_of_j[i]] = jv[k];
+    if (c_of_j[i] >= 0) cv[c_of_j[i]] = jv[k];
+  }
+}
+
+void NewtonSystem::Impl::assemble(Real gamma) {
+  std::fill(a_values.begin(), a_values.end(), Real(0));
+  for (const StorageIndex s : slot_diag) a_values[static_cast<std::size_t>(s)] = 1;
+  if (reduced) {
+    const Real g2 = gamma * gamma;
+    const Real* kv = K.valuePtr();
+    for (Index k = 0; k < nnz_k; ++k) {
+      a_values[static_cast<std::size_t>(slot_k[static_cast<std::size_t>(k)])] -= g2 * kv[k];
+    }
+    const Real* cv = C.valuePtr();
+    for (Index k = 0; k < nnz_c; ++k) {
+      a_values[static_cast<std::size_t>(slot_c[static_cast<std::size_t>(k)])] -= gamma * cv[k];
+    }
+  } else {
+    const Real* jv = J.valuePtr();
+    for (Index k = 0; k < nnz_j; ++k) {
+      a_values[static_cast<std::size_t>(slot_j[static_cast<std::size_t>(k)])] -= gamma * jv[k];
+    }
+  }
+  gamma_assembled = gamma;
+  factored = false;
+}
+
+void NewtonSystem::Impl::build_preconditioner() {
+  const Index bb = block * block;
+  const Index blocks = m / block;
+  preconditioner_ok = true;
+  const auto entry = [&](Index blk, Index e) {
+    const StorageIndex s = block_slots[static_cast<std::size_t>(blk * bb + e)];
+    return s < 0 ? Real(0) : a_values[static_cast<std::size_t>(s)];
+  };
+  for (Index blk = 0; blk < blocks && preconditioner_ok; ++blk) {
+    Real* out = block_inverse.data() + blk * bb;
+    if (block == 3) {
+      Eigen::Matrix3d D;
+      for (Index e = 0; e < 9; ++e) D(e % 3, e / 3) = entry(blk, e);
+      Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+      bool invertible = false;
+      D.computeInverseWithCheck(inverse, invertible);
+      preconditioner_ok = invertible && inverse.allFinite();
+      Eigen::Map<Eigen::Matrix3d> destination(out);
+      destination = inverse;
+    } else {
+      const Real d = entry(blk, 0);
+      preconditioner_ok = d != 0 && std::isfinite(1 / d);
+      *out = 1 / d;
+    }
+  }
+}
+
+bool NewtonSystem::Impl::direct_factor() {
+  if (!klu.analyzed()) klu.analyze(m, a.colptr.data(), a.rowind.data(), ordering);
+  factored = klu.factor(a_values.data());
+  stats.factorizations = klu.factorizations();
+  stats.factor_nonzeros = klu.factor_nonzeros();
+  return factored;
+}
+
+void NewtonSystem::Impl::multiply(const Vector& in, Vector& out) const {
+  out.setZero();
+  for (Index j = 0; j < m; ++j) {
+    const Real xj = in[j];
+    for (StorageIndex k = a.colptr[static_cast<std::size_t>(j)];
+         k < a.colptr[static_cast<std::size_t>(j) + 1]; ++k) {
+      out[a.rowind[static_cast<std::size_t>(k)]] += a_values[static_cast<std::size_t>(k)] * xj;
+    }
+  }
+}
+
+bool NewtonSystem::Impl::cg(ConstVectorRef rhs, VectorRef x, Real tol, const Vector* weights) {
+  const auto norm = [&](const Vector& v) {
+    return weights != nullptr ? v.cwiseProduct(weights->tail(m)).norm() : v.norm();
+  };
+  const auto apply_preconditioner = [&](const Vector& in, Vector& out) {
+    if (block == 3) {
+      for (Index blk = 0; blk < m / 3; ++blk) {
+        const Eigen::Map<const Eigen::Matrix3d> inverse(block_inverse.data() + 9 * blk);
+        out.segment<3>(3 * blk).noalias() = inverse * in.segment<3>(3 * blk);
+      }
+    } else {
+      out = in.cwiseProduct(Eigen::Map<const Vector>(block_inverse.data(), m));
+    }
+  };
+  const auto m_dot = [&](const Vector& u, const Vector& v) {
+    return (u.array() * v.array() * mass.array()).sum();
+  };
+  x.setZero();
+  res = rhs;
+  if (norm(res) <= tol) return true;
+  if (!preconditioner_ok) return false;
+  apply_preconditioner(res, z);
+  p = z;
+  Real rho = m_dot(res, z);
+  const Index max_iterations = max_cg_iterations(m);
+  for (Index it = 0; it < max_iterations; ++it) {
+    multiply(p, q);
+    const Real pq = m_dot(p, q);
+    if (!(pq > 0) || !(rho > 0)) return false;  // M A is not positive definite here
+    const Real alpha = rho / pq;
+    x += alpha * p;
+    res -= alpha * q;
+    ++stats.cg_iterations;
+    if (norm(res) <= tol) return true;
+    apply_preconditioner(res, z);
+    const Real rho_next = m_dot(res, z);
+    p = z + (rho_next / rho) * p;
+    rho = rho_next;
+  }
+  return false;
+}
+
+NewtonSystem::NewtonSystem(const OdeSystem& sys, NewtonLinsol kind, JacobianPart part,
+                           KluOrdering ordering)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  parse_newton_linsol(to_string(kind), sys);  // the checks of the name
+  if (part == JacobianPart::implicit_part && !sys.has_split()) {
+    throw InputError("system " + std::string(sys.name()) +
+                     " has no explicit/implicit split for an implicit-part Newton matrix");
+  }
+  s.sys = &sys;
+  s.kind = kind;
+  s.part = part;
+  s.ordering = ordering;
+  s.n = sys.size();
+  s.reduced = kind != NewtonLinsol::klu;
+  s.native_blocks = s.reduced && sys.has_acceleration_jacobian();
+  s.m = s.reduced ? s.n / 2 : s.n;
+  const Index m = s.m;
+
+  // Pattern of the matrix solved with: the Jacobian's (or K's and C's) and the diagonal.
+  std::vector<std::vector<StorageIndex>> cols(static_cast<std::size_t>(m));
+  for (Index j = 0; j < m; ++j) cols[static_cast<std::size_t>(j)].push_back(j);
+  if (s.reduced) {
+    s.build_reduced_pattern();
+    for (const SparseMatrix* B : {&s.K, &s.C}) {
+      for (Index j = 0; j < m; ++j) {
+        for_each_in_column(*B, j, [&](StorageIndex row, StorageIndex) {
+          cols[static_cast<std::size_t>(j)].push_back(row);
+        });
+      }
+    }
+  } else {
+    s.build_full_pattern();
+    for (Index j = 0; j < m; ++j) {
+      for_each_in_column(s.J, j, [&](StorageIndex row, StorageIndex) {
+        cols[static_cast<std::size_t>(j)].push_back(row);
+      });
+    }
+  }
+  for (auto& col : cols) {
+    std::sort(col.begin(), col.end());
+    col.erase(std::unique(col.begin(), col.end()), col.end());
+    s.a.rowind.insert(s.a.rowind.end(), col.begin(), col.end());
+    s.a.colptr.push_back(static_cast<StorageIndex>(s.a.rowind.size()));
+  }
+  s.a_values.assign(s.a.rowind.size(), Real(0));
+  s.slot_diag.resize(static_cast<std::size_t>(m));
+  for (Index j = 0; j < m; ++j) s.slot_diag[static_cast<std::size_t>(j)] = s.a.slot(j, j);
+  const auto slots_of = [&](const SparseMatrix& B, std::vector<StorageIndex>& slots) {
+    slots.resize(static_cast<std::size_t>(B.nonZeros()));
+    for (Index j = 0; j < B.cols(); ++j) {
+      for_each_in_column(B, j, [&](StorageIndex row, StorageIndex k) {
+        slots[static_cast<std::size_t>(k)] = s.a.slot(row, j);
+      });
+    }
+  };
+  if (s.reduced) {
+    slots_of(s.K, s.slot_k);
+    slots_of(s.C, s.slot_c);
+  } else {
+    slots_of(s.J, s.slot_j);
+  }
+  s.stats.matrix_nonzeros = static_cast<std::int64_t>(s.a_values.size());
+
+  if (kind == NewtonLinsol::reduced_cg) {
+    s.mass.resize(m);
+    sys.mass_diagonal(s.mass);
+    s.block = m % 3 == 0 ? 3 : 1;
+    const Index bb = s.block * s.block;
+    s.block_slots.assign(static_cast<std::size_t>(m * s.block), -1);
+    s.block_inverse.assign(static_cast<std::size_t>(m * s.block), Real(0));
+    for (Index blk = 0; blk < m / s.block; ++blk) {
+      for (Index e = 0; e < bb; ++e) {
+        const Index row = blk * s.block + e % s.block;
+        const Index col = blk * s.block + e / s.block;
+        const StorageIndex slot = s.a.slot(row, col);
+        const bool present = slot < s.a.colptr[static_cast<std::size_t>(col) + 1] &&
+                             s.a.rowind[static_cast<std::size_t>(slot)] == row;
+        s.block_slots[static_cast<std::size_t>(blk * bb + e)] = present ? slot : -1;
+      }
+    }
+    for (Vector* v : {&s.res, &s.z, &s.p, &s.q}) v->resize(m);
+  }
+  s.b.resize(m);
+}
+
+NewtonSystem::~NewtonSystem() = default;
+NewtonSystem::NewtonSystem(NewtonSystem&&) noexcept = default;
+NewtonSystem& NewtonSystem::operator=(NewtonSystem&&) noexcept = default;
+
+NewtonLinsol NewtonSystem::kind() const { return impl_->kind; }
+KluOrdering NewtonSystem::ordering() const { return impl_->ordering; }
+Index NewtonSystem::size() const { return impl_->n; }
+Real NewtonSystem::setup_gamma() const { return impl_->gamma_setup; }
+const NewtonStats& NewtonSystem::stats() const { return impl_->stats; }
+
+bool NewtonSystem::setup(Real t, ConstVectorRef y, Real gamma, bool reuse_jacobian) {
+  Impl& s = *impl_;
+  ++s.stats.setups;
+  if (!reuse_jacobian || !s.jacobian_valid) {
+    s.evaluate(t, y);
+    ++s.stats.jac_evals;
+    s.jacobian_valid = true;
+  }
+  s.gamma_setup = gamma;
+  s.assemble(gamma);
+  if (s.kind == NewtonLinsol::reduced_cg) {
+    s.build_preconditioner();
+    return true;  // CG needs no factorisation; a singular A shows in solve()
+  }
+  return s.direct_factor();
+}
+
+bool NewtonSystem::solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol,
+                         const Vector* weights) {
+  Impl& s = *impl_;
+  ++s.stats.solves;
+  const Index m = s.m;
+  if (!s.reduced) {
+    dy = r;
+    s.klu.solve(dy.data());
+    return true;
+  }
+  const bool cg = s.kind == NewtonLinsol::reduced_cg;
+  const Real g = cg ? gamma : s.gamma_setup;
+  // b = r2 + g K r1
+  s.b = r.tail(m);
+  const StorageIndex* outer = s.K.outerIndexPtr();
+  const StorageIndex* inner = s.K.innerIndexPtr();
+  const Real* kv = s.K.valuePtr();
+  for (Index j = 0; j < m; ++j) {
+    const Real gr = g * r[j];
+    for (StorageIndex k = outer[j]; k < outer[j + 1]; ++k) s.b[inner[k]] += kv[k] * gr;
+  }
+  auto dv = dy.tail(m);
+  bool solved = true;
+  if (!cg) {
+    dv = s.b;
+    s.klu.solve(dv.data());
+  } else {
+    if (g != s.gamma_assembled) {
+      s.assemble(g);
+      s.build_preconditioner();
+    }
+    if (!s.factored) {  // no fallback factorisation of this matrix yet: try CG first
+      const Real cg_tol = tol > 0 ? tol : 1e-12 * s.b.norm();
+      solved = s.cg(s.b, dv, cg_tol, weights);
+    }
+    if (!solved || s.factored) {
+      if (!s.factored) {
+        ++s.stats.cg_fallbacks;
+        if (!s.direct_factor()) {
+          throw SolverError("reduced-cg: CG did not converge and the reduced matrix is singular");
+        }
+      }
+      dv = s.b;
+      s.klu.solve(dv.data());
+      solved = true;
+    }
+  }
+  dy.head(m) = r.head(m) + g * dv;
+  return solved;
+}
+
+}  // namespace ordo

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Backward Euler, the linearly implicit (Baraff-Witkin) Euler step and the implicit midpoint
+// rule, with the simplified Newton iteration they share (Hairer, Wanner, Solving ODEs II,
+// sec. IV.8): the Newton matrix I - gamma J is set up once per step and reused while the
+// iteration contracts.
+#include "ordo/steppers/implicit_steppers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "ordo/core/errors.hpp"
+
+namespace ordo {
+namespace {
+
+constexpr Real eps = std::numeric_limits<Real>::epsilon();
+
+std::string format_g(Real x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------- the Newton machinery
+
+NewtonStepper::NewtonStepper(NewtonOptions options) : options_(std::move(options)) {
+  if (!options_.linsol.empty() && options_.linsol != "klu" && !is_reduced_linsol(options_.linsol))
+    throw InputError("--linsol " + options_.linsol +
+                     ": not a linear solver of the hand-written implicit methods (valid: klu, "
+                     "reduced-klu, reduced-cg)");
+  ordering_ = parse_klu_ordering(options_.ordering);
+  if (!(std::isfinite(options_.newton_tol) && options_.newton_tol > 0))
+    throw InputError("newton_tol must be > 0 and finite (got " + format_g(options_.newton_tol) +
+                     ")");
+}
+
+NewtonStepper::~NewtonStepper() = default;
+
+void NewtonStepper::init(const OdeSystem& sys) {
+  const std::string method(name());
+  if (!sys.has_jacobian() && !sys.has_acceleration_jacobian())
+    throw InputError(method + " needs an analytic Jacobian; system '" + std::string(sys.name()) +
+                     "' has none");
+  std::string linsol = options_.linsol;
+  if (linsol.empty()) linsol = sys.is_second_order() ? "reduced-klu" : "klu";
+  try {
+    newton_ = std::make_unique<NewtonSystem>(sys, parse_newton_linsol(linsol, sys),
+                                             JacobianPart::full, ordering_);
+  } catch (const InputError& e) {
+    throw InputError(method + ": " + e.what());
+  }
+  const Index n = sys.size();
+  z_.setZero(n);
+  dz_.setZero(n);
+  r_.setZero(n);
+  f_.setZero(n);
+  y_stage_.setZero(n);
+  rhs_evals_ = 0;
+  newton_iterations_ = 0;
+}
+
+std::string_view NewtonStepper::linsol() const {
+  return newton_ ? to_string(newton_->kind()) : std::string_view();
+}
+
+void NewtonStepper::linear_stats(IntegrationStats& stats) const {
+  if (!newton_) return;
+  const NewtonStats& s = newton_->stats();
+  stats.jac_evals += s.jac_evals;
+  stats.lin_setups += s.setups;
+  stats.lin_solves += s.solves;
+  stats.factorizations += s.factorizations;
+  stats.lin_iters += s.cg_iterations;
+  stats.lin_fallbacks += s.cg_fallbacks;
+  stats.matrix_nonzeros = std::max(stats.matrix_nonzeros, s.matrix_nonzeros);
+  stats.factor_nonzeros = std::max(stats.factor_nonzeros, s.factor_nonzeros);
+}
+
+void NewtonStepper::setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h) {
+  if (!newton_->setup(t_jac, y_jac, gamma))
+    throw SolverError(std::string(name()) + ": the Newton matrix I - gamma J is singular at t = " +
+                      format_g(t) + " (h = " + format_g(h) + ", gamma = " + format_g(gamma) + ")");
+}
+
+void NewtonStepper::linear_solve(Real gamma, Real y_norm) {
+  // An iterative solve (reduced-cg) is converged when the residual's 2-norm is a tenth of the
+  // Newton tolerance: A = I - gamma J has ||A^{-1}|| <= 1 for the damped spring systems it
+  // serves, so the error of dz is below that too, and Newton's test is not disturbed. Direct
+  // solvers ignore the tolerance.
+  const Real tol = std::max(0.1 * options_.newton_tol * (1 + y_norm), 1e-12 * r_.norm());
+  newton_->solve(r_, dz_, gamma, tol);
+}
+
+void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma,
+                                ConstVectorRef y, Real scale) {
+  z_.setZero();
+  setup(t_f, y, gamma, t, h);
+  int on_matrix = 0;    // iterations on the current Newton matrix
+  Real previous = 0;    // scale |dz|_inf of the previous iteration (0: none yet)
+  Real correction = 0;  // scale |dz|_inf of this iteration
+  Real y_norm = y.lpNorm<Eigen::Infinity>();
+  for (int k = 1; k <= max_newton_iterations; ++k) {
+    y_stage_ = y + z_;
+    sys.rhs(t_f, y_stage_, f_);
+    ++rhs_evals_;
+    ++newton_iterations_;
+    r_ = gamma * f_ - z_;  // minus the residual of z - gamma f(t_f, y + z) = 0
+    linear_solve(gamma, y_norm);
+    z_ += dz_;
+    ++on_matrix;
+    correction = scale * dz_.lpNorm<Eigen::Infinity>();
+    y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(correction) || !std::isfinite(y_norm))
+      throw SolverError(std::string(name()) + ": Newton iterate is not finite at t = " +
+                        format_g(t) + " (h = " + format_g(h) + ")");
+    const Real size = 1 + y_norm;
+    if (correction <= options_.newton_tol * size) return;
+    const Real theta = previous > 0 ? correction / previous : 0;
+    // At the round-off floor the corrections stop contracting: what is left is noise.
+    if (theta > max_contraction && correction <= roundoff_ulps * eps * size) return;
+    if (theta > max_contraction || on_matrix >= iterations_per_setup) {
+      y_stage_ = y + z_;
+      setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate
+      on_matrix = 0;
+    }
+    previous = correction;
+  }
+  throw SolverError(std::string(name()) + ": Newton did not converge at t = " + format_g(t) +
+                    ", |dy| = " + format_g(correction) + " after " +
+                    std::to_string(max_newton_iterations) + " iterations (h = " + format_g(h) +
+                    ", newton_tol = " + format_g(options_.newton_tol) + ")");
+}
+
+// ------------------------------------------------------------------------------- the methods
+
+void ImplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  solve_stage(sys, t, h, t + h, h, y, 1);  // z = h f(t + h, y + z)
+  y_next = y + z_;
+}
+
+void LinearlyImplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
+                                 VectorRef y_next) {
+  sys.rhs(t, y, f_);
+  ++rhs_evals_;
+  setup(t, y, h, t, h);
+  r_ = h * f_;
+  linear_solve(h, y.lpNorm<Eigen::Infinity>());
+  y_next = y + dz_;
+}
+
+void ImplicitMidpoint::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
+                            VectorRef y_next) {
+  solve_stage(sys, t, h, t + h / 2, h / 2, y, 2);  // Y = y + z, z = h/2 f(t + h/2, Y)
+  y_next = y + 2 * z_;                             // 2 Y - y
+}
+
+// Stability functions, R(z) - 1 written without the cancellation of R(z) - 1 near z = 0.
+std::complex<Real> ImplicitEuler::stability_increment(std::complex<Real> z) const {
+  return z / (Real(1) - z);
+}
+
+std::complex<Real> LinearlyImplicitEuler::stability_increment(std::complex<Real> z) const {
+  return z / (Real(1) - z);
+}
+
+std::complex<Real> ImplicitMidpoint::stability_increment(std::complex<Real> z) const {
+  return z / (Real(1) - z / Real(2));
+}
+
+}  // namespace ordo
