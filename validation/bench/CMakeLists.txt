@@ -5,6 +5,15 @@ target_link_libraries(bench_overhead PRIVATE ordo::ordo benchmark::benchmark ord
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu)
 add_test(NAME bench.overhead COMMAND bench_overhead --benchmark_min_time=0.01)
 set_tests_properties(bench.overhead PROPERTIES LABELS bench)
+# Not Google Benchmark (runs are seconds to hours): ordo's paths against raw CVODE BDF + KLU with
+# SUNDIALS' defaults on the stiff membrane (docs/performance.md, "Stiff sheets"). The shared raw
+# CVODE code is raw_cvode.hpp. The CTest entry is a tiny configuration, to exercise it.
+add_executable(stiff_sheet_speedup stiff_sheet_speedup.cpp)
+target_link_libraries(stiff_sheet_speedup PRIVATE ordo::ordo ordo_warnings
+  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu)
+add_test(NAME bench.stiff_sheet_speedup
+  COMMAND stiff_sheet_speedup --N 6 --t-end 0.01 --repeat 1 --rtols 1e-4,1e-6)
+set_tests_properties(bench.stiff_sheet_speedup PROPERTIES LABELS bench TIMEOUT 300)
 
 # Speed (docs/performance.md): RHS against the memory bandwidth, N_Vector, scaling; each has a
 # Python helper beside it that runs it with repetitions and prints the ratios and tables.
