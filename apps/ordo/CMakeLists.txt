@@ -237,3 +237,33 @@ ordo_cli_check(diverged STATUS 3 STDERR "^ordo run: diverged at t = .*, step [0-
   ARGS run --problem stiff-decay --method euler --dt 1e-2 --out diverged.csv)
 ordo_cli_check(diverged_json STATUS 3 STDOUT "\"diverged\": true" JSON_KEYS ${summary_keys}
   ARGS run --problem stiff-decay --method euler --dt 1e-2 --format json)
+
+# `ordo bench --sweep`: the JSON shape of docs/bench.md, the CSV header, the crossover line, and
+# bad sweep flags as one line naming the flag, status 2.
+set(crossover_args bench --problem harmonic --methods euler,rk4 --dts 1e-2,5e-3
+                   --sweep k=1:9:3 --repeat 1 --warmup 0)
+ordo_cli_check(bench_sweep_json STATUS 0
+  JSON_KEYS problem,sweeps,target_errors,machine,grid,crossover
+  STDOUT "\"answers\": .\n +{\n +\"cheapest\": {\n +\"error\": [0-9.e+-]+,\n +\"kind\": \"explicit\",\n +\"median_s\": [0-9.e+-]+,\n +\"method\": \"rk4\""
+  ARGS ${crossover_args} --format json)
+ordo_cli_check(bench_sweep_csv STATUS 0
+  STDOUT "^k,target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,runner_up_kind,runner_up_error,runner_up_median_s,over_budget\n1,0.0001,rk4,dt=0.0"
+  ARGS ${crossover_args} --format csv)
+ordo_cli_check(bench_sweep_table STATUS 0
+  STDOUT "\ncrossover  along k:\n  error <= 1.000e-04: explicit at every k \\(k=1 E, k=3 E, k=9 E\\)\n"
+  ARGS ${crossover_args})
+ordo_cli_check(bench_sweep_bad STATUS 2
+  STDERR "^ordo bench: --sweep: expected KEY=LO:HI:N, e.g. k=1e2:1e6:9 \\(got 'k=1:9'\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --sweep k=1:9)
+ordo_cli_check(bench_sweep_unknown_key STATUS 2
+  STDERR "^ordo bench: --sweep: 'c' is not a parameter of harmonic \\(known: k, m\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --sweep c=1:9:3)
+ordo_cli_check(bench_sweep_errors_without_sweep STATUS 2
+  STDERR "^ordo bench: --sweep-errors: only with --sweep\n$"
+  ARGS bench --problem harmonic --methods rk4 --sweep-errors 1e-4)
+ordo_cli_check(bench_sweep_with_target_error STATUS 2
+  STDERR "^ordo bench: --target-error: not with --sweep \\(use --sweep-errors\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --sweep k=1:9:3 --target-error 1e-4)
+ordo_cli_check(bench_sweep_bad_errors STATUS 2
+  STDERR "^ordo bench: --sweep-errors: must be > 0 \\(got -1\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --sweep k=1:9:3 --sweep-errors 1e-4,-1)

@@ -190,6 +190,21 @@ std::optional<std::string> option_value(const boost::program_options::variables_
   return vm[name].as<std::string>();
 }
 
+std::vector<ParameterSweep> read_sweeps(const po::variables_map& vm, bool scene_given) {
+  if (!vm.count("sweep")) return {};
+  if (scene_given)
+    throw InputError("--sweep: only with --problem (a scene file has no parameters)");
+  const boost::any& value = vm["sweep"].value();
+  std::vector<std::string> texts;
+  if (const auto* many = boost::any_cast<std::vector<std::string>>(&value))
+    texts = *many;
+  else
+    texts.push_back(boost::any_cast<std::string>(value));
+  std::vector<ParameterSweep> sweeps;
+  for (const auto& text : texts) sweeps.push_back(parse_sweep(text));
+  return sweeps;
+}
+
 std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
   std::vector<std::string> items;
   std::size_t start = 0;

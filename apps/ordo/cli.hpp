@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ordo/core/types.hpp"
+#include "ordo/studies/parameter_sweep.hpp"
 
 namespace ordo::cli {
 
@@ -64,6 +65,14 @@ std::optional<std::string> option_value(const boost::program_options::variables_
 
 /// The items of a comma-separated list; an empty list or an empty item is rejected naming flag.
 std::vector<std::string> split_list(const std::string& flag, const std::string& text);
+
+/// @brief The --sweep KEY=LO:HI:N values of a command, parsed by ordo::parse_sweep (an option
+/// declared as std::string takes one sweep, as std::vector<std::string> repeats); none when
+/// --sweep is not given.
+/// @throws InputError "--sweep: only with --problem ..." when a scene file is given, or the
+///         parser's "--sweep: ..." for a bad value
+std::vector<ParameterSweep> read_sweeps(const boost::program_options::variables_map& vm,
+                                        bool scene_given);
 
 /// @brief Throws InputError "<flag>: <requirement> (got <text>)".
 [[noreturn]] void reject(std::string_view flag, std::string_view requirement,

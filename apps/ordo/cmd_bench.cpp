@@ -2,13 +2,18 @@
 // `ordo bench`: work-precision diagram of methods on one problem. Parses and checks every flag,
 // calls ordo::run_work_precision, and prints the diagram (points, omitted settings, Pareto front,
 // the cheapest method for a target error) as a table, JSON or CSV, with the machine, build and
-// every solver setting; optional plot. The numerics are all the library's. See docs/bench.md.
+// every solver setting; optional plot. With --sweep, one diagram per point of a parameter grid
+// (ordo::run_crossover) and, per point and target error, the cheapest method and the runner-up.
+// The numerics are all the library's. See docs/bench.md.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,6 +25,7 @@
 #include "converge_io.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
+#include "ordo/studies/crossover.hpp"
 #include "ordo/studies/work_precision.hpp"
 #include "problem_options.hpp"
 #include "trajectory_csv.hpp"
@@ -40,8 +46,10 @@ struct BenchRequest {
   WorkPrecisionOptions study;
   std::string reference_file;
   bool reference_given = false;
+  bool linsol_given = false;
   BenchFormat format = BenchFormat::table;
   std::string plot;
+  CrossoverOptions crossover;  ///< with --sweep (crossover.sweeps not empty); study is above
 };
 
 po::options_description bench_options_description() {
@@ -55,18 +63,25 @@ po::options_description bench_options_description() {
        "adaptive methods: K rtols log-spaced from A to B, or a list (default 1e-3:1e-7:5)")  //
       ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")               //
       ("linsol", text("NAME"),
-       "implicit SUNDIALS methods: dense, band, klu, gmres (default gmres, see docs/bench.md)")  //
-      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")        //
-      ("warmup", text("W"), "untimed runs before them (default 1)")                              //
-      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")      //
-      ("t-end", text("T"), "end time (default: the problem's)")                                  //
+       "implicit methods (default reduced-klu for second-order systems with a "
+       "Jacobian, else gmres; docs/bench.md)")                                               //
+      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")    //
+      ("warmup", text("W"), "untimed runs before them (default 1)")                          //
+      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")  //
+      ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")     //
+      ("t-end", text("T"), "end time (default: the problem's)")                              //
       ("reference", text("KIND|FILE"),
-       "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")    //
-      ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")         //
-      ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")                     //
-      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")         //
-      ("norm", text("NAME"), "max, wrms or position (default: position for scenes, max)")      //
-      ("target-error", text("E"), "the error of the `cheapest` answer (default: mid-range)")   //
+       "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")   //
+      ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")        //
+      ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")                    //
+      ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")        //
+      ("reference-linsol", text("NAME"), "reference linear solver (default: the method's)")   //
+      ("norm", text("NAME"), "max, wrms or position (default: position for scenes, max)")     //
+      ("target-error", text("E"), "the error of the `cheapest` answer (default: mid-range)")  //
+      ("sweep", po::value<std::vector<std::string>>()->value_name("KEY=LO:HI:N"),
+       "repeatable: one diagram per point of the grid of log-spaced parameter values")  //
+      ("sweep-errors", text("LIST"),
+       "with --sweep: the target errors of the answers (default 1e-4,1e-6)")                   //
       ("format", text("table|json|csv")->default_value("table"), "output format")              //
       ("plot", text("FILE"), "draw error vs time and vs RHS evaluations into .png|.svg|.pdf")  //
       ("help", "print this help");
@@ -134,16 +149,24 @@ BenchRequest read_request(const po::variables_map& vm) {
     s.atol_ratio = parse_real("--atol-ratio", *v);
     if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
   }
-  // Default gmres for implicit SUNDIALS methods (docs/bench.md), none when no method takes one.
-  bool takes_linsol = false;
-  for (const auto& name : s.methods)
-    for (const auto& m : ordo::methods()) takes_linsol |= m.name == name && !m.linsols.empty();
-  s.linsol = option_value(vm, "linsol").value_or(takes_linsol ? "gmres" : "");
+  // Without --linsol every method uses its own default for the system (docs/bench.md).
+  if (const auto v = option_value(vm, "linsol")) {
+    s.linsol = *v;
+    r.linsol_given = true;
+  }
   if (const auto v = option_value(vm, "repeat")) s.repeat = count_in("--repeat", *v, 1, 1000);
   if (const auto v = option_value(vm, "warmup")) s.warmup = count_in("--warmup", *v, 0, 1000);
   if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
+  r.crossover.sweeps = read_sweeps(vm, !r.problem.scene.empty());
+  const bool sweep = !r.crossover.sweeps.empty();
+  s.max_steps = sweep ? CrossoverOptions::default_max_steps : WorkPrecisionOptions{}.max_steps;
+  if (const auto v = option_value(vm, "max-steps")) {
+    s.max_steps = parse_integer("--max-steps", *v);
+    if (s.max_steps < 1) reject("--max-steps", "must be >= 1", *v);
+  }
   if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
   r.reference_given = read_reference_flags(vm, false, s.reference, r.reference_file);
+  if (const auto v = option_value(vm, "reference-linsol")) s.reference.linsol = *v;
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
     s.target_error = positive_real("--target-error", *v);
@@ -151,11 +174,26 @@ BenchRequest read_request(const po::variables_map& vm) {
     if (!plot_extension_ok(*v)) reject("--plot", "must name a .png, .svg or .pdf file", *v);
     r.plot = *v;
   }
+  if (const auto v = option_value(vm, "sweep-errors")) {
+    if (!sweep) throw InputError("--sweep-errors: only with --sweep");
+    r.crossover.target_errors.clear();
+    for (const auto& item : split_list("--sweep-errors", *v))
+      r.crossover.target_errors.push_back(positive_real("--sweep-errors", item));
+  }
+  if (sweep) {
+    if (s.target_error) throw InputError("--target-error: not with --sweep (use --sweep-errors)");
+    if (!r.plot.empty()) throw InputError("--plot: not with --sweep (one diagram per grid point)");
+    if (s.reference.kind == ReferenceKind::file)
+      throw InputError("--reference: a file holds the reference of one problem; not with --sweep");
+  }
   std::string why;
   if (!s.is_valid(&why)) throw InputError(why);
   return r;
 }
 
+/// The default linear solver of implicit SUNDIALS methods (docs/bench.md, "Defaults"): the
+/// reduced KLU solver where the system has the structure it exploits, GMRES elsewhere (a full
+/// KLU setup on membrane N=32 costs 20-40 ms).
 nlohmann::json machine_json(const BenchRequest& request, const WorkPrecisionResult& r,
                             const std::vector<std::string>& argv) {
   std::string cpu = "unknown";
@@ -180,8 +218,8 @@ nlohmann::json machine_json(const BenchRequest& request, const WorkPrecisionResu
   return m;
 }
 
-nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult& r,
-                          const Problem& problem, const std::vector<std::string>& argv) {
+/// The study's own parts of the JSON: methods, omitted, pareto, cheapest.
+nlohmann::json study_json(const WorkPrecisionResult& r) {
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& m : r.methods) {
     nlohmann::json settings = nlohmann::json::object();
@@ -236,25 +274,38 @@ nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult
     }
     for (const char* k : {"method", "setting", "median_s"}) cheapest[k] = j[k];
   }
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : problem.params) params[k] = json_number(v);
-  return {{"problem",
-           {{"name", r.problem},
-            {"params", std::move(params)},
-            {"size", problem.system->size()},
-            {"t0", r.t0},
-            {"t_end", r.t_end},
-            {"norm", std::string(to_string(r.norm))},
-            {"scale", r.scale}}},
-          {"reference",
-           {{"kind", std::string(to_string(r.reference))},
-            {"description", r.reference_description},
-            {"estimated_error", json_number(r.reference_accuracy.get(r.norm))}}},
-          {"machine", machine_json(request, r, argv)},
-          {"methods", std::move(methods)},
+  return {{"methods", std::move(methods)},
           {"omitted", std::move(omitted)},
           {"pareto", std::move(pareto)},
           {"cheapest", std::move(cheapest)}};
+}
+
+nlohmann::json reference_json(const WorkPrecisionResult& r) {
+  return {{"kind", std::string(to_string(r.reference))},
+          {"description", r.reference_description},
+          {"estimated_error", json_number(r.reference_accuracy.get(r.norm))}};
+}
+
+/// The problem as studied: name, resolved parameters, size, interval, measure.
+nlohmann::json problem_json(const WorkPrecisionResult& r, const Problem& problem) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : problem.params) params[k] = json_number(v);
+  return {{"name", r.problem},
+          {"params", std::move(params)},
+          {"size", problem.system->size()},
+          {"t0", r.t0},
+          {"t_end", r.t_end},
+          {"norm", std::string(to_string(r.norm))}};
+}
+
+nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult& r,
+                          const Problem& problem, const std::vector<std::string>& argv) {
+  nlohmann::json j = study_json(r);
+  j["problem"] = problem_json(r, problem);
+  j["problem"]["scale"] = r.scale;
+  j["reference"] = reference_json(r);
+  j["machine"] = machine_json(request, r, argv);
+  return j;
 }
 
 std::string e3(double x) {
@@ -323,6 +374,188 @@ void print_csv(std::ostream& out, const WorkPrecisionResult& r) {
     }
 }
 
+// ---------------------------------------------------------------- --sweep: the crossover
+
+nlohmann::json choice_json(const std::optional<CrossoverChoice>& c) {
+  if (!c) return nullptr;
+  return {{"method", c->method},
+          {"setting", c->setting},
+          {"kind", std::string(to_string(c->kind))},
+          {"error", json_number(c->error)},
+          {"median_s", c->median_s}};
+}
+
+nlohmann::json crossover_json(const BenchRequest& request, const CrossoverResult& x,
+                              const Problem& base, const std::vector<std::string>& argv) {
+  const WorkPrecisionResult& first = x.points.front().study;
+  nlohmann::json sweeps = nlohmann::json::array();
+  for (const auto& s : x.sweeps)
+    sweeps.push_back(
+        {{"key", s.key}, {"lo", s.lo}, {"hi", s.hi}, {"count", s.count}, {"values", s.values()}});
+  nlohmann::json grid = nlohmann::json::array();
+  for (const auto& p : x.points) {
+    nlohmann::json j = study_json(p.study);
+    nlohmann::json params = nlohmann::json::object();
+    for (std::size_t i = 0; i < x.sweeps.size(); ++i) params[x.sweeps[i].key] = p.values[i];
+    nlohmann::json answers = nlohmann::json::array();
+    for (const auto& a : p.answers)
+      answers.push_back({{"target_error", a.target_error},
+                         {"cheapest", choice_json(a.cheapest)},
+                         {"runner_up", choice_json(a.runner_up)}});
+    j.update({{"params", std::move(params)},
+              {"scale", p.study.scale},
+              {"reference", reference_json(p.study)},
+              {"over_budget", p.over_budget},
+              {"answers", std::move(answers)}});
+    grid.push_back(std::move(j));
+  }
+  nlohmann::json lines = nlohmann::json::array();
+  for (const auto& l : x.lines) {
+    nlohmann::json fixed = nlohmann::json::object();
+    for (const auto& [k, v] : l.fixed) fixed[k] = v;
+    lines.push_back({{"target_error", l.target_error},
+                     {"axis", x.sweeps.front().key},
+                     {"fixed", std::move(fixed)},
+                     {"implicit_from",
+                      l.implicit_from ? nlohmann::json(*l.implicit_from) : nlohmann::json(nullptr)},
+                     {"summary", l.summary}});
+  }
+  nlohmann::json machine = machine_json(request, first, argv);
+  machine["timing"]["max_steps"] = request.study.max_steps;
+  return {{"problem", problem_json(first, base)},
+          {"sweeps", std::move(sweeps)},
+          {"target_errors", x.target_errors},
+          {"machine", std::move(machine)},
+          {"grid", std::move(grid)},
+          {"crossover", std::move(lines)}};
+}
+
+/// " k=1000 c=0.01": a grid point's swept values.
+std::string point_text(const CrossoverResult& x, const CrossoverPoint& p) {
+  std::string s;
+  for (std::size_t i = 0; i < x.sweeps.size(); ++i)
+    s += ' ' + x.sweeps[i].key + '=' + format_param_value(p.values[i]);
+  return s;
+}
+
+std::string choice_text(const std::optional<CrossoverChoice>& c) {
+  return c ? c->method + " " + c->setting : std::string("none reaches it");
+}
+
+void print_crossover_table(std::ostream& out, const nlohmann::json& j, const BenchRequest& request,
+                           const CrossoverResult& x) {
+  const auto& mj = j["machine"];
+  const WorkPrecisionResult& first = x.points.front().study;
+  out << "problem    " << x.problem;
+  for (const auto& [k, v] : x.base_params) out << ' ' << k << '=' << v;
+  out << ", t in [" << table_number(first.t0) << ", " << table_number(first.t_end) << "], norm "
+      << to_string(first.norm) << "\nsweeps    ";
+  for (const auto& s : x.sweeps)
+    out << ' ' << s.key << " = " << format_param_value(s.lo) << " .. " << format_param_value(s.hi)
+        << " (" << s.count << ", log-spaced)";
+  out << "\nreference  " << to_string(first.reference)
+      << " at every point: " << first.reference_description << "\nmachine    "
+      << mj["cpu"].get<std::string>() << ", " << mj["cores"].get<unsigned>() << " cores; "
+      << mj["compiler"].get<std::string>() << ", " << mj["build_type"].get<std::string>()
+      << "; SUNDIALS " << mj["sundials_version"].get<std::string>() << "\ntiming     median of "
+      << first.repeat << " after " << first.warmup << " warm-up(s); step budget "
+      << request.study.max_steps << " per run\n\n";
+  for (const auto& s : x.sweeps) out << std::left << std::setw(10) << s.key;
+  for (Real e : x.target_errors)
+    out << "| error <= " << std::setw(19) << e3(e) << std::setw(11) << "median_s" << std::setw(10)
+        << "kind" << std::setw(14) << "runner-up";
+  out << "| over budget\n";
+  for (const auto& p : x.points) {
+    for (Real v : p.values) out << std::setw(10) << format_param_value(v);
+    for (const auto& a : p.answers)
+      out << "| " << std::setw(28) << choice_text(a.cheapest) << std::setw(11)
+          << (a.cheapest ? e3(a.cheapest->median_s) : "-") << std::setw(10)
+          << (a.cheapest ? std::string(to_string(a.cheapest->kind)) : "-") << std::setw(14)
+          << (a.runner_up ? a.runner_up->method : "-");
+    out << "| " << p.over_budget << '\n';
+  }
+  out << "\ncrossover  along " << x.sweeps.front().key << ":\n";
+  for (const auto& l : x.lines) {
+    out << "  error <= " << e3(l.target_error);
+    for (const auto& [k, v] : l.fixed) out << ", " << k << " = " << format_param_value(v);
+    out << ": " << l.summary << '\n';
+  }
+  std::size_t over = 0;
+  for (const auto& p : x.points) over += p.over_budget;
+  if (over > 0)
+    out << "\nover budget: " << over << " setting(s) over the step budget of "
+        << request.study.max_steps << " steps (not run, or stopped; see `omitted`\n"
+        << "in --format json). A method with such settings might reach a target with more "
+           "steps:\nan answer holds within the budget (--max-steps).\n";
+  for (const auto& p : x.points)
+    for (const auto& w : p.study.warnings)
+      out << "warning:" << point_text(x, p) << ": " << w << '\n';
+}
+
+/// One row per (grid point, target error).
+void print_crossover_csv(std::ostream& out, const CrossoverResult& x) {
+  char buf[64];
+  auto g = [&buf](double v) {
+    if (!std::isfinite(v)) return std::string();
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  for (const auto& s : x.sweeps) out << s.key << ',';
+  out << "target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,"
+         "runner_up_kind,runner_up_error,runner_up_median_s,over_budget\n";
+  auto fields = [&](const std::optional<CrossoverChoice>& c) {
+    if (!c) return std::string(",,,,");
+    return c->method + ',' + c->setting + ',' + std::string(to_string(c->kind)) + ',' +
+           g(c->error) + ',' + g(c->median_s);
+  };
+  for (const auto& p : x.points)
+    for (const auto& a : p.answers) {
+      for (Real v : p.values) out << format_param_value(v) << ',';
+      out << format_param_value(a.target_error) << ',' << fields(a.cheapest) << ','
+          << fields(a.runner_up) << ',' << p.over_budget << '\n';
+    }
+}
+
+/// --sweep: the crossover study and its report.
+int run_sweep(const BenchRequest& request, const Problem& base,
+              const std::vector<std::string>& argv) {
+  CrossoverOptions options = request.crossover;
+  options.study = request.study;
+  if (isatty(STDERR_FILENO) == 1) {  // progress on a terminal: grid point, then setting
+    std::size_t points = 1;
+    for (const auto& s : options.sweeps) points *= static_cast<std::size_t>(s.count);
+    auto current = std::make_shared<std::size_t>(1);
+    options.study.progress = [current, points](std::size_t done, std::size_t total) {
+      std::cerr << "\rordo bench: grid point " << *current << " of " << points << ", setting "
+                << done << " of " << total << "   " << std::flush;
+    };
+    options.progress = [current](std::size_t done, std::size_t total, const ParamMap&) {
+      *current = done + 1;
+      if (done == total) std::cerr << "\r" << std::string(60, ' ') << '\r' << std::flush;
+    };
+  }
+  const CrossoverResult result =
+      run_crossover(request.problem.problem, request.problem.params, options);
+  const nlohmann::json json = crossover_json(request, result, base, argv);
+  switch (request.format) {
+    case BenchFormat::json:
+      std::cout << json.dump(2) << '\n';
+      break;
+    case BenchFormat::csv:
+      print_crossover_csv(std::cout, result);
+      break;
+    case BenchFormat::table:
+      print_crossover_table(std::cout, json, request, result);
+      break;
+  }
+  std::cout.flush();
+  if (request.format != BenchFormat::table)
+    for (const auto& p : result.points)
+      for (const auto& w : p.study.warnings)
+        std::cerr << "ordo bench: warning:" << point_text(result, p) << ": " << w << '\n';
+  return exit_ok;
+}
+
 }  // namespace
 
 int cmd_bench(const Invocation& invocation) {
@@ -332,13 +565,16 @@ int cmd_bench(const Invocation& invocation) {
         std::cout,
         "ordo bench (--problem NAME [--param k=v ...] | --scene FILE) --methods a,b,c\n"
         "           [--dts h1,h2,...] [--tols 1e-2:1e-10:9] [--repeat R] [--warmup W]\n"
-        "           [--reference KIND|FILE] [--target-error E] [--format table|json|csv]\n"
-        "           [--plot FILE.png]",
+        "           [--max-steps N] [--reference KIND|FILE] [--target-error E]\n"
+        "           [--sweep KEY=LO:HI:N ... [--sweep-errors 1e-4,1e-6]]\n"
+        "           [--format table|json|csv] [--plot FILE.png]",
         "Work-precision diagram: each method at a sweep of steps (fixed-step methods) or\n"
         "tolerances (adaptive ones), its error against one reference (as `ordo converge`\n"
         "measures it) and its cost: median wall time of R runs after W warm-ups, counters and\n"
         "peak memory, each setting measured in its own process. Then the Pareto front and the\n"
-        "cheapest method reaching a target error. See docs/bench.md.",
+        "cheapest method reaching a target error. With --sweep, one diagram per point of a\n"
+        "parameter grid and, per point and target error, the cheapest method and the runner-up,\n"
+        "explicit or implicit. See docs/bench.md.",
         options, "Exit status: 0 done, 1 solver or other failure, 2 bad input.\n");
     return exit_ok;
   }
@@ -347,6 +583,10 @@ int cmd_bench(const Invocation& invocation) {
   const Problem problem = build_problem(request.problem);
   const std::optional<ReferenceSolution> file_reference = resolve_reference(
       problem, request.reference_given, request.study.reference, request.reference_file);
+  if (!request.study.reference.linsol.empty() &&
+      request.study.reference.kind != ReferenceKind::sundials)
+    throw InputError("--reference-linsol: only with --reference sundials");
+  if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation.argv);
   if (!request.plot.empty()) {  // is the place writable? (checked before any work)
     AtomicFile probe(request.plot, "--plot");
   }

@@ -134,11 +134,8 @@ StabilityRequest read_request(const po::variables_map& vm) {
     if (r.options.measure.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
   }
   r.options.adaptive.max_steps = r.options.measure.max_steps;
-  if (const auto sweep = option_value(vm, "sweep")) {
-    if (!r.problem.scene.empty())
-      throw InputError("--sweep: only with --problem (a scene file has no parameters)");
-    r.sweep = parse_sweep(*sweep);
-  }
+  if (const auto sweeps = read_sweeps(vm, !r.problem.scene.empty()); !sweeps.empty())
+    r.sweep = sweeps.front();
   if (const auto plot = option_value(vm, "plot")) {
     if (plot->empty()) reject("--plot", "must name a file", *plot);
     if (!r.sweep) throw InputError("--plot: needs --sweep (h_max is plotted against it)");
@@ -389,24 +386,10 @@ int cmd_stability(const Invocation& invocation) {
     throw InputError(std::string("--methods: ") + e.what());
   }
   std::vector<std::pair<Real, Problem>> sweep_problems;
-  if (request.sweep) {
-    const std::string& key = request.sweep->key;
-    if (!base_problem.params.count(key)) {
-      std::string known;
-      for (const auto& [k, v] : base_problem.params) known += (known.empty() ? "" : ", ") + k;
-      throw InputError("--sweep: '" + key + "' is not a parameter of " + base_problem.name +
-                       " (known: " + known + ")");
-    }
-    for (const Real value : request.sweep->values()) {
-      ParamMap params = request.problem.params;
-      params[key] = format_param_value(value);
-      try {
-        sweep_problems.emplace_back(value, make_problem(request.problem.problem, params));
-      } catch (const InputError& e) {
-        throw InputError("--sweep: " + key + "=" + params[key] + ": " + e.what());
-      }
-    }
-  }
+  if (request.sweep)
+    for (auto& point :
+         sweep_grid(request.problem.problem, request.problem.params, {*request.sweep}))
+      sweep_problems.emplace_back(point.values.front(), std::move(point.problem));
   std::string plot_cmd;
   if (!request.plot.empty()) {
     plot_cmd = plot_command();

@@ -16,6 +16,8 @@
 //   ordo run --problem membrane --param N=8 --method cvode-bdf --linsol klu --out membrane.csv
 //   ordo run --scene apps/ordo/samples/spring_pendulum.toml --method verlet --dt 1e-3 --out p.csv
 //   ordo run --problem cloth --method cvode-bdf --linsol klu
+//   ordo run --problem membrane --param N=8 --method implicit-euler-1 --dt 1e-2 --linsol reduced-cg
+//   ordo run --problem stiff-decay --method implicit-midpoint --dt 0.1 --format json
 //   ordo converge --help
 //   ordo converge --problem kepler --methods euler,midpoint,rk4 --dt0 1e-2 --levels 5
 //   ordo converge --problem harmonic --methods rk4,verlet --dt0 1e-2 --levels 7 --refine 3
@@ -27,8 +29,11 @@
 //   ordo stability --help
 //   ordo stability --problem harmonic --param k=1e4 --methods rk4,symplectic-euler,verlet
 //   ordo stability --problem stiff-decay --methods euler,midpoint,rk4,cvode-bdf --format json
+//   ordo stability --problem harmonic --param k=1e4 --methods implicit-euler,implicit-midpoint
 //   ordo stability --problem cloth --param N=16 --methods rk4,verlet --sweep k=1e2:1e5:4
 //   ordo bench --problem kepler --methods rk4,cvode-bdf --dts 2e-2,1e-2,5e-3 --tols 1e-4:1e-8:3
+//   ordo bench --problem harmonic --methods euler,rk4 --dts 1e-2,5e-3 --sweep k=1:9:3 --format csv
+//   ordo bench --problem membrane --param N=4 --methods rk4 --sweep k=1e3:1e5:3 --sweep c=0.1:10:2
 //   ordo stability --scene apps/ordo/samples/spring_pendulum.toml --methods verlet --format csv
 //
 // Each line above is registered as a CTest smoke test (label apps) by apps/ordo/CMakeLists.txt,

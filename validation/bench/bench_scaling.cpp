@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Scaling of the time per step with the membrane size N = 16..256: rk4 (fixed step, expected
-// linear in the particles) and cvode-bdf + klu (adaptive, expected no worse than N^2 log N; its
-// time per step includes the amortised Jacobian refills and KLU factorisations). init() is
+// linear in the particles) and cvode-bdf with klu, reduced-klu and reduced-cg (adaptive; the
+// target was no worse than N^2 log N; the time per step includes the amortised Jacobian refills
+// and factorisations). init() is
 // outside the timed region. validation/bench/scaling_table.py prints the table.
 #include <benchmark/benchmark.h>
 
@@ -51,13 +52,13 @@ void rk4(benchmark::State& state) {
 
 constexpr Real cvode_t_end = 0.002;  // 20-40 steps: N = 256 (390k unknowns) stays affordable
 
-void cvode_klu(benchmark::State& state) {
+void cvode(benchmark::State& state, const char* linsol) {
   const std::int64_t n = state.range(0);
   const ordo::Problem p = membrane(n);
   ordo::IntegratorOptions options;
   options.rtol = 1e-6;
   options.atol = 1e-9;
-  options.linsol = "klu";
+  options.linsol = linsol;
   auto integrator = ordo::make_integrator("cvode-bdf", options);
   for (auto _ : state) {
     state.PauseTiming();
@@ -75,5 +76,17 @@ void cvode_klu(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(rk4)->RangeMultiplier(2)->Range(16, 256)->Unit(benchmark::kMillisecond);
-BENCHMARK(cvode_klu)->RangeMultiplier(2)->Range(16, 256)->Unit(benchmark::kMillisecond);
+// The full 6n x 6n Jacobian with KLU, and the reduced 3n x 3n Newton system by KLU and by CG.
+BENCHMARK_CAPTURE(cvode, klu, "klu")
+    ->RangeMultiplier(2)
+    ->Range(16, 256)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode, reduced_klu, "reduced-klu")
+    ->RangeMultiplier(2)
+    ->Range(16, 256)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode, reduced_cg, "reduced-cg")
+    ->RangeMultiplier(2)
+    ->Range(16, 256)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

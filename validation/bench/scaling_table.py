@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
 """Runs bench_scaling (repetitions interleaved) and prints the time per step of rk4 and of
-cvode-bdf + klu on membrane N = 16..256, normalised by the particle count (rk4: expected flat)
+cvode-bdf with klu, reduced-klu and reduced-cg on membrane N = 16..256, normalised by the particle count (rk4: expected flat)
 and by N^2 log N (klu: expected flat or falling), with the local growth exponent in N.
 
   python3 validation/bench/scaling_table.py build/validation/bench/bench_scaling [repetitions]
@@ -25,7 +25,9 @@ def main():
     median = {r["run_name"]: r for r in rows if r.get("aggregate_name") == "median"}
     for method, norm_name, norm in (
             ("rk4", "per particle", lambda r: r["particles"]),
-            ("cvode_klu", "per N^2 log N", lambda r: r["N"] ** 2 * math.log(r["N"]))):
+            ("cvode/klu", "per N^2 log N", lambda r: r["N"] ** 2 * math.log(r["N"])),
+            ("cvode/reduced_klu", "per N^2 log N", lambda r: r["N"] ** 2 * math.log(r["N"])),
+            ("cvode/reduced_cg", "per N^2 log N", lambda r: r["N"] ** 2 * math.log(r["N"]))):
         entries = sorted((r["N"], r) for k, r in median.items() if k.startswith(method + "/"))
         if not entries:
             continue

@@ -228,7 +228,10 @@ IntegrationStats StepDoublingIntegrator::stats() const {
 using detail::setting_text;
 
 std::vector<std::pair<std::string, std::string>> FixedStepIntegrator::settings() const {
-  return {{"method", std::string(name())}, {"h", setting_text(h_)}};
+  std::vector<std::pair<std::string, std::string>> s = {{"method", std::string(name())},
+                                                        {"h", setting_text(h_)}};
+  for (auto& entry : stepper_->settings()) s.push_back(std::move(entry));
+  return s;
 }
 
 std::vector<std::pair<std::string, std::string>> StepDoublingIntegrator::settings() const {

@@ -68,6 +68,26 @@ std::string_view NewtonStepper::linsol() const {
   return newton_ ? to_string(newton_->kind()) : std::string_view();
 }
 
+std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const {
+  std::vector<std::pair<std::string, std::string>> s;
+  const std::string linsol = newton_ ? std::string(to_string(newton_->kind()))
+                                     : (options_.linsol.empty() ? "default" : options_.linsol);
+  s.emplace_back("linsol", linsol);
+  if (linsol != "reduced-cg") s.emplace_back("klu_ordering", std::string(to_string(ordering_)));
+  if (name() == "implicit-euler-1") {
+    s.emplace_back("newton", "one linearised Newton step per step, Jacobian at (t, y_n)");
+    return s;
+  }
+  s.emplace_back("newton_tol", format_g(options_.newton_tol));
+  s.emplace_back("newton",
+                 "simplified Newton from z = 0, Jacobian at the start of the step; re-setup when "
+                 "theta > " +
+                     format_g(max_contraction) + " or after " +
+                     std::to_string(iterations_per_setup) + " iterations; at most " +
+                     std::to_string(max_newton_iterations) + " iterations");
+  return s;
+}
+
 void NewtonStepper::linear_stats(IntegrationStats& stats) const {
   if (!newton_) return;
   const NewtonStats& s = newton_->stats();

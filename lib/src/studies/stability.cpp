@@ -4,7 +4,6 @@
 #include "ordo/studies/stability.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -46,28 +45,6 @@ Real first_exit(const Stable& stable, Real s_cap) {
     (stable(mid) ? lo : hi) = mid;
   }
   return lo < stability_interval_floor ? 0.0 : lo;
-}
-
-/// Shortest "%.*g" text that reads back as the same double.
-std::string shortest(Real value) {
-  char buf[40];
-  if (value == std::round(value) && std::abs(value) < 1e15) {  // whole numbers as integers
-    std::snprintf(buf, sizeof buf, "%.0f", value);
-    return buf;
-  }
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
-  }
-  return buf;
-}
-
-bool parse_number(const std::string& text, Real& out) {
-  const char* first = text.data();
-  const char* last = first + text.size();
-  if (first != last && *first == '+') ++first;
-  const auto [ptr, ec] = std::from_chars(first, last, out);
-  return ec == std::errc() && ptr == last && std::isfinite(out);
 }
 
 /// Energy scale of a scene: KE0 + SE0 + M |g| D.
@@ -344,47 +321,5 @@ ProblemStability study_stability(const Problem& problem, const std::vector<std::
   }
   return out;
 }
-
-std::vector<Real> ParameterSweep::values() const {
-  std::vector<Real> v;
-  for (int i = 0; i < count; ++i) {
-    Real x = count == 1 ? lo : lo * std::pow(hi / lo, static_cast<Real>(i) / (count - 1));
-    if (i == count - 1 && count > 1) x = hi;
-    const Real r = std::round(x);
-    if (r != 0 && std::abs(x - r) <= 1e-9 * std::abs(x)) x = r;
-    v.push_back(x);
-  }
-  return v;
-}
-
-ParameterSweep parse_sweep(const std::string& text) {
-  const std::string form = "expected KEY=LO:HI:N, e.g. k=1e2:1e6:9 (got '" + text + "')";
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--sweep: " + form);
-  ParameterSweep s;
-  s.key = text.substr(0, eq);
-  const std::string rest = text.substr(eq + 1);
-  const auto c1 = rest.find(':');
-  const auto c2 = c1 == std::string::npos ? c1 : rest.find(':', c1 + 1);
-  if (c2 == std::string::npos || rest.find(':', c2 + 1) != std::string::npos)
-    throw InputError("--sweep: " + form);
-  const std::string lo = rest.substr(0, c1), hi = rest.substr(c1 + 1, c2 - c1 - 1),
-                    n = rest.substr(c2 + 1);
-  if (!parse_number(lo, s.lo) || !parse_number(hi, s.hi))
-    throw InputError("--sweep: LO and HI must be finite numbers (got '" + lo + "' and '" + hi +
-                     "')");
-  if (s.lo == 0 || s.hi == 0 || (s.lo < 0) != (s.hi < 0))
-    throw InputError(
-        "--sweep: LO and HI must be non-zero and of one sign for a log-spaced sweep "
-        "(got '" +
-        lo + "' and '" + hi + "')");
-  Real count = 0;
-  if (!parse_number(n, count) || count != std::floor(count) || count < 1 || count > 1000)
-    throw InputError("--sweep: N must be an integer in [1, 1000] (got '" + n + "')");
-  s.count = static_cast<int>(count);
-  return s;
-}
-
-std::string format_param_value(Real value) { return shortest(value); }
 
 }  // namespace ordo

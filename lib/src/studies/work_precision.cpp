@@ -39,6 +39,7 @@ std::string g(Real x, int digits = 3) {
 /// What one setting's measurement gives.
 struct Measurement {
   bool ok = true;
+  bool over_budget = false;  ///< failed by exhausting the step budget
   std::string reason;
   std::vector<double> times;
   IntegrationStats stats;
@@ -48,7 +49,7 @@ struct Measurement {
 
 /// The wire format of a Measurement from a child (times follow as doubles).
 struct Wire {
-  int ok = 1;
+  int ok = 1;  ///< 1 ok, 0 failed, 2 failed by exhausting the step budget
   int n_times = 0;
   long peak_rss_kb = -1;
   std::int64_t counters[6] = {};
@@ -75,6 +76,7 @@ bool reset_peak_rss() {
 struct Setting {
   std::string method;
   IntegratorOptions options;
+  std::int64_t fixed_steps = 0;  ///< fixed-step methods: the number of steps of a run
 };
 
 struct Context {
@@ -96,7 +98,13 @@ Measurement measure(const Context& c, const Setting& s) {
       const double start = c.clock();
       const std::unique_ptr<Integrator> integrator = make_integrator(s.method, s.options);
       integrator->init(*p.system, p.t0, p.y0);
-      integrator->advance_to(p.t_end);
+      try {
+        integrator->advance_to(p.t_end);
+      } catch (const SolverError&) {
+        const IntegrationStats st = integrator->stats();
+        m.over_budget = st.steps + st.failed_steps >= s.options.max_steps;
+        throw;
+      }
       const double stop = c.clock();
       if (r == 0) {
         const Vector& y = integrator->state();  // outside the timed region from here
@@ -159,7 +167,7 @@ Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset
     const bool reset = reset_peak_rss();
     const Measurement m = measure(c, s);
     Wire w;
-    w.ok = m.ok ? 1 : 0;
+    w.ok = m.ok ? 1 : m.over_budget ? 2 : 0;
     w.n_times = static_cast<int>(m.times.size());
     w.peak_rss_kb = reset ? status_kb("VmHWM:") : -1;
     if (w.peak_rss_kb < 0) {
@@ -202,7 +210,8 @@ Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset
   const char* reason = w.reason;
   *hwm_reset = reason[0] != '\x01';
   if (!*hwm_reset) ++reason;
-  m.ok = w.ok != 0;
+  m.ok = w.ok == 1;
+  m.over_budget = w.ok == 2;
   m.reason = reason;
   m.peak_rss_kb = w.peak_rss_kb;
   m.stats.steps = w.counters[0];
@@ -217,9 +226,10 @@ Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset
   return m;
 }
 
-/// Every setting of a method, as text; the table and linear solver read from an integrator.
+/// Every setting of a method, as text: the study's own (kind, order, atol ratio) and every
+/// setting the initialised integrator reports (Integrator::settings(): table, controller,
+/// Newton and linear-solver options, all set explicitly by the adapters).
 std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info,
-                                                          const IntegratorOptions& o,
                                                           const Integrator& integrator,
                                                           const WorkPrecisionOptions& wp) {
   std::vector<std::pair<std::string, std::string>> s;
@@ -227,25 +237,17 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
   s.emplace_back("kind", std::string(to_string(info.kind)));
   s.emplace_back("order", std::to_string(info.order));
   if (!info.adaptive) {
-    s.emplace_back("controller", "none: fixed step h = span / round(span / h_requested)");
+    s.emplace_back("step", "fixed: h = span / round(span / h_requested)");
   } else {
     s.emplace_back("atol", "atol_ratio * rtol, atol_ratio = " + g(wp.atol_ratio, 6));
-    s.emplace_back("h_init", o.h_init > 0 ? g(o.h_init, 6) : "0 (the solver's estimate)");
-    s.emplace_back("h_max", o.h_max > 0 ? g(o.h_max, 6) : "0 (unbounded)");
   }
-  s.emplace_back("max_steps", std::to_string(o.max_steps));
-  if (const auto* a = dynamic_cast<const ArkodeIntegrator*>(&integrator)) {
-    s.emplace_back("table", std::string(a->table()));
-    s.emplace_back("controller", "ARKODE 6.4 default (PID), not set by ordo");
-    s.emplace_back("linsol", a->linsol().empty() ? "none" : std::string(a->linsol()));
-  } else if (const auto* cv = dynamic_cast<const CvodeIntegrator*>(&integrator)) {
-    s.emplace_back("max_order", info.name == "cvode-bdf" ? "5" : "12");
-    s.emplace_back("controller", "CVODE 6.4 default step and order selection, not set by ordo");
-    s.emplace_back("nonlinear_solver", "Newton (SUNDIALS default)");
-    s.emplace_back("linsol", std::string(cv->linsol()));
-  } else if (info.adaptive) {
-    s.emplace_back("controller", "ordo's own (see `ordo methods`): " + info.description);
+  for (auto& [key, value] : integrator.settings()) {
+    // the swept quantities are given per point
+    if (key == "rtol" || key == "atol" || key == "h" || key == "method") continue;
+    s.emplace_back(key, value);
   }
+  if (info.adaptive && info.provider == "ordo")
+    s.emplace_back("controller", "ordo's step doubling: " + info.description);
   return s;
 }
 
@@ -361,6 +363,25 @@ Real default_target_error(const std::vector<Cost>& points) {
   return std::sqrt(lo * hi);
 }
 
+std::vector<Cost> point_costs(const WorkPrecisionResult& result, std::vector<PointRef>* refs) {
+  std::vector<Cost> costs;
+  if (refs) refs->clear();
+  for (std::size_t mi = 0; mi < result.methods.size(); ++mi)
+    for (std::size_t pi = 0; pi < result.methods[mi].points.size(); ++pi) {
+      const auto& p = result.methods[mi].points[pi];
+      costs.push_back({p.error, p.median_s, mi});
+      if (refs) refs->push_back({mi, pi});
+    }
+  return costs;
+}
+
+std::vector<PointRef> cheapest_at(const WorkPrecisionResult& result, Real target) {
+  std::vector<PointRef> refs, out;
+  const std::vector<Cost> costs = point_costs(result, &refs);
+  for (std::size_t i : cheapest_points(costs, target)) out.push_back(refs[i]);
+  return out;
+}
+
 std::vector<Real> default_steps(const Problem& problem, const std::string& method) {
   const Real span = problem.t_end - problem.t0;
   Real top = span / 64;
@@ -448,7 +469,8 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
         if (h > span)
           throw InputError("--dts: the step " + g(h) + " exceeds the time span " + g(span));
         Setting s{name, base};
-        s.options.h = span / static_cast<Real>(std::max<std::int64_t>(1, std::llround(span / h)));
+        s.fixed_steps = std::max<std::int64_t>(1, std::llround(span / h));
+        s.options.h = span / static_cast<Real>(s.fixed_steps);
         settings.push_back(s);
       }
     }
@@ -459,7 +481,7 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
     try {
       const auto probe = make_integrator(name, settings.front().options);
       probe->init(*problem.system, problem.t0, problem.y0);
-      m.settings = describe(*info, settings.front().options, *probe, options);
+      m.settings = describe(*info, *probe, options);
     } catch (const InputError& e) {
       throw InputError(std::string(options.linsol.empty() ? "--methods: " : "--linsol: ") +
                        e.what());
@@ -499,12 +521,8 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
   bool hwm_reset = true;
   for (std::size_t mi = 0; mi < plan.size(); ++mi) {
     MethodWorkPrecision& m = result.methods[mi];
+    bool budget_exhausted = false;  // by a looser tolerance of this method
     for (const Setting& s : plan[mi]) {
-      bool reset = false;
-      const Measurement meas =
-          options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
-      hwm_reset = hwm_reset && reset;
-      if (options.progress) options.progress(++done, total);
       WorkPrecisionPoint p;
       if (m.adaptive) {
         p.rtol = s.options.rtol;
@@ -512,8 +530,29 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
       } else {
         p.h = s.options.h;
       }
+      // The step budget, before any run: a fixed-step setting knows its steps; an adaptive one
+      // after a looser tolerance ran out of steps would need more still.
+      const std::string budget = std::to_string(s.options.max_steps);
+      std::string skip;
+      if (s.fixed_steps > s.options.max_steps)
+        skip = "not run: needs " + std::to_string(s.fixed_steps) +
+               " steps, over the step budget of " + budget;
+      else if (budget_exhausted)
+        skip = "not run: a looser tolerance exhausted the step budget of " + budget +
+               " (a tighter one needs more steps)";
+      if (!skip.empty()) {
+        result.omitted.push_back({m.method, p.setting(), skip, true});
+        if (options.progress) options.progress(++done, total);
+        continue;
+      }
+      bool reset = false;
+      const Measurement meas =
+          options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
+      hwm_reset = hwm_reset && reset;
+      if (options.progress) options.progress(++done, total);
       if (!meas.ok) {
-        result.omitted.push_back({m.method, p.setting(), meas.reason});
+        result.omitted.push_back({m.method, p.setting(), meas.reason, meas.over_budget});
+        budget_exhausted = budget_exhausted || (m.adaptive && meas.over_budget);
         continue;
       }
       p.errors = meas.errors;
@@ -554,18 +593,11 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
             "parent's resident set at the fork";
 
   // 4. Pareto front and the cheapest points.
-  std::vector<Cost> costs;
   std::vector<PointRef> refs;
-  for (std::size_t mi = 0; mi < result.methods.size(); ++mi)
-    for (std::size_t pi = 0; pi < result.methods[mi].points.size(); ++pi) {
-      const auto& p = result.methods[mi].points[pi];
-      costs.push_back({p.error, p.median_s, mi});
-      refs.push_back({mi, pi});
-    }
+  const std::vector<Cost> costs = point_costs(result, &refs);
   for (std::size_t i : pareto_front(costs)) result.pareto.push_back(refs[i]);
   result.target_error = options.target_error.value_or(default_target_error(costs));
-  for (std::size_t i : cheapest_points(costs, result.target_error))
-    result.cheapest.push_back(refs[i]);
+  result.cheapest = cheapest_at(result, result.target_error);
   for (const auto& m : result.methods)
     if (m.points.size() < 2)
       result.warnings.push_back(m.method + ": only " + std::to_string(m.points.size()) +

@@ -53,6 +53,9 @@ class NewtonStepper : public Stepper {
   void init(const OdeSystem& sys) override;
   /// Jacobian evaluations, setups, solves and the linear solver's counters since init().
   void linear_stats(IntegrationStats& stats) const override;
+  /// linsol (resolved after init(), else as requested or "default"), klu_ordering, newton_tol,
+  /// newton (the strategy and its limits).
+  std::vector<std::pair<std::string, std::string>> settings() const override;
 
   const NewtonOptions& options() const { return options_; }
   /// The linear solver in use ("klu", "reduced-klu", "reduced-cg"); empty before init().

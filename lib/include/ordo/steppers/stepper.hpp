@@ -5,6 +5,8 @@
 #include <complex>
 #include <cstdint>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -53,6 +55,9 @@ class Stepper {
   /// @brief Adds the method's Jacobian and linear-solver counters since the last init() to
   /// stats (jac_evals, lin_setups, lin_solves, factorizations, ...). Explicit methods have none:
   /// the default does nothing.
+  /// The method's own settings beyond the step, as (key, value) text (implicit methods: the
+  /// linear solver, KLU ordering and Newton parameters); empty by default.
+  virtual std::vector<std::pair<std::string, std::string>> settings() const { return {}; }
   virtual void linear_stats(IntegrationStats& stats) const;
 
   /// @name Linear stability

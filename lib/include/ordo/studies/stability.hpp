@@ -16,6 +16,7 @@
 #include "ordo/integrate/integrator.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/steppers/stepper.hpp"
+#include "ordo/studies/parameter_sweep.hpp"  // ParameterSweep (ordo stability --sweep)
 #include "ordo/studies/spectrum.hpp"
 
 namespace ordo {
@@ -175,21 +176,6 @@ void check_methods(const Problem& problem, const std::vector<std::string>& metho
 ProblemStability study_stability(const Problem& problem, const std::vector<std::string>& methods,
                                  const StabilityOptions& options);
 
-/// @brief A log-spaced parameter sweep "key=lo:hi:n".
-struct ParameterSweep {
-  std::string key;
-  Real lo = 0, hi = 0;
-  int count = 0;
-  /// lo (hi/lo)^(i/(n-1)), i = 0..n-1, snapped to the nearest integer within 1e-9 relative.
-  std::vector<Real> values() const;
-};
-
-/// @brief Parses "key=lo:hi:n" (lo, hi non-zero, of one sign; 1 <= n <= 1000).
-/// @throws InputError "--sweep: ..." naming the defect.
-ParameterSweep parse_sweep(const std::string& text);
-
-/// @brief A parameter value as make_problem reads it back exactly ("%.17g", shortest form).
-std::string format_param_value(Real value);
 ///@}
 
 }  // namespace ordo

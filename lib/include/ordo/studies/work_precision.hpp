@@ -36,7 +36,9 @@ struct WorkPrecisionOptions {
   double budget_s = 2;
   std::optional<Real> target_error;  ///< default: geometric mean of the smallest and largest error
   Real tolerance_margin = 1e3;       ///< omit an adaptive point with error > margin * rtol * scale
-  std::int64_t max_steps = 10'000'000;  ///< step budget of one run
+  /// Step budget of one run (accepted + failed steps); the cost guard of long sweeps. A fixed-step
+  /// setting needing more steps is not run; an adaptive run that exhausts it is omitted.
+  std::int64_t max_steps = 10'000'000;
   bool isolate = true;  ///< measure each setting in a forked child (honest peak_rss_kb)
   /// The clock of the timed region, seconds (tests inject one); default std::steady_clock.
   std::function<double()> clock;
@@ -77,6 +79,7 @@ struct MethodWorkPrecision {
 /// @brief A setting that did not give a point, and why.
 struct OmittedSetting {
   std::string method, setting, reason;
+  bool over_budget = false;  ///< over the step budget (max_steps): exhausted it, or not run
 };
 
 /// @brief A point named by method and index (into MethodWorkPrecision::points).
@@ -128,6 +131,15 @@ std::vector<std::size_t> pareto_front(const std::vector<Cost>& points);
 /// the answer sorted by time. Groups that never reach the target are absent.
 std::vector<std::size_t> cheapest_points(const std::vector<Cost>& points, Real target);
 
+/// @brief The (error, median time, method) of every kept point of a study, in method then point
+/// order; refs (when given) receives the point each cost belongs to.
+std::vector<Cost> point_costs(const WorkPrecisionResult& result,
+                              std::vector<PointRef>* refs = nullptr);
+
+/// @brief Per method its cheapest point with error <= target, by median time: cheapest_points()
+/// on point_costs(). WorkPrecisionResult::cheapest is cheapest_at(result, result.target_error).
+std::vector<PointRef> cheapest_at(const WorkPrecisionResult& result, Real target);
+
 /// @brief Default target: the geometric mean of the smallest and largest positive finite error.
 Real default_target_error(const std::vector<Cost>& points);
 
@@ -151,7 +163,11 @@ std::vector<Real> default_tolerances();
 ///   timed runs; a first run of budget_s or more is the setting's only (timed) run;
 /// - a setting whose run fails (SolverError, exhausted step budget), diverges (non-finite state
 ///   or |y| > 1e8 max(1, |y0|)), has an error >= the solution's size (fixed-step), or an error
-///   above tolerance_margin * rtol * scale (adaptive) is listed in omitted with the reason.
+///   above tolerance_margin * rtol * scale (adaptive) is listed in omitted with the reason;
+/// - the step budget is checked before running where it can be: a fixed-step setting of more
+///   than max_steps steps, and an adaptive setting after a looser tolerance of the same method
+///   exhausted the budget (a tighter one needs more steps), are omitted without a run
+///   (over_budget, as are settings whose run exhausted it).
 WorkPrecisionResult run_work_precision(const Problem& problem, const WorkPrecisionOptions& options,
                                        const ReferenceSolution* file_reference = nullptr);
 

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The crossover study: the grid of sweeps, one work-precision study per point, the cheapest
+// method and the runner-up per target error (the study's own cheapest-at-target logic), and the
+// lines along the first sweep where explicit methods give way to implicit ones.
+#include "ordo/studies/crossover.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "ordo/core/errors.hpp"
+
+namespace ordo {
+namespace {
+
+std::string g(Real x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+CrossoverChoice choice(const WorkPrecisionResult& study, const PointRef& ref) {
+  CrossoverChoice c;
+  c.method = study.methods[ref.method].method;
+  c.setting = study.at(ref).setting();
+  c.kind = method_info(c.method).kind;
+  c.error = study.at(ref).error;
+  c.median_s = study.at(ref).median_s;
+  return c;
+}
+
+/// 'E' explicit, 'I' implicit or IMEX, '-' no method reaches the target.
+char kind_letter(const CrossoverAnswer& a) {
+  if (!a.cheapest) return '-';
+  return a.cheapest->kind == MethodKind::explicit_method ? 'E' : 'I';
+}
+
+}  // namespace
+
+WorkPrecisionOptions CrossoverOptions::default_study() {
+  WorkPrecisionOptions o;
+  o.max_steps = default_max_steps;
+  return o;
+}
+
+bool CrossoverOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  if (sweeps.empty()) return fail("--sweep: at least one sweep is required");
+  if (target_errors.empty()) return fail("--sweep-errors: at least one target error is required");
+  for (Real e : target_errors)
+    if (!(e > 0) || !std::isfinite(e))
+      return fail("--sweep-errors: every target error must be > 0 (got " + g(e) + ")");
+  if (study.reference.kind == ReferenceKind::file)
+    return fail("--reference: a file holds the reference of one problem; not with --sweep");
+  return study.is_valid(why);
+}
+
+CrossoverAnswer crossover_answer(const WorkPrecisionResult& study, Real target_error) {
+  CrossoverAnswer a;
+  a.target_error = target_error;
+  const std::vector<PointRef> cheapest = cheapest_at(study, target_error);
+  if (!cheapest.empty()) a.cheapest = choice(study, cheapest[0]);
+  if (cheapest.size() > 1) a.runner_up = choice(study, cheapest[1]);
+  return a;
+}
+
+std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result) {
+  std::vector<CrossoverLine> lines;
+  if (result.sweeps.empty() || result.points.empty()) return lines;
+  const std::vector<Real> axis = result.sweeps.front().values();
+  const std::size_t stride = result.points.size() / axis.size();  // points per axis value
+  const std::string& key = result.sweeps.front().key;
+  for (std::size_t t = 0; t < result.target_errors.size(); ++t)
+    for (std::size_t j = 0; j < stride; ++j) {
+      CrossoverLine line;
+      line.target_error = result.target_errors[t];
+      const CrossoverPoint& first = result.points[j];
+      for (std::size_t s = 1; s < result.sweeps.size(); ++s)
+        line.fixed.emplace_back(result.sweeps[s].key, first.values[s]);
+      std::string letters, sequence;
+      for (std::size_t i = 0; i < axis.size(); ++i) {
+        const std::size_t index = i * stride + j;
+        line.points.push_back(index);
+        const char letter = kind_letter(result.points[index].answers[t]);
+        letters += letter;
+        sequence += (i ? ", " : "") + key + "=" + format_param_value(axis[i]) + " " + letter;
+      }
+      // The letters of the points with an answer: E...EI...I is a crossover.
+      std::string reached;
+      std::vector<std::size_t> where;
+      for (std::size_t i = 0; i < letters.size(); ++i)
+        if (letters[i] != '-') {
+          reached += letters[i];
+          where.push_back(i);
+        }
+      const bool gaps = reached.size() < letters.size();
+      const std::string at_every = " at every " + key + (gaps ? " where a method reaches it" : "");
+      const std::size_t first_i = reached.find('I');
+      if (reached.empty()) {
+        line.summary = "no method reaches it";
+      } else if (first_i == std::string::npos) {
+        line.summary = "explicit" + at_every;
+      } else if (first_i == 0 && reached.find('E') == std::string::npos) {
+        line.summary = "implicit" + at_every;
+      } else if (reached.find('E', first_i) == std::string::npos) {
+        line.implicit_from = axis[where[first_i]];
+        line.summary = "explicit up to " + key + " = " +
+                       format_param_value(axis[where[first_i - 1]]) + ", implicit from " + key +
+                       " = " + format_param_value(*line.implicit_from);
+      } else {
+        line.summary = "mixed";
+      }
+      line.summary += " (" + sequence + ")";
+      lines.push_back(std::move(line));
+    }
+  return lines;
+}
+
+CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
+                              const CrossoverOptions& options) {
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError(why);
+  std::vector<SweepPoint> grid = sweep_grid(problem, base, options.sweeps);
+  CrossoverResult result;
+  result.problem = grid.front().problem.name;
+  result.base_params = base;
+  result.sweeps = options.sweeps;
+  result.target_errors = options.target_errors;
+  WorkPrecisionOptions study = options.study;
+  study.target_error = options.target_errors.front();
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    CrossoverPoint point;
+    point.values = grid[i].values;
+    point.params = grid[i].params;
+    try {
+      point.study = run_work_precision(grid[i].problem, study);
+    } catch (const InputError& e) {
+      if (i == 0) throw;  // nothing has run yet: the error is the options'
+      std::string at;
+      for (std::size_t s = 0; s < options.sweeps.size(); ++s)
+        at += (s ? ", " : "") + options.sweeps[s].key + "=" + format_param_value(point.values[s]);
+      throw InputError("--sweep: at " + at + ": " + e.what());
+    }
+    for (const auto& o : point.study.omitted) point.over_budget += o.over_budget ? 1 : 0;
+    for (Real target : options.target_errors)
+      point.answers.push_back(crossover_answer(point.study, target));
+    result.points.push_back(std::move(point));
+    if (options.progress) options.progress(i + 1, grid.size(), result.points.back().params);
+  }
+  result.lines = crossover_lines(result);
+  return result;
+}
+
+}  // namespace ordo
