@@ -144,6 +144,22 @@ void jacobian_fill(benchmark::State& state) {
   state.counters["unknowns"] = static_cast<double>(sys.size());
 }
 
+/// The blocks K = da/dx, C = da/dv of the reduced Newton solvers (N, variant code as above).
+void acceleration_jacobian_fill(benchmark::State& state) {
+  const ordo::MassSpringSystem sys = membrane_system(state.range(0), variant(state.range(1)));
+  const Vector y = sys.initial_state();
+  ordo::SparseMatrix K, C;
+  sys.acceleration_jacobian_pattern(K, C);
+  for (auto _ : state) {
+    sys.acceleration_jacobian(0.0, y, K, C);
+    benchmark::DoNotOptimize(K.valuePtr());
+    benchmark::DoNotOptimize(C.valuePtr());
+    benchmark::ClobberMemory();
+  }
+  state.counters["nnz"] = static_cast<double>(K.nonZeros() + C.nonZeros());
+  state.counters["unknowns"] = static_cast<double>(sys.size());
+}
+
 // ---------------------------------------------------------------- one step per method
 
 /// One step of a hand-written method on the damped membrane (N = range(0)).
@@ -180,7 +196,14 @@ void register_all() {
         ->Args({n, 1})
         ->Unit(benchmark::kMicrosecond);
   }
-  for (const std::string& name : ordo::stepper_names()) {
+  for (const Index n : {16, 32, 64, 128}) {
+    benchmark::RegisterBenchmark("acceleration_jacobian_fill", acceleration_jacobian_fill)
+        ->Args({n, 1})
+        ->Unit(benchmark::kMicrosecond);
+  }
+  std::vector<std::string> methods = ordo::stepper_names();
+  for (const std::string& name : ordo::implicit_stepper_names()) methods.push_back(name);
+  for (const std::string& name : methods) {  // implicit ones with their default reduced-klu
     benchmark::RegisterBenchmark(("step/" + name).c_str(),
                                  [name](benchmark::State& s) { one_step(s, name); })
         ->Arg(64)
