@@ -493,40 +493,34 @@ BOOST_AUTO_TEST_CASE(cvode_bdf_takes_the_steps_of_raw_cvode_at_its_defaults) {
   BOOST_TEST(failed > 0);  // the failure handling took part
 }
 
-BOOST_AUTO_TEST_CASE(arkode_dirk_takes_the_steps_of_raw_arkstep_at_its_defaults) {
+/// ordo's ARKODE adapter against raw ARKStep (DIRK) or ERKStep at SUNDIALS' defaults, on kepler
+/// e = 0.9 and stiff-decay at a loose and a tight tolerance: identical counters and end states.
+void check_arkode_against_raw(ArkodeMethod method) {
   const SerialVectors serial;
+  const bool explicit_method = method == ArkodeMethod::erk;
   long failed = 0;
   for (const Problem& p : {make_problem("kepler", {{"e", "0.9"}}), make_problem("stiff-decay")}) {
     for (const Real rtol : loose_and_tight) {
       BOOST_TEST_CONTEXT(p.name << ", rtol " << rtol) {
-        ArkodeIntegrator integrator(ArkodeMethod::dirk, tolerances(rtol, rtol / 100, "dense"));
+        ArkodeIntegrator integrator(method,
+                                    tolerances(rtol, rtol / 100, explicit_method ? "" : "dense"));
         integrator.init(*p.system, p.t0, p.y0);
         integrator.advance_to(p.t_end);
         const Run ordo_run = counters_of(integrator);
         failed += ordo_run.failed;
-        check_identical(ordo_run, raw_arkode(p, rtol, rtol / 100, false));
+        check_identical(ordo_run, raw_arkode(p, rtol, rtol / 100, explicit_method));
       }
     }
   }
-  BOOST_TEST(failed > 0);
+  BOOST_TEST(failed > 0);  // the failure handling took part
+}
+
+BOOST_AUTO_TEST_CASE(arkode_dirk_takes_the_steps_of_raw_arkstep_at_its_defaults) {
+  check_arkode_against_raw(ArkodeMethod::dirk);
 }
 
 BOOST_AUTO_TEST_CASE(arkode_erk_takes_the_steps_of_raw_erkstep_at_its_defaults) {
-  const SerialVectors serial;
-  long failed = 0;
-  for (const Problem& p : {make_problem("kepler", {{"e", "0.9"}}), make_problem("stiff-decay")}) {
-    for (const Real rtol : loose_and_tight) {
-      BOOST_TEST_CONTEXT(p.name << ", rtol " << rtol) {
-        ArkodeIntegrator integrator(ArkodeMethod::erk, tolerances(rtol, rtol / 100));
-        integrator.init(*p.system, p.t0, p.y0);
-        integrator.advance_to(p.t_end);
-        const Run ordo_run = counters_of(integrator);
-        failed += ordo_run.failed;
-        check_identical(ordo_run, raw_arkode(p, rtol, rtol / 100, true));
-      }
-    }
-  }
-  BOOST_TEST(failed > 0);
+  check_arkode_against_raw(ArkodeMethod::erk);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
