@@ -208,6 +208,15 @@ ordo_cli_check(ordering_unknown STATUS 2 ${bad} STDERR "^ordo run: --ordering: m
   ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --ordering metis --out bad.csv)
 ordo_cli_check(ordering_without_klu STATUS 2 ${bad} STDERR "^ordo run: --ordering: --linsol gmres uses no KLU"
   ARGS run --problem harmonic --method cvode-bdf --linsol gmres --ordering amd --out bad.csv)
+ordo_cli_check(max_order_not_cvode STATUS 2 ${bad}
+  STDERR "^ordo run: --max-order: method 'rk4' has no order to limit \\(only cvode-bdf and cvode-adams\\)\n$"
+  ARGS ${ok_run} --max-order 2)
+ordo_cli_check(max_order_range STATUS 2 ${bad}
+  STDERR "^ordo run: --max-order: cvode-bdf has orders 1 to 5 \\(got 6\\)\n$"
+  ARGS run --problem harmonic --method cvode-bdf --max-order 6 --out bad.csv)
+ordo_cli_check(bench_max_order_unused STATUS 2
+  STDERR "^ordo bench: --max-order: none of the methods in --methods is cvode-bdf or cvode-adams\n$"
+  ARGS bench --problem harmonic --methods rk4,arkode-dirk --max-order 2)
 ordo_cli_check(linsol_not_for_implicit_euler STATUS 2 ${bad}
   STDERR "^ordo run: --linsol: must be one of klu, reduced-klu, reduced-cg for implicit-euler"
   ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --linsol gmres --out bad.csv)

@@ -64,12 +64,13 @@ po::options_description bench_options_description() {
       ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")               //
       ("linsol", text("NAME"),
        "implicit methods (default reduced-klu for second-order systems with a "
-       "Jacobian, else gmres; docs/bench.md)")                                               //
-      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")    //
-      ("warmup", text("W"), "untimed runs before them (default 1)")                          //
-      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")  //
-      ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")     //
-      ("t-end", text("T"), "end time (default: the problem's)")                              //
+       "Jacobian, else gmres; docs/bench.md)")                                                 //
+      ("max-order", text("K"), "cvode-bdf, cvode-adams: their largest order (default 5, 12)")  //
+      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")      //
+      ("warmup", text("W"), "untimed runs before them (default 1)")                            //
+      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")    //
+      ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")       //
+      ("t-end", text("T"), "end time (default: the problem's)")                                //
       ("reference", text("KIND|FILE"),
        "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")   //
       ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")        //
@@ -154,6 +155,8 @@ BenchRequest read_request(const po::variables_map& vm) {
     s.linsol = *v;
     r.linsol_given = true;
   }
+  if (const auto v = option_value(vm, "max-order"))
+    s.max_order = count_in("--max-order", *v, 1, 12);
   if (const auto v = option_value(vm, "repeat")) s.repeat = count_in("--repeat", *v, 1, 1000);
   if (const auto v = option_value(vm, "warmup")) s.warmup = count_in("--warmup", *v, 0, 1000);
   if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
@@ -565,7 +568,7 @@ int cmd_bench(const Invocation& invocation) {
         std::cout,
         "ordo bench (--problem NAME [--param k=v ...] | --scene FILE) --methods a,b,c\n"
         "           [--dts h1,h2,...] [--tols 1e-2:1e-10:9] [--repeat R] [--warmup W]\n"
-        "           [--max-steps N] [--reference KIND|FILE] [--target-error E]\n"
+        "           [--max-order K] [--max-steps N] [--reference KIND|FILE] [--target-error E]\n"
         "           [--sweep KEY=LO:HI:N ... [--sweep-errors 1e-4,1e-6]]\n"
         "           [--format table|json|csv] [--plot FILE.png]",
         "Work-precision diagram: each method at a sweep of steps (fixed-step methods) or\n"

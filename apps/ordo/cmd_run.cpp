@@ -84,6 +84,8 @@ po::options_description run_options_description() {
        "KLU's fill-reducing ordering for klu and reduced-klu (default amd)")            //
       ("table", po::value<std::string>()->value_name("NAME"),                           //
        "ARKODE Butcher table (arkode-erk, arkode-dirk)")                                //
+      ("max-order", po::value<std::string>()->value_name("K"),                          //
+       "largest order of cvode-bdf (1-5) or cvode-adams (1-12)")                        //
       ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())  //
       ("out", po::value<std::string>()->value_name("FILE.csv"),                         //
        "write the trajectory to FILE.csv, its metadata to FILE.csv.json")               //
@@ -177,6 +179,11 @@ RunRequest read_request(const po::variables_map& vm) {
     if (table->empty()) reject("--table", "must name an ARKODE Butcher table", *table);
     r.options.table = *table;  // the library checks that the method takes one and the name
   }
+  if (const auto max_order = option_value(vm, "max-order")) {
+    const std::int64_t k = parse_integer("--max-order", *max_order);
+    if (k < 1 || k > 12) reject("--max-order", "must be 1 to 12", *max_order);
+    r.options.max_order = static_cast<int>(k);  // the method's own range: the library checks
+  }
   if (const auto max_steps = option_value(vm, "max-steps")) {
     r.options.max_steps = parse_integer("--max-steps", *max_steps);
     if (r.options.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
@@ -260,7 +267,8 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
                                 {"linsol", o.linsol},
                                 {"ordering", o.ordering},
                                 {"newton_tol", json_number(o.newton_tol)},
-                                {"table", o.table}};
+                                {"table", o.table},
+                                {"max_order", o.max_order}};
   meta["run_options"] = {{"divergence_factor", json_number(r.run_options.divergence_factor)}};
   meta["problem"] = {{"name", problem.name},
                      {"source", r.problem.scene.empty() ? "built-in" : "scene"},
@@ -285,7 +293,7 @@ int cmd_run(const Invocation& invocation) {
     print_help(std::cout,
                "ordo run (--problem NAME [--param k=v ...] | --scene FILE) --method M\n"
                "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--linsol L]\n"
-               "           [--ordering amd|colamd] [--table NAME] [--max-steps N]\n"
+               "           [--ordering amd|colamd] [--table NAME] [--max-order K] [--max-steps N]\n"
                "           [--out FILE.csv [--every K]] [--format table|json]",
                "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
                "the work counters, the final error where the problem has an exact solution,\n"

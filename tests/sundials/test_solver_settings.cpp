@@ -28,6 +28,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sundials/sundials_context.hpp>
 
+#include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -212,8 +213,9 @@ void check_identical(const Run& ordo_run, const Run& raw) {
 }
 
 /// CVODE BDF from t0 to t_end with nothing but tolerances, the linear solver and (dense) the
-/// Jacobian set, one CV_ONE_STEP step at a time with the stop time t_end, as the adapter steps.
-Run raw_cvode_bdf(const Problem& p, Real rtol, Real atol, bool gmres) {
+/// Jacobian set (and the largest order, if max_order > 0), one CV_ONE_STEP step at a time with the
+/// stop time t_end, as the adapter steps.
+Run raw_cvode_bdf(const Problem& p, Real rtol, Real atol, bool gmres, int max_order = 0) {
   ::sundials::Context context;
   RawData data{p.system.get(), {}};
   p.system->jacobian_pattern(data.J);
@@ -224,6 +226,7 @@ Run raw_cvode_bdf(const Problem& p, Real rtol, Real atol, bool gmres) {
   BOOST_REQUIRE(CVodeInit(mem.get(), raw_rhs, p.t0, y.get()) == CV_SUCCESS);
   BOOST_REQUIRE(CVodeSetUserData(mem.get(), &data) == CV_SUCCESS);
   BOOST_REQUIRE(CVodeSStolerances(mem.get(), rtol, atol) == CV_SUCCESS);
+  if (max_order > 0) BOOST_REQUIRE(CVodeSetMaxOrd(mem.get(), max_order) == CV_SUCCESS);
   MatrixPtr A(gmres ? nullptr : SUNDenseMatrix(n, n, context));
   SolverPtr LS(gmres ? SUNLinSol_SPGMR(y.get(), SUN_PREC_NONE, 0, context)
                      : SUNLinSol_Dense(y.get(), A.get(), context));
@@ -491,6 +494,34 @@ BOOST_AUTO_TEST_CASE(cvode_bdf_takes_the_steps_of_raw_cvode_at_its_defaults) {
     }
   }
   BOOST_TEST(failed > 0);  // the failure handling took part
+}
+
+// --max-order: the adapter at max_order = 2 takes the steps of raw CVODE with CVodeSetMaxOrd(2)
+// and reports it, and the limit changes the steps (kepler e = 0.9 at rtol 1e-9 runs at high
+// orders otherwise). Out of range and on methods without an order to limit, it is refused.
+BOOST_AUTO_TEST_CASE(cvode_bdf_max_order_is_cvodes_own) {
+  const Problem kepler = make_problem("kepler", {{"e", "0.9"}});
+  const SerialVectors serial;
+  const Real rtol = 1e-9;
+  IntegratorOptions options = tolerances(rtol, rtol / 100, "dense");
+  options.max_order = 2;
+  CvodeIntegrator integrator(CvodeMethod::bdf, options);
+  integrator.init(*kepler.system, kepler.t0, kepler.y0);
+  BOOST_TEST(value(integrator.settings(), "max_order") == "2");
+  integrator.advance_to(kepler.t_end);
+  const Run limited = counters_of(integrator);
+  check_identical(limited, raw_cvode_bdf(kepler, rtol, rtol / 100, false, 2));
+  const Run full = raw_cvode_bdf(kepler, rtol, rtol / 100, false);
+  BOOST_TEST(limited.steps > 2 * full.steps);  // BDF2 at 1e-9 needs far more steps than BDF5
+
+  options.max_order = 6;
+  BOOST_CHECK_THROW(make_integrator("cvode-bdf", options), InputError);
+  options.max_order = 12;
+  BOOST_CHECK_NO_THROW(make_integrator("cvode-adams", options));
+  options.max_order = 2;
+  options.h = 0.01;
+  BOOST_CHECK_THROW(make_integrator("rk4", options), InputError);
+  BOOST_CHECK_THROW(make_integrator("arkode-dirk", options), InputError);
 }
 
 /// ordo's ARKODE adapter against raw ARKStep (DIRK) or ERKStep at SUNDIALS' defaults, on kepler

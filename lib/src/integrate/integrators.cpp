@@ -34,6 +34,8 @@ bool IntegratorOptions::is_valid(std::string* why) const {
   if (!nonnegative(h_max)) return fail("maximum step must be >= 0 and finite");
   if (max_steps <= 0) return fail("max_steps must be > 0");
   if (!(std::isfinite(newton_tol) && newton_tol > 0)) return fail("newton_tol must be > 0");
+  if (max_order < 0)
+    return fail("--max-order must be >= 1 (got " + std::to_string(max_order) + ")");
   if (!ordering.empty() && ordering != "amd" && ordering != "colamd")
     return fail("--ordering " + ordering + ": unknown KLU ordering (valid: amd, colamd)");
   return true;

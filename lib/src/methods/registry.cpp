@@ -151,6 +151,15 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
                                              : "with linear solver '" + l + "' uses no KLU") +
                        " (--ordering)");
   }
+  if (options.max_order != 0) {
+    const int largest = name == "cvode-bdf" ? 5 : name == "cvode-adams" ? 12 : 0;
+    if (largest == 0)
+      throw InputError("--max-order: method '" + info.name +
+                       "' has no order to limit (only cvode-bdf and cvode-adams)");
+    if (options.max_order > largest)
+      throw InputError("--max-order: " + info.name + " has orders 1 to " + std::to_string(largest) +
+                       " (got " + std::to_string(options.max_order) + ")");
+  }
   if (!options.table.empty() && name != "arkode-erk" && name != "arkode-dirk")
     throw InputError("method '" + info.name + "' takes no Butcher table (--table)");
 

@@ -430,7 +430,7 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
     throw InputError("--reference: no reference file given");
 
   std::vector<std::vector<Setting>> plan;
-  bool linsol_used = false;
+  bool linsol_used = false, max_order_used = false;
   for (const auto& name : options.methods) {
     const MethodInfo* info = nullptr;
     try {
@@ -449,6 +449,10 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
     if (!info->linsols.empty()) {
       base.linsol = options.linsol;
       linsol_used = true;
+    }
+    if (name == "cvode-bdf" || name == "cvode-adams") {
+      base.max_order = options.max_order;
+      max_order_used = true;
     }
     std::vector<Setting> settings;
     if (info->adaptive) {
@@ -483,14 +487,17 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
       probe->init(*problem.system, problem.t0, problem.y0);
       m.settings = describe(*info, *probe, options);
     } catch (const InputError& e) {
-      throw InputError(std::string(options.linsol.empty() ? "--methods: " : "--linsol: ") +
-                       e.what());
+      const std::string what = e.what();
+      if (what.rfind("--", 0) == 0) throw;  // names its flag already
+      throw InputError(std::string(options.linsol.empty() ? "--methods: " : "--linsol: ") + what);
     }
     result.methods.push_back(std::move(m));
     plan.push_back(std::move(settings));
   }
   if (!options.linsol.empty() && !linsol_used)
     throw InputError("--linsol: none of the methods in --methods uses a linear solver");
+  if (options.max_order != 0 && !max_order_used)
+    throw InputError("--max-order: none of the methods in --methods is cvode-bdf or cvode-adams");
 
   // 2. The reference, once, outside every timed region.
   ReferenceSolution reference;

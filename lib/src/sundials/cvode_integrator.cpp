@@ -3,6 +3,7 @@
 // one internal step per do_step() with the stop time set to t_stop.
 #include "ordo/sundials/cvode_integrator.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -122,9 +123,11 @@ struct CvodeIntegrator::Impl {
            counter(CVodeGetNumStepSolveFails, "CVodeGetNumStepSolveFails");
   }
 
+  /// CVodeSetMaxOrd: the method's largest order unless options.max_order lowers it.
   int max_order() const {
-    return method == CvodeMethod::bdf ? cvode_settings.bdf_max_order
-                                      : cvode_settings.adams_max_order;
+    const int largest =
+        method == CvodeMethod::bdf ? cvode_settings.bdf_max_order : cvode_settings.adams_max_order;
+    return options.max_order > 0 ? std::min(options.max_order, largest) : largest;
   }
   /// CVodeSetLinearSolutionScaling applies (and is on) for BDF with a matrix-based solver.
   bool solution_scaling(sd::Linsol kind) const {

@@ -30,6 +30,9 @@ struct IntegratorOptions {
   /// newton_tol * (1 + |y|_inf).
   Real newton_tol = 1e-12;
   std::string table;  ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
+  /// cvode-bdf (1..5) and cvode-adams (1..12): the largest order CVODE may use (0 = the
+  /// method's largest). BDF2 is A-stable, orders 3-5 are not stable on the whole imaginary axis.
+  int max_order = 0;
 
   /// @return true when the options are usable; otherwise false with the reason in *why.
   bool is_valid(std::string* why) const;

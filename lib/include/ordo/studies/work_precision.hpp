@@ -29,6 +29,7 @@ struct WorkPrecisionOptions {
   ReferenceOptions reference;        ///< analytic, sundials or file (not richardson)
   std::optional<ErrorNorm> norm;     ///< final-time measure; default: default_norm(problem)
   std::string linsol;                ///< implicit SUNDIALS methods ("" = each method's default)
+  int max_order = 0;                 ///< cvode-bdf, cvode-adams: CVodeSetMaxOrd (0 = default)
   int repeat = 3;                    ///< timed runs per setting (the median is reported)
   int warmup = 1;                    ///< untimed runs before them
   /// A setting whose first run takes >= budget_s seconds is timed by that run alone (runs = 1):
