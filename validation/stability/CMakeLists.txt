@@ -3,6 +3,13 @@
 # JSON report (label validation).
 ordo_add_test(FOLDER validation SOURCE test_stability_acceptance.cpp TIMEOUT 300)
 
+# The membrane's modes and their damping ratios (docs/crossover.md): a program, and a check on a
+# small sheet that the dashpots damp the in-plane modes proportionally and the transverse ones not.
+add_executable(membrane_modes membrane_modes.cpp)
+target_link_libraries(membrane_modes PRIVATE ordo::ordo ordo_warnings)
+add_test(NAME validation.membrane_modes COMMAND membrane_modes --N 8 --check)
+set_tests_properties(validation.membrane_modes PROPERTIES LABELS validation TIMEOUT 120)
+
 if(TARGET ordo_cli)
   add_test(NAME validation.stability_cli_json
     COMMAND ${CMAKE_COMMAND} -DSTATUS=0
