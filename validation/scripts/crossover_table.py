@@ -18,6 +18,14 @@ import json
 import sys
 
 
+def num(v):
+    """A parameter value as the docs write it: 0.01, 10, 1e3, 2.5e4."""
+    if abs(v) < 1e3:
+        return f"{v:g}"
+    mantissa, exponent = f"{v:e}".split("e")
+    return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
+
+
 def kind_letter(kind):
     return "E" if kind == "explicit" else "I"
 
@@ -53,7 +61,7 @@ def ratio(point, target):
 
 def line_summary(key, axis, letters):
     """As `ordo bench` words its crossover lines (lib/src/studies/crossover.cpp)."""
-    sequence = ", ".join(f"{key}={v:g} {l}" for v, l in zip(axis, letters))
+    sequence = ", ".join(f"{key}={num(v)} {l}" for v, l in zip(axis, letters))
     reached = [(v, l) for v, l in zip(axis, letters) if l in "EI"]
     kinds = "".join(l for _, l in reached)
     every = f"at every {key}" + (" where a method reaches it" if len(reached) < len(axis) else "")
@@ -65,8 +73,8 @@ def line_summary(key, axis, letters):
         summary = "implicit " + every
     elif "E" not in kinds[kinds.index("I"):]:
         i = kinds.index("I")
-        summary = (f"explicit up to {key} = {reached[i - 1][0]:g}, "
-                   f"implicit from {key} = {reached[i][0]:g}")
+        summary = (f"explicit up to {key} = {num(reached[i - 1][0])}, "
+                   f"implicit from {key} = {num(reached[i][0])}")
     else:
         summary = "mixed"
     return f"{summary} ({sequence})"
@@ -106,7 +114,7 @@ def main():
 
     def table(title, text_of):
         print(f"\n{title}\n")
-        header = [head] + ([f"{c:g}" for c in cols] if cols[0] is not None else ["-"])
+        header = [head] + ([num(c) for c in cols] if cols[0] is not None else ["-"])
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
         for r in rows:
@@ -114,7 +122,7 @@ def main():
             for c in cols:
                 point = by_point.get((r,) if c is None else (r, c))
                 cells.append(text_of(point) if point else "not run")
-            print(f"| {r:g} | " + " | ".join(cells) + " |")
+            print(f"| {num(r)} | " + " | ".join(cells) + " |")
 
     for t, target in enumerate(targets):
         table(f"Cheapest method at error <= {target:g} (median time; E explicit, I implicit):",
@@ -135,7 +143,7 @@ def main():
                     letters.append("-")
                 else:
                     letters.append(kind_letter(answer["cheapest"]["kind"]))
-            fixed = f", {keys[1]}={c:g}" if c is not None else ""
+            fixed = f", {keys[1]}={num(c)}" if c is not None else ""
             print(f"- error <= {target:g}{fixed}: {line_summary(keys[0], rows, letters)}")
 
 
