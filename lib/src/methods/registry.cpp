@@ -120,6 +120,10 @@ const std::vector<MethodInfo>& methods() {
   return registry;
 }
 
+bool takes_max_order(const MethodInfo& info) {
+  return info.name == "cvode-bdf" || info.name == "cvode-adams";
+}
+
 const MethodInfo& method_info(std::string_view name) {
   for (const auto& info : methods())
     if (info.name == name) return info;
@@ -152,13 +156,13 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
                        " (--ordering)");
   }
   if (options.max_order != 0) {
-    const int largest = name == "cvode-bdf" ? 5 : name == "cvode-adams" ? 12 : 0;
-    if (largest == 0)
+    if (!takes_max_order(info))
       throw InputError("--max-order: method '" + info.name +
                        "' has no order to limit (only cvode-bdf and cvode-adams)");
-    if (options.max_order > largest)
-      throw InputError("--max-order: " + info.name + " has orders 1 to " + std::to_string(largest) +
-                       " (got " + std::to_string(options.max_order) + ")");
+    if (options.max_order > info.order)
+      throw InputError("--max-order: " + info.name + " has orders 1 to " +
+                       std::to_string(info.order) + " (got " + std::to_string(options.max_order) +
+                       ")");
   }
   if (!options.table.empty() && name != "arkode-erk" && name != "arkode-dirk")
     throw InputError("method '" + info.name + "' takes no Butcher table (--table)");

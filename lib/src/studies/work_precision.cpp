@@ -450,7 +450,7 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
       base.linsol = options.linsol;
       linsol_used = true;
     }
-    if (name == "cvode-bdf" || name == "cvode-adams") {
+    if (takes_max_order(*info)) {
       base.max_order = options.max_order;
       max_order_used = true;
     }

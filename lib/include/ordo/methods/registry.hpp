@@ -30,6 +30,10 @@ struct MethodInfo {
 /// "explicit", "implicit" or "imex".
 std::string_view to_string(MethodKind kind);
 
+/// @return true for the variable-order methods whose largest order IntegratorOptions::max_order
+/// (--max-order) may lower, from info.order: cvode-bdf and cvode-adams.
+bool takes_max_order(const MethodInfo& info);
+
 /// Every registered method, in a stable order.
 const std::vector<MethodInfo>& methods();
 
