@@ -7,6 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(ordo_cli
   main.cpp
   cli.cpp
+  method_options.cpp
   build_info.cpp
   problem_options.cpp
   run_summary.cpp
@@ -198,27 +199,27 @@ ordo_cli_check(method_unknown STATUS 2 ${bad} STDERR "^ordo run: --method: unkno
   ARGS run --problem harmonic --method rk5 --dt 1e-2 --out bad.csv)
 ordo_cli_check(method_needs_second_order STATUS 2 ${bad} STDERR "^ordo run: --method: verlet needs a second-order"
   ARGS run --problem stiff-decay --method verlet --dt 1e-2 --out bad.csv)
-ordo_cli_check(linsol_not_used STATUS 2 ${bad} STDERR "^ordo run: --linsol: rk4 uses no linear solver"
+ordo_cli_check(linsol_not_used STATUS 2 ${bad} STDERR "^ordo run: --linsol: rk4 takes no linear solver"
   ARGS ${ok_run} --linsol klu)
-ordo_cli_check(linsol_unknown STATUS 2 ${bad} STDERR "^ordo run: --linsol: must be one of"
+ordo_cli_check(linsol_unknown STATUS 2 ${bad} STDERR "^ordo run: --linsol: unknown linear solver 'lu' \\(valid: dense, band, klu, gmres, reduced-klu, reduced-cg\\)"
   ARGS run --problem harmonic --method cvode-bdf --linsol lu --out bad.csv)
-ordo_cli_check(ordering_not_used STATUS 2 ${bad} STDERR "^ordo run: --ordering: rk4 uses no linear solver"
+ordo_cli_check(ordering_not_used STATUS 2 ${bad} STDERR "^ordo run: --ordering: rk4 takes no linear solver"
   ARGS ${ok_run} --ordering amd)
-ordo_cli_check(ordering_unknown STATUS 2 ${bad} STDERR "^ordo run: --ordering: must be amd or colamd \\(got metis\\)"
+ordo_cli_check(ordering_unknown STATUS 2 ${bad} STDERR "^ordo run: --ordering: unknown KLU ordering 'metis' \\(valid: amd, colamd\\)"
   ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --ordering metis --out bad.csv)
-ordo_cli_check(ordering_without_klu STATUS 2 ${bad} STDERR "^ordo run: --ordering: --linsol gmres uses no KLU"
+ordo_cli_check(ordering_without_klu STATUS 2 ${bad} STDERR "^ordo run: --ordering: linear solver gmres uses no KLU"
   ARGS run --problem harmonic --method cvode-bdf --linsol gmres --ordering amd --out bad.csv)
 ordo_cli_check(max_order_not_cvode STATUS 2 ${bad}
-  STDERR "^ordo run: --max-order: method 'rk4' has no order to limit \\(only cvode-bdf and cvode-adams\\)\n$"
+  STDERR "^ordo run: --max-order: rk4 has no order to limit\n$"
   ARGS ${ok_run} --max-order 2)
 ordo_cli_check(max_order_range STATUS 2 ${bad}
   STDERR "^ordo run: --max-order: cvode-bdf has orders 1 to 5 \\(got 6\\)\n$"
   ARGS run --problem harmonic --method cvode-bdf --max-order 6 --out bad.csv)
 ordo_cli_check(bench_max_order_unused STATUS 2
-  STDERR "^ordo bench: --max-order: none of the methods in --methods is cvode-bdf or cvode-adams\n$"
+  STDERR "^ordo bench: --max-order: none of the listed methods has an order to limit \\(cvode-bdf, cvode-adams\\)\n$"
   ARGS bench --problem harmonic --methods rk4,arkode-dirk --max-order 2)
 ordo_cli_check(linsol_not_for_implicit_euler STATUS 2 ${bad}
-  STDERR "^ordo run: --linsol: must be one of klu, reduced-klu, reduced-cg for implicit-euler"
+  STDERR "^ordo run: --linsol: implicit-euler does not accept linear solver gmres \\(valid: klu, reduced-klu, reduced-cg\\)"
   ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --linsol gmres --out bad.csv)
 ordo_cli_check(linsol_reduced_needs_second_order STATUS 2 ${bad} STDERR "^ordo run: .*reduced-klu"
   ARGS run --problem stiff-decay --method implicit-midpoint --dt 1e-2 --linsol reduced-klu --out bad.csv)

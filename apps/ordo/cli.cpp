@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 
+#include "method_options.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace po = boost::program_options;
@@ -45,6 +46,8 @@ constexpr const char* positional_name = "positional-arguments";
 int run_guarded(const std::string& command, const std::function<int()>& body) {
   try {
     return body();
+  } catch (const OptionError& e) {  // the library names its field; the tool names the flag
+    return report(command, flag_of_field(e.field()) + ": " + e.message(), exit_usage);
   } catch (const InputError& e) {
     return report(command, e.what(), exit_usage);
   } catch (const SolverError& e) {

@@ -23,6 +23,7 @@
 #include "build_info.hpp"
 #include "commands.hpp"
 #include "converge_io.hpp"
+#include "method_options.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/crossover.hpp"
@@ -46,7 +47,6 @@ struct BenchRequest {
   WorkPrecisionOptions study;
   std::string reference_file;
   bool reference_given = false;
-  bool linsol_given = false;
   BenchFormat format = BenchFormat::table;
   std::string plot;
   CrossoverOptions crossover;  ///< with --sweep (crossover.sweeps not empty); study is above
@@ -62,15 +62,11 @@ po::options_description bench_options_description() {
       ("tols", text("A:B:K|LIST"),
        "adaptive methods: K rtols log-spaced from A to B, or a list (default 1e-3:1e-7:5)")  //
       ("atol-ratio", text("A"), "adaptive methods: atol = A rtol (default 1)")               //
-      ("linsol", text("NAME"),
-       "implicit methods (default reduced-klu for second-order systems with a "
-       "Jacobian, else gmres; docs/bench.md)")                                                 //
-      ("max-order", text("K"), "cvode-bdf, cvode-adams: their largest order (default 5, 12)")  //
-      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")      //
-      ("warmup", text("W"), "untimed runs before them (default 1)")                            //
-      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")    //
-      ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")       //
-      ("t-end", text("T"), "end time (default: the problem's)")                                //
+      ("repeat", text("R"), "timed runs per setting; the median is reported (default 3)")    //
+      ("warmup", text("W"), "untimed runs before them (default 1)")                          //
+      ("budget", text("S"), "a first run of S seconds or more is the only one (default 2)")  //
+      ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")     //
+      ("t-end", text("T"), "end time (default: the problem's)")                              //
       ("reference", text("KIND|FILE"),
        "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")   //
       ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")        //
@@ -86,6 +82,7 @@ po::options_description bench_options_description() {
       ("format", text("table|json|csv")->default_value("table"), "output format")              //
       ("plot", text("FILE"), "draw error vs time and vs RHS evaluations into .png|.svg|.pdf")  //
       ("help", "print this help");
+  add_method_options(o);
   return o;
 }
 
@@ -151,12 +148,7 @@ BenchRequest read_request(const po::variables_map& vm) {
     if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
   }
   // Without --linsol every method uses its own default for the system (docs/bench.md).
-  if (const auto v = option_value(vm, "linsol")) {
-    s.linsol = *v;
-    r.linsol_given = true;
-  }
-  if (const auto v = option_value(vm, "max-order"))
-    s.max_order = count_in("--max-order", *v, 1, 12);
+  read_method_options(vm, s.method_options);
   if (const auto v = option_value(vm, "repeat")) s.repeat = count_in("--repeat", *v, 1, 1000);
   if (const auto v = option_value(vm, "warmup")) s.warmup = count_in("--warmup", *v, 0, 1000);
   if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
@@ -169,7 +161,13 @@ BenchRequest read_request(const po::variables_map& vm) {
   }
   if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
   r.reference_given = read_reference_flags(vm, false, s.reference, r.reference_file);
-  if (const auto v = option_value(vm, "reference-linsol")) s.reference.linsol = *v;
+  if (const auto v = option_value(vm, "reference-linsol")) {
+    try {
+      s.reference.linsol = parse_linear_solver(*v);
+    } catch (const OptionError& e) {
+      throw InputError("--reference-linsol: " + e.message());
+    }
+  }
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
     s.target_error = positive_real("--target-error", *v);
@@ -586,7 +584,7 @@ int cmd_bench(const Invocation& invocation) {
   const Problem problem = build_problem(request.problem);
   const std::optional<ReferenceSolution> file_reference = resolve_reference(
       problem, request.reference_given, request.study.reference, request.reference_file);
-  if (!request.study.reference.linsol.empty() &&
+  if (request.study.reference.linsol != LinearSolver::automatic &&
       request.study.reference.kind != ReferenceKind::sundials)
     throw InputError("--reference-linsol: only with --reference sundials");
   if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation.argv);

@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "converge_io.hpp"
+#include "method_options.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/convergence.hpp"
@@ -73,6 +74,7 @@ po::options_description converge_options_description() {
       ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")       //
       ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")      //
       ("help", "print this help");
+  add_method_options(o);
   return o;
 }
 
@@ -109,8 +111,8 @@ ConvergeRequest read_request(const po::variables_map& vm) {
       try {
         const MethodInfo& info = method_info(n);
         (info.adaptive ? any_adaptive : any_fixed) = true;
-      } catch (const InputError& e) {
-        throw InputError(std::string("--methods: ") + e.what());
+      } catch (const OptionError& e) {
+        throw InputError("--methods: " + e.message());
       }
       for (const auto& m : s.methods)
         if (m == n) throw InputError("--methods: '" + n + "' given twice");
@@ -213,6 +215,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     if (v->empty()) reject("--save-reference", "must name a file", *v);
     r.save_reference = *v;
   }
+  read_method_options(vm, s.method_options);
   std::string why;
   if (!s.is_valid(&why)) throw InputError(why);
   return r;

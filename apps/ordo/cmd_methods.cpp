@@ -23,6 +23,23 @@ std::vector<std::string> needs(const MethodInfo& info) {
   std::vector<std::string> out;
   if (info.needs_second_order) out.emplace_back("second-order");
   if (info.needs_split) out.emplace_back("split");
+  if (info.needs_jacobian) out.emplace_back("jacobian");
+  return out;
+}
+
+std::vector<std::string> linsol_names(const MethodInfo& info) {
+  std::vector<std::string> out;
+  for (LinearSolver l : info.linsols) out.emplace_back(to_string(l));
+  return out;
+}
+
+/// The method options (flags) a method takes beyond its step or tolerances.
+std::vector<std::string> takes(const MethodInfo& info) {
+  std::vector<std::string> out;
+  if (!info.linsols.empty()) out.insert(out.end(), {"linsol", "ordering"});
+  if (info.takes_newton) out.emplace_back("newton");
+  if (info.takes_table) out.emplace_back("table");
+  if (info.takes_max_order) out.emplace_back("max-order");
   return out;
 }
 
@@ -30,13 +47,17 @@ nlohmann::json methods_json() {
   nlohmann::json list = nlohmann::json::array();
   for (const MethodInfo& info : methods())
     list.push_back({{"name", info.name},
-                    {"provider", info.provider},
+                    {"provider", to_string(info.provider)},
                     {"kind", std::string(to_string(info.kind))},
                     {"adaptive", info.adaptive},
                     {"order", info.order},
+                    {"stages", info.stages},
+                    {"fsal", info.fsal},
                     {"needs_second_order", info.needs_second_order},
                     {"needs_split", info.needs_split},
-                    {"linsols", info.linsols},
+                    {"needs_jacobian", info.needs_jacobian},
+                    {"linsols", linsol_names(info)},
+                    {"takes", takes(info)},
                     {"description", info.description}});
   return {{"methods", std::move(list)}};
 }
@@ -46,10 +67,10 @@ void print_methods_table(std::ostream& out) {
       {"name", "provider", "kind", "step", "order", "needs", "linsols", "description"}};
   for (const MethodInfo& info : methods()) {
     const auto n = needs(info);
-    rows.push_back({info.name, info.provider, std::string(to_string(info.kind)),
-                    info.adaptive ? "adaptive" : "fixed", std::to_string(info.order),
-                    n.empty() ? "-" : join(n, ","),
-                    info.linsols.empty() ? "-" : join(info.linsols, ","), info.description});
+    rows.push_back({info.name, std::string(to_string(info.provider)),
+                    std::string(to_string(info.kind)), info.adaptive ? "adaptive" : "fixed",
+                    std::to_string(info.order), n.empty() ? "-" : join(n, ","),
+                    info.linsols.empty() ? "-" : join(linsol_names(info), ","), info.description});
   }
   std::vector<std::size_t> width(rows.front().size(), 0);
   for (const auto& row : rows)

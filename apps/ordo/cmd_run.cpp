@@ -11,6 +11,7 @@
 
 #include "build_info.hpp"
 #include "commands.hpp"
+#include "method_options.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
@@ -78,14 +79,6 @@ po::options_description run_options_description() {
       ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())            //
       ("t-end", po::value<std::string>()->value_name("T"),                              //
        "end time (default: the problem's)")                                             //
-      ("linsol", po::value<std::string>()->value_name("NAME"),                          //
-       "linear solver of an implicit method (see `ordo methods`)")                      //
-      ("ordering", po::value<std::string>()->value_name("amd|colamd"),                  //
-       "KLU's fill-reducing ordering for klu and reduced-klu (default amd)")            //
-      ("table", po::value<std::string>()->value_name("NAME"),                           //
-       "ARKODE Butcher table (arkode-erk, arkode-dirk)")                                //
-      ("max-order", po::value<std::string>()->value_name("K"),                          //
-       "largest order of cvode-bdf (1-5) or cvode-adams (1-12)")                        //
       ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())  //
       ("out", po::value<std::string>()->value_name("FILE.csv"),                         //
        "write the trajectory to FILE.csv, its metadata to FILE.csv.json")               //
@@ -94,6 +87,7 @@ po::options_description run_options_description() {
       ("format", po::value<std::string>()->value_name("table|json")->default_value("table"),
        "summary format")  //
       ("help", "print this help");
+  add_method_options(options);
   return options;
 }
 
@@ -124,8 +118,8 @@ RunRequest read_request(const po::variables_map& vm) {
   if (!method) throw InputError("--method: required (see `ordo methods`)");
   try {
     r.method = &method_info(*method);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--method: ") + e.what());
+  } catch (const OptionError& e) {
+    throw InputError("--method: " + e.message());
   }
   const MethodInfo& info = *r.method;
 
@@ -153,37 +147,7 @@ RunRequest read_request(const po::variables_map& vm) {
     if (!(r.options.h > 0)) reject("--dt", "must be > 0", *dt);
   }
 
-  if (const auto linsol = option_value(vm, "linsol")) {
-    if (info.linsols.empty()) throw InputError("--linsol: " + info.name + " uses no linear solver");
-    std::string accepted;
-    bool known = false;
-    for (const auto& l : info.linsols) {
-      known = known || l == *linsol;
-      accepted += (accepted.empty() ? "" : ", ") + l;
-    }
-    if (!known) reject("--linsol", "must be one of " + accepted + " for " + info.name, *linsol);
-    r.options.linsol = *linsol;
-  }
-  if (const auto ordering = option_value(vm, "ordering")) {
-    if (info.linsols.empty())
-      throw InputError("--ordering: " + info.name + " uses no linear solver");
-    if (*ordering != "amd" && *ordering != "colamd")
-      reject("--ordering", "must be amd or colamd", *ordering);
-    const std::string& l = r.options.linsol;
-    if (l == "dense" || l == "band" || l == "gmres")
-      throw InputError("--ordering: --linsol " + l +
-                       " uses no KLU (only klu, reduced-klu and reduced-cg do)");
-    r.options.ordering = *ordering;
-  }
-  if (const auto table = option_value(vm, "table")) {
-    if (table->empty()) reject("--table", "must name an ARKODE Butcher table", *table);
-    r.options.table = *table;  // the library checks that the method takes one and the name
-  }
-  if (const auto max_order = option_value(vm, "max-order")) {
-    const std::int64_t k = parse_integer("--max-order", *max_order);
-    if (k < 1 || k > 12) reject("--max-order", "must be 1 to 12", *max_order);
-    r.options.max_order = static_cast<int>(k);  // the method's own range: the library checks
-  }
+  read_method_options(vm, r.options);
   if (const auto max_steps = option_value(vm, "max-steps")) {
     r.options.max_steps = parse_integer("--max-steps", *max_steps);
     if (r.options.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
@@ -201,8 +165,7 @@ RunRequest read_request(const po::variables_map& vm) {
     r.every = parse_integer("--every", *every);
     if (r.every < 1) reject("--every", "must be >= 1", *every);
   }
-  std::string why;
-  if (!r.options.is_valid(&why)) throw InputError("invalid integrator options: " + why);
+  check_options(info, r.options);  // OptionError naming the field: run_guarded names the flag
   return r;
 }
 
@@ -211,12 +174,8 @@ void check_against_problem(const RunRequest& r, const Problem& problem) {
   const MethodInfo& info = *r.method;
   if (r.t_end && !(*r.t_end > problem.t0))
     reject("--t-end", "must be > t0 = " + table_number(problem.t0), r.t_end_text);
-  if (info.needs_second_order && !problem.system->is_second_order())
-    throw InputError("--method: " + info.name + " needs a second-order system x'' = a(t, x, v); " +
-                     problem.name + " is not one");
-  if (info.needs_split && !problem.system->has_split())
-    throw InputError("--method: " + info.name + " needs an explicit/implicit split of f; " +
-                     problem.name + " has none");
+  std::string why;
+  if (!applies_to(info, *problem.system, &why)) throw InputError("--method: " + why);
 }
 
 /// Checks for an interrupt after every step, and forwards to the CSV writer if there is one.
@@ -254,21 +213,14 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
   meta["csv"] = {
       {"file", r.out}, {"columns", problem.system->size() + 1}, {"rows", rows}, {"every", r.every}};
   meta["method"] = {{"name", r.method->name},
-                    {"provider", r.method->provider},
+                    {"provider", to_string(r.method->provider)},
                     {"kind", std::string(to_string(r.method->kind))},
                     {"adaptive", r.method->adaptive},
                     {"order", r.method->order}};
-  meta["integrator_options"] = {{"h", json_number(o.h)},
-                                {"rtol", json_number(o.rtol)},
-                                {"atol", json_number(o.atol)},
-                                {"h_init", json_number(o.h_init)},
-                                {"h_max", json_number(o.h_max)},
-                                {"max_steps", o.max_steps},
-                                {"linsol", o.linsol},
-                                {"ordering", o.ordering},
-                                {"newton_tol", json_number(o.newton_tol)},
-                                {"table", o.table},
-                                {"max_order", o.max_order}};
+  meta["integrator_options"] = {{"h", json_number(o.h)},         {"rtol", json_number(o.rtol)},
+                                {"atol", json_number(o.atol)},   {"h_init", json_number(o.h_init)},
+                                {"h_max", json_number(o.h_max)}, {"max_steps", o.max_steps}};
+  meta["integrator_options"].update(method_options_json(o));
   meta["run_options"] = {{"divergence_factor", json_number(r.run_options.divergence_factor)}};
   meta["problem"] = {{"name", problem.name},
                      {"source", r.problem.scene.empty() ? "built-in" : "scene"},
@@ -292,8 +244,9 @@ int cmd_run(const Invocation& invocation) {
   if (wants_help(invocation.args)) {
     print_help(std::cout,
                "ordo run (--problem NAME [--param k=v ...] | --scene FILE) --method M\n"
-               "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--linsol L]\n"
-               "           [--ordering amd|colamd] [--table NAME] [--max-order K] [--max-steps N]\n"
+               "           (--dt H | [--rtol R] [--atol A]) [--t-end T] [--max-steps N]\n"
+               "           [--linsol L] [--ordering amd|colamd] [--table NAME] [--max-order K]\n"
+               "           [--newton-tol TOL] [--newton-max-iterations N] ...\n"
                "           [--out FILE.csv [--every K]] [--format table|json]",
                "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
                "the work counters, the final error where the problem has an exact solution,\n"

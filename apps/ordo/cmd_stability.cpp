@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "method_options.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/stability.hpp"
@@ -74,6 +75,7 @@ po::options_description stability_options_description() {
       ("plot", po::value<std::string>()->value_name("FILE"),                                //
        "with --sweep: plot h_max against the parameter (log-log) to FILE (png, pdf, svg)")  //
       ("help", "print this help");
+  add_method_options(options);
   return options;
 }
 
@@ -84,8 +86,8 @@ std::vector<std::string> split_methods(const std::string& text) {
       if (seen == item) throw InputError("--methods: '" + item + "' is given twice");
     try {
       method_info(item);
-    } catch (const InputError& e) {
-      throw InputError(std::string("--methods: ") + e.what());
+    } catch (const OptionError& e) {
+      throw InputError("--methods: " + e.message());
     }
     out.push_back(item);
   }
@@ -121,19 +123,19 @@ StabilityRequest read_request(const po::variables_map& vm) {
     if (!(r.options.growth > 0)) reject("--growth", "must be > 0", *growth);
   }
   if (const auto rtol = option_value(vm, "rtol")) {
-    r.options.adaptive.rtol = parse_real("--rtol", *rtol);
-    if (!(r.options.adaptive.rtol > 0)) reject("--rtol", "must be > 0", *rtol);
+    r.options.method_options.rtol = parse_real("--rtol", *rtol);
+    if (!(r.options.method_options.rtol > 0)) reject("--rtol", "must be > 0", *rtol);
   }
   if (const auto atol = option_value(vm, "atol")) {
-    r.options.adaptive.atol = parse_real("--atol", *atol);
-    if (!(r.options.adaptive.atol >= 0)) reject("--atol", "must be >= 0", *atol);
+    r.options.method_options.atol = parse_real("--atol", *atol);
+    if (!(r.options.method_options.atol >= 0)) reject("--atol", "must be >= 0", *atol);
   }
   r.options.measure.max_steps = 1'000'000;
   if (const auto max_steps = option_value(vm, "max-steps")) {
     r.options.measure.max_steps = parse_integer("--max-steps", *max_steps);
     if (r.options.measure.max_steps < 1) reject("--max-steps", "must be >= 1", *max_steps);
   }
-  r.options.adaptive.max_steps = r.options.measure.max_steps;
+  r.options.method_options.max_steps = r.options.measure.max_steps;
   if (const auto sweeps = read_sweeps(vm, !r.problem.scene.empty()); !sweeps.empty())
     r.sweep = sweeps.front();
   if (const auto plot = option_value(vm, "plot")) {
@@ -141,8 +143,8 @@ StabilityRequest read_request(const po::variables_map& vm) {
     if (!r.sweep) throw InputError("--plot: needs --sweep (h_max is plotted against it)");
     r.plot = *plot;
   }
-  std::string why;
-  if (!r.options.adaptive.is_valid(&why)) throw InputError("invalid integrator options: " + why);
+  read_method_options(vm, r.options.method_options);
+  r.options.method_options.validate();  // the methods check the rest in the study
   return r;
 }
 
@@ -380,11 +382,7 @@ int cmd_stability(const Invocation& invocation) {
   const Problem base_problem = build_problem(request.problem);
   if (request.options.t_end && !(*request.options.t_end > base_problem.t0))
     reject("--t-end", "must be > t0 = " + table_number(base_problem.t0), request.t_end_text);
-  try {
-    check_methods(base_problem, request.methods);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--methods: ") + e.what());
-  }
+  study_methods(request.methods, *base_problem.system, request.options.method_options);
   std::vector<std::pair<Real, Problem>> sweep_problems;
   if (request.sweep)
     for (auto& point :

@@ -11,7 +11,6 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 
 using ordo::Real;
 using ordo::Vector;
@@ -203,6 +202,6 @@ BOOST_AUTO_TEST_CASE(fixed_selector_lists_the_hand_written_fixed_step_methods) {
     BOOST_TEST((std::find(names.begin(), names.end(), m) != names.end()), m);
   for (const auto& n : names) {
     BOOST_TEST(!ordo::method_info(n).adaptive);
-    BOOST_TEST(ordo::method_info(n).provider == "ordo");
+    BOOST_TEST((ordo::method_info(n).provider == ordo::Provider::ordo));
   }
 }

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/steppers/explicit_rk.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 
 using ordo::Real;
 using ordo::Vector;
@@ -220,9 +220,9 @@ BOOST_AUTO_TEST_CASE(measured_on_harmonic) {
 
 BOOST_AUTO_TEST_CASE(method_checks) {
   const auto p = ordo::make_problem("stiff-decay");
-  BOOST_CHECK_THROW(ordo::check_methods(p, {"verlet"}), ordo::InputError);
-  BOOST_CHECK_THROW(ordo::check_methods(p, {"rk5"}), ordo::InputError);
-  BOOST_CHECK_NO_THROW(ordo::check_methods(p, {"rk4", "cvode-bdf"}));
+  BOOST_CHECK_THROW(ordo::study_methods({"verlet"}, *p.system, {}), ordo::OptionError);
+  BOOST_CHECK_THROW(ordo::study_methods({"rk5"}, *p.system, {}), ordo::OptionError);
+  BOOST_CHECK_NO_THROW(ordo::study_methods({"rk4", "cvode-bdf"}, *p.system, {}));
 }
 
 BOOST_AUTO_TEST_CASE(sweeps) {

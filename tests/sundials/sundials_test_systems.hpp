@@ -8,13 +8,35 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/sundials/cvode_integrator.hpp"
 
 namespace ordo::sundials_test {
+
+/// The names of the SUNDIALS methods' linear solvers, for loops over them in tests.
+inline std::vector<std::string> sundials_linsol_names() {
+  std::vector<std::string> names;
+  for (LinearSolver l : sundials_linear_solvers()) names.emplace_back(to_string(l));
+  return names;
+}
+/// A linear solver by name, "" for automatic (the method's default).
+inline LinearSolver linsol_of(std::string_view name) {
+  return name.empty() ? LinearSolver::automatic : parse_linear_solver(name);
+}
+/// A KLU ordering by name, "" for unset.
+inline std::optional<KluOrdering> ordering_of(std::string_view name) {
+  if (name.empty()) return std::nullopt;
+  return parse_klu_ordering(name);
+}
+inline bool is_reduced_linsol(std::string_view name) {
+  return name == "reduced-klu" || name == "reduced-cg";
+}
 
 /// Sets J to the given pattern with zero values (every structural nonzero present, compressed).
 inline void set_pattern(SparseMatrix& J, Index n, const std::vector<std::pair<Index, Index>>& ij) {

@@ -25,7 +25,7 @@ IntegratorOptions tolerances(Real rtol, std::string linsol = "", std::string tab
   IntegratorOptions options;
   options.rtol = rtol;
   options.atol = rtol;  // the solutions are O(1): the error is measured absolutely
-  options.linsol = std::move(linsol);
+  options.linsol = ordo::sundials_test::linsol_of(std::move(linsol));
   options.table = std::move(table);
   return options;
 }
@@ -133,7 +133,7 @@ BOOST_AUTO_TEST_CASE(erk_tables_with_last_node_one_are_computed_correctly) {
 BOOST_AUTO_TEST_CASE(bad_tables_and_options_are_input_errors) {
   const std::string unknown =
       what_of([] { ArkodeIntegrator(ArkodeMethod::erk, tolerances(1e-6, "", "RK4")); });
-  BOOST_TEST(unknown.find("--table RK4: unknown explicit table for arkode-erk (valid: ") == 0u,
+  BOOST_TEST(unknown.find("table: unknown explicit table 'RK4' for arkode-erk (valid: ") == 0u,
              unknown);
   BOOST_TEST(unknown.find("ARKODE_DORMAND_PRINCE_7_4_5") != std::string::npos);
   BOOST_CHECK_THROW(ArkodeIntegrator(ArkodeMethod::erk, tolerances(1e-6, "", "RK4")), InputError);
@@ -159,7 +159,7 @@ BOOST_AUTO_TEST_CASE(bad_tables_and_options_are_input_errors) {
              "test-without-jacobian has none");
   ArkodeIntegrator dirk_klu(ArkodeMethod::dirk, tolerances(1e-6, "klu"));
   BOOST_TEST(what_of([&] { dirk_klu.init(no_split, 0.0, heat.y0()); }) ==
-             "--linsol klu needs an analytic Jacobian; system test-without-jacobian has none");
+             "linsol: klu needs an analytic Jacobian; system test-without-jacobian has none");
 }
 
 // Accuracy with the default tables (all of order 4, local error control per step): on the
@@ -218,7 +218,7 @@ BOOST_AUTO_TEST_CASE(linear_solvers_agree_on_stiff_heat_equation) {
         const OdeSystem& sys = analytic ? static_cast<const OdeSystem&>(heat) : heat_dq;
         const auto integrator = run(method, tolerances(rtol, linsol), sys, heat.y0(), t_end);
         BOOST_TEST_CONTEXT(integrator.name() << " " << linsol << (analytic ? "" : " (DQ)")) {
-          BOOST_TEST(integrator.linsol() == linsol);
+          BOOST_TEST(ordo::to_string(integrator.linsol()) == linsol);
           BOOST_TEST((integrator.state() - reference.state()).lpNorm<Eigen::Infinity>() <
                      100 * rtol);
           BOOST_TEST(max_error(heat, t_end, integrator.state()) < 10 * rtol);
@@ -234,7 +234,7 @@ BOOST_AUTO_TEST_CASE(erk_does_no_jacobian_or_linear_algebra_work) {
   const Throwing sys(1e9, /*jacobian_throws=*/true);
   const auto integrator = run(ArkodeMethod::erk, tolerances(1e-6), sys, sys.y0(), 2.0);
   const auto s = integrator.stats();
-  BOOST_TEST(integrator.linsol() == "");
+  BOOST_TEST((integrator.linsol() == ordo::LinearSolver::automatic));
   BOOST_TEST(s.steps > 0);
   BOOST_TEST(s.jac_evals == 0);
   BOOST_TEST(s.lin_setups == 0);

@@ -27,7 +27,7 @@ IntegratorOptions tolerances(Real rtol, std::string linsol = "") {
   IntegratorOptions options;
   options.rtol = rtol;
   options.atol = rtol;  // the solutions are O(1): the error is measured absolutely
-  options.linsol = std::move(linsol);
+  options.linsol = ordo::sundials_test::linsol_of(std::move(linsol));
   return options;
 }
 
@@ -115,7 +115,7 @@ BOOST_AUTO_TEST_CASE(linear_solvers_agree_on_stiff_heat_equation) {
         const OdeSystem& sys = analytic ? static_cast<const OdeSystem&>(heat) : heat_dq;
         const auto integrator = run(method, tolerances(rtol, linsol), sys, heat.y0(), t_end);
         BOOST_TEST_CONTEXT(integrator.name() << " " << linsol << (analytic ? "" : " (DQ)")) {
-          BOOST_TEST(integrator.linsol() == linsol);
+          BOOST_TEST(ordo::to_string(integrator.linsol()) == linsol);
           BOOST_TEST((integrator.state() - reference.state()).lpNorm<Eigen::Infinity>() <
                      100 * rtol);
           const auto stats = integrator.stats();
@@ -150,11 +150,11 @@ BOOST_AUTO_TEST_CASE(default_linsol_is_klu_with_jacobian_else_dense) {
   const Heat heat;
   const WithoutJacobian heat_dq(heat);
   CvodeIntegrator integrator(CvodeMethod::bdf, {});
-  BOOST_TEST(integrator.linsol() == "");
+  BOOST_TEST((integrator.linsol() == ordo::LinearSolver::automatic));
   integrator.init(heat, 0.0, heat.y0());
-  BOOST_TEST(integrator.linsol() == "klu");
+  BOOST_TEST(ordo::to_string(integrator.linsol()) == "klu");
   integrator.init(heat_dq, 0.0, heat.y0());
-  BOOST_TEST(integrator.linsol() == "dense");
+  BOOST_TEST(ordo::to_string(integrator.linsol()) == "dense");
 }
 
 // advance_to() must stop exactly at each output time with the solver's own solution: CVODE runs
@@ -301,7 +301,7 @@ BOOST_AUTO_TEST_CASE(bad_linsol_is_input_error) {
     BOOST_FAIL("no exception");
   } catch (const InputError& e) {
     BOOST_TEST(std::string(e.what()) ==
-               "--linsol klu needs an analytic Jacobian; system test-without-jacobian has none");
+               "linsol: klu needs an analytic Jacobian; system test-without-jacobian has none");
   }
   BOOST_CHECK_THROW(integrator.init(heat, 0.0, Vector::Zero(3)), InputError);  // wrong size
 }

@@ -5,6 +5,7 @@
 // multiple of rtol times the state's scale; 100 x rtol is the bound the project promises.
 #define BOOST_TEST_MODULE membrane_linear_solvers
 #include "ordo/sundials/cvode_integrator.hpp"
+#include "sundials_test_systems.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -21,7 +22,7 @@ BOOST_AUTO_TEST_CASE(every_linear_solver_reaches_the_klu_end_state) {
     ordo::IntegratorOptions options;
     options.rtol = rtol;
     options.atol = 1e-9;
-    options.linsol = linsol;
+    options.linsol = ordo::sundials_test::linsol_of(linsol);
     ordo::CvodeIntegrator integrator(ordo::CvodeMethod::bdf, options);
     integrator.init(*p.system, p.t0, p.y0);
     integrator.advance_to(t_end);

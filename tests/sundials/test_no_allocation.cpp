@@ -59,18 +59,19 @@ BOOST_AUTO_TEST_CASE(the_malloc_counter_works) {
 BOOST_AUTO_TEST_CASE(steps_do_not_allocate_for_any_method_and_linear_solver) {
   const sundials_test::Heat heat;
   const sundials_test::WithoutJacobian heat_dq(heat);
-  for (const auto& linsol : sundials_linsol_names()) {
-    if (is_reduced_linsol(linsol)) continue;  // first-order heat: below, on a membrane
+  for (const auto& linsol : sundials_test::sundials_linsol_names()) {
+    if (sundials_test::is_reduced_linsol(linsol))
+      continue;  // first-order heat: below, on a membrane
     for (const bool bdf : {true, false}) {
       IntegratorOptions options;
-      options.linsol = linsol;
+      options.linsol = ordo::sundials_test::linsol_of(linsol);
       CvodeIntegrator integrator(bdf ? CvodeMethod::bdf : CvodeMethod::adams, options);
       const long n = count_after_warm_up(integrator, heat, heat.y0(), 0.01, 0.1).allocations;
       BOOST_TEST(n == 0, integrator.name() << " " << linsol << ": " << n << " allocations");
     }
     for (const ArkodeMethod method : {ArkodeMethod::dirk, ArkodeMethod::imex}) {
       IntegratorOptions options;
-      options.linsol = linsol;
+      options.linsol = ordo::sundials_test::linsol_of(linsol);
       ArkodeIntegrator integrator(method, options);
       const long n = count_after_warm_up(integrator, heat, heat.y0(), 0.01, 0.1).allocations;
       BOOST_TEST(n == 0, integrator.name() << " " << linsol << ": " << n << " allocations");
@@ -81,7 +82,7 @@ BOOST_AUTO_TEST_CASE(steps_do_not_allocate_for_any_method_and_linear_solver) {
   const ordo::Problem membrane = ordo::make_problem("membrane", {{"N", "6"}, {"c", "1"}});
   for (const std::string linsol : {"reduced-klu", "reduced-cg"}) {
     IntegratorOptions options;
-    options.linsol = linsol;
+    options.linsol = ordo::sundials_test::linsol_of(linsol);
     CvodeIntegrator cvode(CvodeMethod::bdf, options);
     ArkodeIntegrator dirk(ArkodeMethod::dirk, options);
     ArkodeIntegrator imex(ArkodeMethod::imex, options);
@@ -98,7 +99,7 @@ BOOST_AUTO_TEST_CASE(steps_do_not_allocate_for_any_method_and_linear_solver) {
   // SUNDIALS, per Jacobian evaluation, not per step. The band DQ routines allocate nothing.
   for (const auto& linsol : {std::string("dense"), std::string("band")}) {
     IntegratorOptions options;
-    options.linsol = linsol;
+    options.linsol = ordo::sundials_test::linsol_of(linsol);
     const long per_jacobian = linsol == "dense" ? 3 : 0;
     CvodeIntegrator cvode(CvodeMethod::bdf, options);
     ArkodeIntegrator dirk(ArkodeMethod::dirk, options);

@@ -19,6 +19,7 @@
 
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
+#include "sundials_test_systems.hpp"
 
 namespace {
 
@@ -313,7 +314,7 @@ BOOST_AUTO_TEST_CASE(integrations_give_the_same_counters_and_end_states) {
     IntegratorOptions options;
     options.rtol = 1e-6;
     options.atol = 1e-9;
-    options.linsol = c.linsol;
+    options.linsol = ordo::sundials_test::linsol_of(c.linsol);
     IntegrationStats stats[2];
     Vector end[2];
     for (const auto kind : {sd::NVectorKind::ordo, sd::NVectorKind::serial}) {

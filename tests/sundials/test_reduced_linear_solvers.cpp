@@ -10,6 +10,7 @@
 #include "ordo/problems/problem.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
 #include "ordo/sundials/cvode_integrator.hpp"
+#include "sundials_test_systems.hpp"
 
 namespace {
 
@@ -24,8 +25,8 @@ Run run(Method method, const ordo::Problem& p, const std::string& linsol, ordo::
   ordo::IntegratorOptions options;
   options.rtol = rtol;
   options.atol = rtol * 1e-3;
-  options.linsol = linsol;
-  options.ordering = ordering;
+  options.linsol = ordo::sundials_test::linsol_of(linsol);
+  options.ordering = ordo::sundials_test::ordering_of(ordering);
   Integrator integrator(method, options);
   integrator.init(*p.system, p.t0, p.y0);
   integrator.advance_to(t_end);

@@ -5,6 +5,7 @@
 // bit the steps of a raw SUNDIALS call sequence that leaves every option at its default.
 #define BOOST_TEST_MODULE solver_settings
 #include "ordo/integrate/integrator.hpp"
+#include "sundials_test_systems.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -64,7 +65,7 @@ IntegratorOptions tolerances(Real rtol, Real atol, std::string linsol = "") {
   IntegratorOptions options;
   options.rtol = rtol;
   options.atol = atol;
-  options.linsol = std::move(linsol);
+  options.linsol = ordo::sundials_test::linsol_of(std::move(linsol));
   return options;
 }
 
@@ -324,7 +325,7 @@ BOOST_AUTO_TEST_CASE(cvode_bdf_reports_its_options_before_init) {
                      {"h_max", "0.5"},
                      {"max_steps", "10000000"},
                      {"max_order", "5"},
-                     {"linsol", "default"},
+                     {"linsol", "automatic"},
                      {"klu_ordering", "amd"}});
   check_contains(s, cvode_defaults);
   BOOST_TEST(!has(s, "jacobian"));  // known only once the system is
@@ -337,14 +338,14 @@ BOOST_AUTO_TEST_CASE(cvode_reports_the_linear_solver_in_use_after_init) {
     integrator.init(*kepler.system, kepler.t0, kepler.y0);
     const Settings s = integrator.settings();
     BOOST_TEST(keys_unique(s));
-    check_contains(s, {{"linsol", std::string(integrator.linsol())},
+    check_contains(s, {{"linsol", std::string(ordo::to_string(integrator.linsol()))},
                        {"klu_ordering", "amd"},
                        {"linear_solution_scaling", "true"}});
     check_contains(s, cvode_defaults);
   }
   {
     IntegratorOptions options = tolerances(1e-6, 1e-8, "klu");
-    options.ordering = "colamd";
+    options.ordering = ordo::sundials_test::ordering_of("colamd");
     CvodeIntegrator integrator(CvodeMethod::bdf, options);
     integrator.init(*kepler.system, kepler.t0, kepler.y0);
     check_contains(integrator.settings(), {{"linsol", "klu"},
@@ -411,15 +412,15 @@ BOOST_AUTO_TEST_CASE(arkode_dirk_reports_controller_and_newton_settings) {
 BOOST_AUTO_TEST_CASE(arkode_imex_reports_both_tables_and_the_resolved_linear_solver) {
   const Problem stiff = make_problem("stiff-decay");  // split, analytic Jacobian, not 2nd order
   ArkodeIntegrator integrator(ArkodeMethod::imex, tolerances(1e-6, 1e-8));
-  check_contains(integrator.settings(), {{"linsol", "default"}, {"klu_ordering", "amd"}});
+  check_contains(integrator.settings(), {{"linsol", "automatic"}, {"klu_ordering", "amd"}});
   integrator.init(*stiff.system, stiff.t0, stiff.y0);
   const Settings s = integrator.settings();
   BOOST_TEST(keys_unique(s));
   check_contains(s, {{"method", "arkode-imex"},
                      {"table", "ARKODE_ARK436L2SA_ERK_6_3_4 + ARKODE_ARK436L2SA_DIRK_6_3_4"},
-                     {"linsol", std::string(integrator.linsol())},
+                     {"linsol", std::string(ordo::to_string(integrator.linsol()))},
                      {"jacobian", "analytic"}});
-  BOOST_TEST(integrator.linsol() == "klu");
+  BOOST_TEST(ordo::to_string(integrator.linsol()) == "klu");
   BOOST_TEST(value(s, "klu_ordering") == "amd");
   check_contains(s, arkode_common_defaults);
   check_contains(s, arkstep_defaults);

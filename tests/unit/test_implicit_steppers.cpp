@@ -16,8 +16,8 @@
 
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 #include "ordo/studies/stability.hpp"
 
 #ifdef ORDO_TEST_COUNT_MALLOC
@@ -111,16 +111,16 @@ class NoJacobian final : public ordo::OdeSystem {
   void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override { ydot = -y; }
 };
 
-ordo::NewtonOptions with_linsol(const std::string& linsol) {
-  ordo::NewtonOptions o;
-  o.linsol = linsol;
+ordo::IntegratorOptions with_linsol(const std::string& linsol) {
+  ordo::IntegratorOptions o;
+  o.linsol = ordo::parse_linear_solver(linsol);
   return o;
 }
 
 /// A fixed-step run of a method from (t0, y0) to t_end with n steps.
 ordo::FixedStepIntegrator run(const std::string& method, const ordo::OdeSystem& sys, Real t0,
                               const Vector& y0, Real t_end, std::int64_t n,
-                              const ordo::NewtonOptions& newton = {}) {
+                              const ordo::IntegratorOptions& newton = {}) {
   ordo::FixedStepIntegrator integrator(ordo::make_stepper(method, newton),
                                        (t_end - t0) / static_cast<Real>(n));
   integrator.init(sys, t0, y0);
@@ -358,7 +358,7 @@ BOOST_AUTO_TEST_CASE(the_linear_solvers_agree_on_a_membrane) {
     for (const auto& linsol : linsols) {
       const auto r = run(method, *p.system, p.t0, p.y0, 0.1, 20, with_linsol(linsol));  // h 5e-3
       const auto& stepper = dynamic_cast<const ordo::NewtonStepper&>(r.stepper());
-      BOOST_TEST(stepper.linsol() == linsol);
+      BOOST_TEST(ordo::to_string(stepper.linsol()) == linsol);
       const ordo::IntegrationStats s = r.stats();
       BOOST_TEST(s.steps == 20);
       BOOST_TEST(s.jac_evals >= 20);
@@ -431,11 +431,12 @@ BOOST_AUTO_TEST_CASE(newton_failure_is_a_solver_error) {
 
 BOOST_AUTO_TEST_CASE(bad_options_and_systems_are_input_errors) {
   BOOST_CHECK_THROW(ordo::ImplicitEuler(with_linsol("gmres")), ordo::InputError);
-  ordo::NewtonOptions o;
-  o.ordering = "metis";
-  BOOST_CHECK_THROW(ordo::ImplicitMidpoint{o}, ordo::InputError);
+  BOOST_CHECK_THROW(ordo::parse_klu_ordering("metis"), ordo::OptionError);
+  ordo::IntegratorOptions o;
+  o.linsol = ordo::LinearSolver::dense;
+  BOOST_CHECK_THROW(ordo::ImplicitMidpoint{o}, ordo::OptionError);
   o = {};
-  o.newton_tol = 0;
+  o.newton.tol = 0;
   BOOST_CHECK_THROW(ordo::LinearlyImplicitEuler{o}, ordo::InputError);
   const NoJacobian no_jacobian;
   BOOST_CHECK_THROW(ordo::make_stepper("implicit-euler")->init(no_jacobian), ordo::InputError);
@@ -445,10 +446,12 @@ BOOST_AUTO_TEST_CASE(bad_options_and_systems_are_input_errors) {
       ordo::InputError);
   auto stepper = ordo::make_stepper("implicit-euler");
   stepper->init(*stiff.system);
-  BOOST_TEST(dynamic_cast<const ordo::NewtonStepper&>(*stepper).linsol() == "klu");  // default
+  BOOST_TEST(ordo::to_string(dynamic_cast<const ordo::NewtonStepper&>(*stepper).linsol()) ==
+             "klu");  // default
   const ordo::Problem spring = ordo::make_problem("harmonic");
   stepper->init(*spring.system);
-  BOOST_TEST(dynamic_cast<const ordo::NewtonStepper&>(*stepper).linsol() == "reduced-klu");
+  BOOST_TEST(ordo::to_string(dynamic_cast<const ordo::NewtonStepper&>(*stepper).linsol()) ==
+             "reduced-klu");
 }
 
 #ifdef ORDO_TEST_COUNT_MALLOC

@@ -10,7 +10,7 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
+#include "ordo/methods/registry.hpp"
 #include "test_systems.hpp"
 
 using ordo::Real;

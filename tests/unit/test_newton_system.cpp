@@ -48,8 +48,8 @@ BOOST_AUTO_TEST_CASE(all_solvers_match_a_dense_lu_on_a_damped_membrane) {
   for (ordo::Index i = 0; i < r.size(); ++i) r[i] = std::cos(0.9 * static_cast<double>(i));
   for (const ordo::Real gamma : {1e-4, 1e-3, 1e-2}) {
     const ordo::Vector expected = dense_solve(*p.system, 0, y, gamma, r);
-    for (const auto kind : {ordo::NewtonLinsol::klu, ordo::NewtonLinsol::reduced_klu,
-                            ordo::NewtonLinsol::reduced_cg}) {
+    for (const auto kind : {ordo::LinearSolver::klu, ordo::LinearSolver::reduced_klu,
+                            ordo::LinearSolver::reduced_cg}) {
       ordo::NewtonSystem newton(*p.system, kind);
       BOOST_TEST(newton.setup(0, y, gamma));
       ordo::Vector dy(r.size());
@@ -63,8 +63,8 @@ BOOST_AUTO_TEST_CASE(all_solvers_match_a_dense_lu_on_a_damped_membrane) {
 
 BOOST_AUTO_TEST_CASE(reduced_matrix_has_a_quarter_of_the_unknowns_and_fewer_nonzeros) {
   const ordo::Problem p = ordo::make_problem("membrane", {{"N", "8"}});
-  ordo::NewtonSystem full(*p.system, ordo::NewtonLinsol::klu);
-  ordo::NewtonSystem reduced(*p.system, ordo::NewtonLinsol::reduced_klu);
+  ordo::NewtonSystem full(*p.system, ordo::LinearSolver::klu);
+  ordo::NewtonSystem reduced(*p.system, ordo::LinearSolver::reduced_klu);
   full.setup(0, p.y0, 1e-3);
   reduced.setup(0, p.y0, 1e-3);
   // J = [[0, I], [K, C]] has nnz(K) + nnz(C) + n/2 entries plus n/2 added diagonal entries; the
@@ -75,7 +75,7 @@ BOOST_AUTO_TEST_CASE(reduced_matrix_has_a_quarter_of_the_unknowns_and_fewer_nonz
 
 BOOST_AUTO_TEST_CASE(jacobian_reuse_and_refactorisation_are_counted) {
   const ordo::Problem p = ordo::make_problem("membrane", {{"N", "5"}});
-  ordo::NewtonSystem newton(*p.system, ordo::NewtonLinsol::reduced_klu);
+  ordo::NewtonSystem newton(*p.system, ordo::LinearSolver::reduced_klu);
   newton.setup(0, p.y0, 1e-3);
   newton.setup(0, p.y0, 2e-3, true);  // new gamma, same Jacobian
   newton.setup(0, p.y0, 2e-3, false);
@@ -92,7 +92,7 @@ BOOST_AUTO_TEST_CASE(jacobian_reuse_and_refactorisation_are_counted) {
 
 BOOST_AUTO_TEST_CASE(direct_solves_use_the_gamma_of_the_setup) {
   const ordo::Problem p = ordo::make_problem("membrane", {{"N", "5"}});
-  ordo::NewtonSystem newton(*p.system, ordo::NewtonLinsol::reduced_klu);
+  ordo::NewtonSystem newton(*p.system, ordo::LinearSolver::reduced_klu);
   newton.setup(0, p.y0, 1e-3);
   ordo::Vector r = ordo::Vector::Ones(p.y0.size()), dy(p.y0.size());
   newton.solve(r, dy, 3e-3);  // gamma ignored: the factorisation is of gamma 1e-3
@@ -105,7 +105,7 @@ BOOST_AUTO_TEST_CASE(cg_falls_back_to_lu_on_an_indefinite_matrix) {
   const ordo::Problem p =
       ordo::make_problem("membrane", {{"N", "6"}, {"k", "1e4"}, {"tension", "2"}});
   const ordo::Real gamma = 0.05;
-  ordo::NewtonSystem newton(*p.system, ordo::NewtonLinsol::reduced_cg);
+  ordo::NewtonSystem newton(*p.system, ordo::LinearSolver::reduced_cg);
   BOOST_TEST(newton.setup(0, p.y0, gamma));
   ordo::Vector r(p.y0.size()), dy(p.y0.size());
   for (ordo::Index i = 0; i < r.size(); ++i) r[i] = std::sin(0.37 * static_cast<double>(i) + 1);
@@ -120,7 +120,7 @@ BOOST_AUTO_TEST_CASE(blocks_are_cut_out_of_the_jacobian_of_a_built_in_oscillator
   const ordo::Problem p = ordo::make_problem("damped", {});
   BOOST_REQUIRE(!p.system->has_acceleration_jacobian());
   const ordo::Vector r = ordo::Vector::LinSpaced(p.y0.size(), 1, 2);
-  for (const auto kind : {ordo::NewtonLinsol::reduced_klu, ordo::NewtonLinsol::reduced_cg}) {
+  for (const auto kind : {ordo::LinearSolver::reduced_klu, ordo::LinearSolver::reduced_cg}) {
     ordo::NewtonSystem newton(*p.system, kind);
     newton.setup(0, p.y0, 0.1);
     ordo::Vector dy(r.size());
@@ -132,15 +132,23 @@ BOOST_AUTO_TEST_CASE(blocks_are_cut_out_of_the_jacobian_of_a_built_in_oscillator
 BOOST_AUTO_TEST_CASE(names_and_bad_input) {
   const ordo::Problem membrane = ordo::make_problem("membrane", {{"N", "4"}});
   const ordo::Problem decay = ordo::make_problem("stiff-decay", {});
-  BOOST_TEST(ordo::to_string(ordo::parse_newton_linsol("reduced-cg", *membrane.system)) ==
-             "reduced-cg");
-  BOOST_CHECK_THROW(ordo::parse_newton_linsol("reduced-klu", *decay.system), ordo::InputError);
-  BOOST_CHECK_THROW(ordo::parse_newton_linsol("lu", *membrane.system), ordo::InputError);
-  BOOST_TEST(ordo::to_string(ordo::parse_klu_ordering("")) == "amd");
+  using ordo::LinearSolver;
+  BOOST_TEST(ordo::to_string(ordo::parse_linear_solver("reduced-cg")) == "reduced-cg");
+  BOOST_CHECK_THROW(ordo::NewtonSystem(*decay.system, LinearSolver::reduced_klu),
+                    ordo::OptionError);  // first order
+  BOOST_CHECK_THROW(ordo::NewtonSystem(*membrane.system, LinearSolver::dense), ordo::OptionError);
+  BOOST_CHECK_THROW(ordo::parse_linear_solver("lu"), ordo::OptionError);
+  BOOST_TEST((ordo::resolve_linear_solver(LinearSolver::automatic, *membrane.system) ==
+              LinearSolver::reduced_klu));
+  BOOST_TEST(
+      (ordo::resolve_linear_solver(LinearSolver::automatic, *decay.system) == LinearSolver::klu));
   BOOST_TEST(ordo::to_string(ordo::parse_klu_ordering("colamd")) == "colamd");
-  BOOST_CHECK_THROW(ordo::parse_klu_ordering("nd"), ordo::InputError);
-  BOOST_TEST(ordo::is_reduced_linsol("reduced-klu"));
-  BOOST_TEST(!ordo::is_reduced_linsol("klu"));
+  BOOST_CHECK_THROW(ordo::parse_klu_ordering("nd"), ordo::OptionError);
+  BOOST_CHECK_THROW(ordo::parse_klu_ordering(""), ordo::OptionError);
+  BOOST_TEST(ordo::is_reduced(LinearSolver::reduced_klu));
+  BOOST_TEST(!ordo::is_reduced(LinearSolver::klu));
+  BOOST_TEST(ordo::uses_klu(LinearSolver::reduced_cg));  // its fallback
+  BOOST_TEST(!ordo::uses_klu(LinearSolver::gmres));
 }
 
 BOOST_AUTO_TEST_SUITE_END()

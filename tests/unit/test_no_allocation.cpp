@@ -2,7 +2,7 @@
 // No heap allocation in a step after init(), for every hand-written method, on a particle scene
 // (so the scene's RHS is checked too), counting malloc calls (tests/support/malloc_counter.hpp).
 #define BOOST_TEST_MODULE no_allocation
-#include "ordo/steppers/stepper_registry.hpp"
+#include "ordo/methods/registry.hpp"
 
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>

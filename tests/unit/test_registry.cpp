@@ -78,32 +78,81 @@ BOOST_AUTO_TEST_CASE(unknown_method_names_the_known_ones) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(bad_options_are_input_errors) {
+/// The field an OptionError names, or "" when f does not throw one.
+template <class F>
+std::string field_of(F&& f) {
+  try {
+    f();
+  } catch (const ordo::OptionError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+BOOST_AUTO_TEST_CASE(bad_options_name_their_field) {
+  using ordo::LinearSolver;
   ordo::IntegratorOptions options;  // h = 0
-  BOOST_CHECK_THROW(ordo::make_integrator("rk4", options), ordo::InputError);
+  BOOST_TEST(field_of([&] { ordo::make_integrator("rk4", options); }) == "h");
   options.h = 0.1;
-  options.linsol = "klu";
-  BOOST_CHECK_THROW(ordo::make_integrator("rk4", options), ordo::InputError);
-  options.linsol = "superlu";
-  BOOST_CHECK_THROW(ordo::make_integrator("cvode-bdf", options), ordo::InputError);
-  options.linsol.clear();
+  options.linsol = LinearSolver::klu;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("rk4", options); }) == "linsol");
+  BOOST_TEST(field_of([] { ordo::parse_linear_solver("superlu"); }) == "linsol");
+  options.linsol = LinearSolver::automatic;
   options.rtol = -1;
-  BOOST_CHECK_THROW(ordo::make_integrator("cvode-bdf", options), ordo::InputError);
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "rtol");
+  options.rtol = 1e-6;
+  options.table = "ARKODE_HEUN_EULER_2_1_2";
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "table");
+  options.table.clear();
+  options.newton.max_iterations = 3;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "newton");
+  options.newton = {};
+  options.max_order = 3;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("arkode-dirk", options); }) == "max_order");
+  options.max_order = 6;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "max_order");
+  BOOST_TEST(field_of([] { ordo::method_info("rk5"); }) == "method");
+}
+
+BOOST_AUTO_TEST_CASE(a_study_checks_the_shared_options_against_all_its_methods) {
+  const ordo::Problem p = ordo::make_problem("harmonic");
+  ordo::IntegratorOptions shared;
+  shared.linsol = ordo::LinearSolver::gmres;  // cvode-bdf takes it, rk4 ignores it
+  BOOST_TEST(ordo::study_methods({"rk4", "cvode-bdf"}, *p.system, shared).size() == 2u);
+  BOOST_TEST(field_of([&] {
+               ordo::study_methods({"rk4", "verlet"}, *p.system, shared);
+             }) == "linsol");  // no method takes it
+  BOOST_TEST(field_of([&] {
+               ordo::study_methods({"rk4", "implicit-euler"}, *p.system, shared);
+             }) == "linsol");  // the one that could take it rejects it
+  const ordo::Problem decay = ordo::make_problem("stiff-decay");
+  BOOST_TEST(field_of([&] { ordo::study_methods({"verlet"}, *decay.system, {}); }) == "methods");
+  // each method gets the fields it takes
+  shared.newton.tol = 1e-9;
+  shared.linsol = ordo::LinearSolver::klu;
+  const auto for_rk4 = ordo::options_for(ordo::method_info("rk4"), shared);
+  BOOST_TEST((for_rk4.linsol == ordo::LinearSolver::automatic));
+  BOOST_TEST(for_rk4.newton.tol == ordo::NewtonOptions{}.tol);
+  const auto for_ie = ordo::options_for(ordo::method_info("implicit-euler"), shared);
+  BOOST_TEST((for_ie.linsol == ordo::LinearSolver::klu));
+  BOOST_TEST(for_ie.newton.tol == 1e-9);
 }
 
 BOOST_AUTO_TEST_CASE(implicit_hand_written_methods_are_fixed_step_with_newton_linsols) {
-  const std::vector<std::string> newton_linsols = {"klu", "reduced-klu", "reduced-cg"};
+  using ordo::LinearSolver;
+  const std::vector<LinearSolver> newton_linsols = {LinearSolver::klu, LinearSolver::reduced_klu,
+                                                    LinearSolver::reduced_cg};
   for (const char* name : {"implicit-euler", "implicit-euler-1", "implicit-midpoint"}) {
     const ordo::MethodInfo& info = ordo::method_info(name);
-    BOOST_TEST(info.provider == "ordo");
+    BOOST_TEST((info.provider == ordo::Provider::ordo));
     BOOST_TEST((info.kind == ordo::MethodKind::implicit_method));
     BOOST_TEST(!info.adaptive);
-    BOOST_TEST(info.linsols == newton_linsols, boost::test_tools::per_element());
+    BOOST_TEST((info.linsols == newton_linsols));
   }
   for (const char* name : {"cvode-bdf", "cvode-adams", "arkode-dirk", "arkode-imex"}) {
     const auto& l = ordo::method_info(name).linsols;
-    for (const char* reduced : {"reduced-klu", "reduced-cg"})
-      BOOST_TEST((std::find(l.begin(), l.end(), reduced) != l.end()), name << " " << reduced);
+    for (const LinearSolver reduced : {LinearSolver::reduced_klu, LinearSolver::reduced_cg})
+      BOOST_TEST((std::find(l.begin(), l.end(), reduced) != l.end()), name);
   }
 }
 
@@ -112,18 +161,19 @@ BOOST_AUTO_TEST_CASE(make_integrator_passes_the_newton_options_through) {
   const ordo::Problem p = ordo::make_problem("harmonic");
   ordo::IntegratorOptions options;
   options.h = 1e-2;
-  options.linsol = "reduced-cg";
-  options.ordering = "colamd";
-  options.newton_tol = 1e-10;
+  options.linsol = ordo::parse_linear_solver("reduced-cg");
+  options.ordering = ordo::parse_klu_ordering("colamd");
+  options.newton.tol = 1e-10;
   auto integrator = ordo::make_integrator("implicit-midpoint", options);
   const auto& fixed = dynamic_cast<const ordo::FixedStepIntegrator&>(*integrator);
   const auto& stepper = dynamic_cast<const ordo::NewtonStepper&>(fixed.stepper());
-  BOOST_TEST(stepper.options().linsol == "reduced-cg");
-  BOOST_TEST(stepper.options().ordering == "colamd");
-  BOOST_TEST(stepper.options().newton_tol == 1e-10);
+  BOOST_TEST(stepper.newton_options().tol == 1e-10);
+  const auto settings = stepper.settings();
+  BOOST_TEST(settings[0].second == "reduced-cg");  // linsol as requested before init()
+  BOOST_TEST(settings[1].first == "newton_tol");   // reduced-cg reports no KLU ordering
   integrator->init(*p.system, p.t0, p.y0);
   integrator->advance_to(1.0);
-  BOOST_TEST(stepper.linsol() == "reduced-cg");
+  BOOST_TEST(ordo::to_string(stepper.linsol()) == "reduced-cg");
   const ordo::IntegrationStats s = integrator->stats();
   BOOST_TEST(s.steps == 100);
   BOOST_TEST(s.jac_evals >= 100);
@@ -131,42 +181,47 @@ BOOST_AUTO_TEST_CASE(make_integrator_passes_the_newton_options_through) {
   BOOST_TEST(s.lin_solves == s.rhs_evals);
   BOOST_TEST(s.lin_iters > 0);
   // the defaults: klu on a first-order system, reduced-klu on a second-order one
-  options.linsol.clear();
-  options.ordering.clear();
+  options.linsol = ordo::LinearSolver::automatic;
+  options.ordering.reset();
   for (const auto& [problem, linsol] :
        {std::pair<std::string, std::string>{"stiff-decay", "klu"}, {"harmonic", "reduced-klu"}}) {
     const ordo::Problem q = ordo::make_problem(problem);
     auto i = ordo::make_integrator("implicit-euler", options);
     i->init(*q.system, q.t0, q.y0);
     const auto& st = dynamic_cast<const ordo::FixedStepIntegrator&>(*i).stepper();
-    BOOST_TEST(dynamic_cast<const ordo::NewtonStepper&>(st).linsol() == linsol);
+    BOOST_TEST(ordo::to_string(dynamic_cast<const ordo::NewtonStepper&>(st).linsol()) == linsol);
   }
 }
 
 BOOST_AUTO_TEST_CASE(linsol_and_ordering_are_checked_for_the_implicit_methods) {
+  using ordo::LinearSolver;
   ordo::IntegratorOptions options;
   options.h = 0.1;
-  for (const char* linsol : {"dense", "band", "gmres", "superlu"}) {
+  for (const LinearSolver linsol : {LinearSolver::dense, LinearSolver::band, LinearSolver::gmres}) {
     options.linsol = linsol;
-    BOOST_CHECK_THROW(ordo::make_integrator("implicit-euler", options), ordo::InputError);
+    BOOST_TEST(field_of([&] { ordo::make_integrator("implicit-euler", options); }) == "linsol");
   }
-  for (const char* linsol : {"klu", "reduced-klu", "reduced-cg"}) {
+  for (const LinearSolver linsol :
+       {LinearSolver::klu, LinearSolver::reduced_klu, LinearSolver::reduced_cg}) {
     options.linsol = linsol;
     BOOST_CHECK_NO_THROW(ordo::make_integrator("implicit-euler-1", options));
   }
-  options.linsol.clear();
-  options.ordering = "colamd";
+  options.linsol = LinearSolver::automatic;
+  options.ordering = ordo::KluOrdering::colamd;
   BOOST_CHECK_NO_THROW(ordo::make_integrator("implicit-euler", options));
-  BOOST_CHECK_THROW(ordo::make_integrator("rk4", options), ordo::InputError);  // no solver
-  options.ordering = "metis";
-  BOOST_CHECK_THROW(ordo::make_integrator("implicit-euler", options), ordo::InputError);
-  options.ordering = "amd";
-  options.linsol = "gmres";
-  BOOST_CHECK_THROW(ordo::make_integrator("cvode-bdf", options), ordo::InputError);  // no KLU
+  BOOST_TEST(field_of([&] { ordo::make_integrator("rk4", options); }) == "ordering");
+  options.ordering = ordo::KluOrdering::amd;
+  options.linsol = LinearSolver::gmres;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "ordering");
   options = {};
   options.h = 0.1;
-  options.newton_tol = 0;
-  BOOST_CHECK_THROW(ordo::make_integrator("implicit-midpoint", options), ordo::InputError);
+  options.newton.tol = 0;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("implicit-midpoint", options); }) ==
+             "newton.tol");
+  options.newton = {};
+  options.newton.max_contraction = 1;
+  BOOST_TEST(field_of([&] { ordo::make_integrator("implicit-midpoint", options); }) ==
+             "newton.max_contraction");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -2,7 +2,7 @@
 // The hand-written one-step methods: one step against the method's formula written out by hand,
 // agreement with the tableau-driven ERK, and the global order p on problems with exact solutions.
 #define BOOST_TEST_MODULE steppers
-#include "ordo/steppers/stepper_registry.hpp"
+#include "ordo/methods/registry.hpp"
 
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>

@@ -37,7 +37,7 @@ Vector run_once(const Case& c, sd::NVectorKind kind, ordo::IntegrationStats* sta
   ordo::IntegratorOptions options;
   options.rtol = 1e-6;
   options.atol = 1e-9;
-  options.linsol = c.linsol;
+  options.linsol = ordo::parse_linear_solver(c.linsol);
   auto integrator = ordo::make_integrator(c.method, options);
   integrator->init(*membrane().system, 0.0, membrane().y0);
   integrator->advance_to(c.t_end);
@@ -60,7 +60,7 @@ void integrate(benchmark::State& state, const Case& c, sd::NVectorKind kind) {
   ordo::IntegratorOptions options;
   options.rtol = 1e-6;
   options.atol = 1e-9;
-  options.linsol = c.linsol;
+  options.linsol = ordo::parse_linear_solver(c.linsol);
   sd::set_nvector_kind(kind);
   auto integrator = ordo::make_integrator(c.method, options);
   for (auto _ : state) {

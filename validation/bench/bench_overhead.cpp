@@ -12,7 +12,6 @@
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 #include "raw_cvode.hpp"
 
 namespace {
@@ -72,7 +71,7 @@ void cvode_ordo(benchmark::State& state) {
   ordo::IntegratorOptions options;
   options.rtol = cvode_rtol;
   options.atol = cvode_atol;
-  options.linsol = "klu";
+  options.linsol = ordo::parse_linear_solver("klu");
   auto integrator = ordo::make_integrator("cvode-bdf", options);
   for (auto _ : state) {
     integrator->init(*p.system, 0.0, p.y0);

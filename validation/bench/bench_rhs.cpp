@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "ordo/methods/registry.hpp"
 #include "ordo/scenes/builders.hpp"
 #include "ordo/scenes/mass_spring.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 
 namespace {
 

@@ -12,7 +12,6 @@
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 
 namespace {
 
@@ -58,7 +57,7 @@ void cvode(benchmark::State& state, const char* linsol) {
   ordo::IntegratorOptions options;
   options.rtol = 1e-6;
   options.atol = 1e-9;
-  options.linsol = linsol;
+  options.linsol = ordo::parse_linear_solver(linsol);
   auto integrator = ordo::make_integrator("cvode-bdf", options);
   for (auto _ : state) {
     state.PauseTiming();

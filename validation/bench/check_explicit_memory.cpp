@@ -93,7 +93,7 @@ int main() {
   const long explicit_kb = peak_rss_kb();
   {
     IntegratorOptions options;
-    options.linsol = "klu";
+    options.linsol = ordo::parse_linear_solver("klu");
     JacobianSpy spy(*p.system);
     auto integrator = make_integrator("cvode-bdf", options);
     integrator->init(spy, 0.0, p.y0);

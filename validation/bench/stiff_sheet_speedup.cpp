@@ -37,7 +37,6 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 #include "ordo/studies/reference_solution.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
@@ -308,7 +307,7 @@ double run_once(const Contender& c, const Setting& s, const ordo::Problem& p, do
   }
   ordo::IntegratorOptions options;
   options.max_steps = step_budget;
-  options.linsol = c.linsol;
+  options.linsol = ordo::parse_linear_solver(c.linsol);
   if (std::isfinite(s.h)) {
     options.h = s.h;
   } else {
@@ -637,7 +636,7 @@ int main(int argc, char** argv) {
   ordo::ReferenceOptions ref;
   ref.kind = ordo::ReferenceKind::sundials;
   ref.method = "cvode-bdf";
-  ref.linsol = o.reference_linsol;
+  ref.linsol = ordo::parse_linear_solver(o.reference_linsol);
   ref.rtol = o.reference_rtol;
   ref.atol = 1e-3 * o.reference_rtol;
   Vector y_ref(n);
@@ -652,8 +651,8 @@ int main(int argc, char** argv) {
     }
     reference.state(problem.t_end, y_ref);
     std::printf("reference: %s, linsol %s; its estimated error (position) %.2e; %.3g s, untimed\n",
-                reference.description().c_str(), ref.linsol.c_str(), reference.accuracy().position,
-                now_s() - start);
+                reference.description().c_str(), std::string(ordo::to_string(ref.linsol)).c_str(),
+                reference.accuracy().position, now_s() - start);
   }
   // The memory of the reference and spectrum runs back to the system: a child would otherwise
   // inherit it as resident and reuse it without raising its peak.

@@ -31,7 +31,6 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The Integrator base (timing), options check, the fixed-step driver and step doubling.
+// The Integrator base (timing), the fixed-step driver and step doubling.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -20,27 +20,6 @@ double seconds_since(Clock::time_point start) {
 }
 }  // namespace
 
-bool IntegratorOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& what) {
-    if (why) *why = what;
-    return false;
-  };
-  auto nonnegative = [](Real x) { return std::isfinite(x) && x >= 0; };
-  if (!nonnegative(h)) return fail("step size h must be >= 0 and finite");
-  if (!nonnegative(rtol)) return fail("rtol must be >= 0 and finite");
-  if (!nonnegative(atol)) return fail("atol must be >= 0 and finite");
-  if (rtol == 0 && atol == 0) return fail("rtol and atol must not both be 0");
-  if (!nonnegative(h_init)) return fail("initial step must be >= 0 and finite");
-  if (!nonnegative(h_max)) return fail("maximum step must be >= 0 and finite");
-  if (max_steps <= 0) return fail("max_steps must be > 0");
-  if (!(std::isfinite(newton_tol) && newton_tol > 0)) return fail("newton_tol must be > 0");
-  if (max_order < 0)
-    return fail("--max-order must be >= 1 (got " + std::to_string(max_order) + ")");
-  if (!ordering.empty() && ordering != "amd" && ordering != "colamd")
-    return fail("--ordering " + ordering + ": unknown KLU ordering (valid: amd, colamd)");
-  return true;
-}
-
 Real Integrator::step(Real t_stop) {
   const auto start = Clock::now();
   const Real t = do_step(t_stop);
@@ -60,8 +39,8 @@ FixedStepIntegrator::FixedStepIntegrator(std::unique_ptr<Stepper> stepper, Real 
     : stepper_(std::move(stepper)), h_(h) {
   if (!stepper_) throw std::invalid_argument("FixedStepIntegrator: no stepper");
   if (!(h > 0) || !std::isfinite(h))
-    throw InputError("fixed-step method '" + std::string(stepper_->name()) +
-                     "' needs a step size h > 0 (--dt)");
+    throw OptionError("h", "the fixed-step method '" + std::string(stepper_->name()) +
+                               "' needs a step size h > 0");
 }
 
 void FixedStepIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
@@ -114,8 +93,7 @@ StepDoublingIntegrator::StepDoublingIntegrator(std::unique_ptr<Stepper> stepper,
                                                const IntegratorOptions& options)
     : stepper_(std::move(stepper)), options_(options) {
   if (!stepper_) throw std::invalid_argument("StepDoublingIntegrator: no stepper");
-  std::string why;
-  if (!options.is_valid(&why)) throw InputError(why);
+  options.validate();
   name_ = std::string(stepper_->name()) + "-adaptive";
 }
 

@@ -20,8 +20,6 @@ namespace {
 
 using StorageIndex = SparseMatrix::StorageIndex;
 
-constexpr std::array<std::string_view, 3> linsol_ids = {"klu", "reduced-klu", "reduced-cg"};
-
 /// CG iterations before a solve falls back to LU: enough for the reduced sheets at the steps
 /// where CG pays (docs/performance.md), few enough that a hopeless solve costs less than an LU.
 Index max_cg_iterations(Index m) { return std::clamp<Index>(2 * m, 25, 500); }
@@ -58,47 +56,13 @@ void require_same_pattern(const SparseMatrix& A, Index rows, Index nnz, const Od
 
 }  // namespace
 
-std::string_view to_string(NewtonLinsol kind) { return linsol_ids[static_cast<std::size_t>(kind)]; }
-
-bool is_reduced_linsol(std::string_view name) {
-  return name == "reduced-klu" || name == "reduced-cg";
-}
-
-NewtonLinsol parse_newton_linsol(std::string_view name, const OdeSystem& sys) {
-  const auto* it = std::find(linsol_ids.begin(), linsol_ids.end(), name);
-  if (it == linsol_ids.end()) {
-    throw InputError("--linsol " + std::string(name) +
-                     ": unknown linear solver (valid: klu, reduced-klu, reduced-cg)");
-  }
-  const auto kind = static_cast<NewtonLinsol>(it - linsol_ids.begin());
-  if (kind == NewtonLinsol::klu) {
-    if (!sys.has_jacobian()) {
-      throw InputError("--linsol klu needs an analytic Jacobian; system " +
-                       std::string(sys.name()) + " has none");
-    }
-  } else if (!sys.is_second_order() || !(sys.has_acceleration_jacobian() || sys.has_jacobian())) {
-    throw InputError("--linsol " + std::string(name) +
-                     " needs a second-order system x'' = a(t, x, v) with an analytic Jacobian; "
-                     "system " +
-                     std::string(sys.name()) + " is not one");
-  }
-  return kind;
-}
-
-KluOrdering parse_klu_ordering(std::string_view name) {
-  if (name.empty() || name == "amd") return KluOrdering::amd;
-  if (name == "colamd") return KluOrdering::colamd;
-  throw InputError("--ordering " + std::string(name) +
-                   ": unknown KLU ordering (valid: amd, colamd)");
-}
-
-std::string_view to_string(KluOrdering ordering) {
-  return ordering == KluOrdering::amd ? "amd" : "colamd";
+bool is_newton_linear_solver(LinearSolver solver) {
+  return solver == LinearSolver::klu || is_reduced(solver);
 }
 
 struct NewtonSystem::Impl {
   const OdeSystem* sys = nullptr;
-  NewtonLinsol kind = NewtonLinsol::klu;
+  LinearSolver kind = LinearSolver::klu;
   JacobianPart part = JacobianPart::full;
   KluOrdering ordering = KluOrdering::amd;
   bool reduced = false;
@@ -363,11 +327,15 @@ bool NewtonSystem::Impl::cg(ConstVectorRef rhs, VectorRef x, Real tol, const Vec
   return false;
 }
 
-NewtonSystem::NewtonSystem(const OdeSystem& sys, NewtonLinsol kind, JacobianPart part,
+NewtonSystem::NewtonSystem(const OdeSystem& sys, LinearSolver kind, JacobianPart part,
                            KluOrdering ordering)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  parse_newton_linsol(to_string(kind), sys);  // the checks of the name
+  if (!is_newton_linear_solver(kind))
+    throw OptionError("linsol", std::string(to_string(kind)) +
+                                    " is not a solver of ordo's Newton systems (valid: klu, "
+                                    "reduced-klu, reduced-cg)");
+  resolve_linear_solver(kind, sys);  // can the system use it
   if (part == JacobianPart::implicit_part && !sys.has_split()) {
     throw InputError("system " + std::string(sys.name()) +
                      " has no explicit/implicit split for an implicit-part Newton matrix");
@@ -377,7 +345,7 @@ NewtonSystem::NewtonSystem(const OdeSystem& sys, NewtonLinsol kind, JacobianPart
   s.part = part;
   s.ordering = ordering;
   s.n = sys.size();
-  s.reduced = kind != NewtonLinsol::klu;
+  s.reduced = kind != LinearSolver::klu;
   s.native_blocks = s.reduced && sys.has_acceleration_jacobian();
   s.m = s.reduced ? s.n / 2 : s.n;
   const Index m = s.m;
@@ -427,7 +395,7 @@ NewtonSystem::NewtonSystem(const OdeSystem& sys, NewtonLinsol kind, JacobianPart
   }
   s.stats.matrix_nonzeros = static_cast<std::int64_t>(s.a_values.size());
 
-  if (kind == NewtonLinsol::reduced_cg) {
+  if (kind == LinearSolver::reduced_cg) {
     s.mass.resize(m);
     sys.mass_diagonal(s.mass);
     s.block = m % 3 == 0 ? 3 : 1;
@@ -453,7 +421,7 @@ NewtonSystem::~NewtonSystem() = default;
 NewtonSystem::NewtonSystem(NewtonSystem&&) noexcept = default;
 NewtonSystem& NewtonSystem::operator=(NewtonSystem&&) noexcept = default;
 
-NewtonLinsol NewtonSystem::kind() const { return impl_->kind; }
+LinearSolver NewtonSystem::kind() const { return impl_->kind; }
 KluOrdering NewtonSystem::ordering() const { return impl_->ordering; }
 Index NewtonSystem::size() const { return impl_->n; }
 Real NewtonSystem::setup_gamma() const { return impl_->gamma_setup; }
@@ -469,7 +437,7 @@ bool NewtonSystem::setup(Real t, ConstVectorRef y, Real gamma, bool reuse_jacobi
   }
   s.gamma_setup = gamma;
   s.assemble(gamma);
-  if (s.kind == NewtonLinsol::reduced_cg) {
+  if (s.kind == LinearSolver::reduced_cg) {
     s.build_preconditioner();
     return true;  // CG needs no factorisation; a singular A shows in solve()
   }
@@ -486,7 +454,7 @@ bool NewtonSystem::solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol,
     s.klu.solve(dy.data());
     return true;
   }
-  const bool cg = s.kind == NewtonLinsol::reduced_cg;
+  const bool cg = s.kind == LinearSolver::reduced_cg;
   const Real g = cg ? gamma : s.gamma_setup;
   // b = r2 + g K r1
   s.b = r.tail(m);

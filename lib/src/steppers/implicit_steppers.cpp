@@ -28,15 +28,17 @@ std::string format_g(Real x) {
 
 // ------------------------------------------------------------------------- the Newton machinery
 
-NewtonStepper::NewtonStepper(NewtonOptions options) : options_(std::move(options)) {
-  if (!options_.linsol.empty() && options_.linsol != "klu" && !is_reduced_linsol(options_.linsol))
-    throw InputError("--linsol " + options_.linsol +
-                     ": not a linear solver of the hand-written implicit methods (valid: klu, "
-                     "reduced-klu, reduced-cg)");
-  ordering_ = parse_klu_ordering(options_.ordering);
-  if (!(std::isfinite(options_.newton_tol) && options_.newton_tol > 0))
-    throw InputError("newton_tol must be > 0 and finite (got " + format_g(options_.newton_tol) +
-                     ")");
+NewtonStepper::NewtonStepper(const IntegratorOptions& options)
+    : requested_linsol_(options.linsol),
+      ordering_(options.klu_ordering()),
+      newton_options_(options.newton) {
+  if (requested_linsol_ != LinearSolver::automatic && !is_newton_linear_solver(requested_linsol_))
+    throw OptionError("linsol", std::string(to_string(requested_linsol_)) +
+                                    " is not a linear solver of the hand-written implicit "
+                                    "methods (valid: klu, reduced-klu, reduced-cg)");
+  IntegratorOptions newton_only;
+  newton_only.newton = newton_options_;
+  newton_only.validate();
 }
 
 NewtonStepper::~NewtonStepper() = default;
@@ -44,15 +46,13 @@ NewtonStepper::~NewtonStepper() = default;
 void NewtonStepper::init(const OdeSystem& sys) {
   const std::string method(name());
   if (!sys.has_jacobian() && !sys.has_acceleration_jacobian())
-    throw InputError(method + " needs an analytic Jacobian; system '" + std::string(sys.name()) +
-                     "' has none");
-  std::string linsol = options_.linsol;
-  if (linsol.empty()) linsol = sys.is_second_order() ? "reduced-klu" : "klu";
+    throw InputError(method + " needs an analytic Jacobian; system " + std::string(sys.name()) +
+                     " has none");
   try {
-    newton_ = std::make_unique<NewtonSystem>(sys, parse_newton_linsol(linsol, sys),
+    newton_ = std::make_unique<NewtonSystem>(sys, resolve_linear_solver(requested_linsol_, sys),
                                              JacobianPart::full, ordering_);
-  } catch (const InputError& e) {
-    throw InputError(method + ": " + e.what());
+  } catch (const OptionError& e) {
+    throw OptionError(e.field(), method + ": " + e.message());
   }
   const Index n = sys.size();
   z_.setZero(n);
@@ -64,27 +64,26 @@ void NewtonStepper::init(const OdeSystem& sys) {
   newton_iterations_ = 0;
 }
 
-std::string_view NewtonStepper::linsol() const {
-  return newton_ ? to_string(newton_->kind()) : std::string_view();
+LinearSolver NewtonStepper::linsol() const {
+  return newton_ ? newton_->kind() : LinearSolver::automatic;
 }
 
 std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const {
   std::vector<std::pair<std::string, std::string>> s;
-  const std::string linsol = newton_ ? std::string(to_string(newton_->kind()))
-                                     : (options_.linsol.empty() ? "default" : options_.linsol);
-  s.emplace_back("linsol", linsol);
-  if (linsol != "reduced-cg") s.emplace_back("klu_ordering", std::string(to_string(ordering_)));
-  if (name() == "implicit-euler-1") {
+  const LinearSolver solver = newton_ ? newton_->kind() : requested_linsol_;
+  s.emplace_back("linsol", std::string(to_string(solver)));
+  if (solver != LinearSolver::reduced_cg)
+    s.emplace_back("klu_ordering", std::string(to_string(ordering_)));
+  if (!iterates()) {
     s.emplace_back("newton", "one linearised Newton step per step, Jacobian at (t, y_n)");
     return s;
   }
-  s.emplace_back("newton_tol", format_g(options_.newton_tol));
-  s.emplace_back("newton",
-                 "simplified Newton from z = 0, Jacobian at the start of the step; re-setup when "
-                 "theta > " +
-                     format_g(max_contraction) + " or after " +
-                     std::to_string(iterations_per_setup) + " iterations; at most " +
-                     std::to_string(max_newton_iterations) + " iterations");
+  s.emplace_back("newton_tol", format_g(newton_options_.tol));
+  s.emplace_back("newton_max_iterations", std::to_string(newton_options_.max_iterations));
+  s.emplace_back("newton_iterations_per_setup",
+                 std::to_string(newton_options_.iterations_per_setup));
+  s.emplace_back("newton_max_contraction", format_g(newton_options_.max_contraction));
+  s.emplace_back("newton", "simplified Newton from z = 0, Jacobian at the start of the step");
   return s;
 }
 
@@ -112,7 +111,7 @@ void NewtonStepper::linear_solve(Real gamma, Real y_norm) {
   // Newton tolerance: A = I - gamma J has ||A^{-1}|| <= 1 for the damped spring systems it
   // serves, so the error of dz is below that too, and Newton's test is not disturbed. Direct
   // solvers ignore the tolerance.
-  const Real tol = std::max(0.1 * options_.newton_tol * (1 + y_norm), 1e-12 * r_.norm());
+  const Real tol = std::max(0.1 * newton_options_.tol * (1 + y_norm), 1e-12 * r_.norm());
   newton_->solve(r_, dz_, gamma, tol);
 }
 
@@ -124,7 +123,7 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
   Real previous = 0;    // scale |dz|_inf of the previous iteration (0: none yet)
   Real correction = 0;  // scale |dz|_inf of this iteration
   Real y_norm = y.lpNorm<Eigen::Infinity>();
-  for (int k = 1; k <= max_newton_iterations; ++k) {
+  for (int k = 1; k <= newton_options_.max_iterations; ++k) {
     y_stage_ = y + z_;
     sys.rhs(t_f, y_stage_, f_);
     ++rhs_evals_;
@@ -139,11 +138,12 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
       throw SolverError(std::string(name()) + ": Newton iterate is not finite at t = " +
                         format_g(t) + " (h = " + format_g(h) + ")");
     const Real size = 1 + y_norm;
-    if (correction <= options_.newton_tol * size) return;
+    if (correction <= newton_options_.tol * size) return;
     const Real theta = previous > 0 ? correction / previous : 0;
     // At the round-off floor the corrections stop contracting: what is left is noise.
-    if (theta > max_contraction && correction <= roundoff_ulps * eps * size) return;
-    if (theta > max_contraction || on_matrix >= iterations_per_setup) {
+    if (theta > newton_options_.max_contraction && correction <= roundoff_ulps * eps * size) return;
+    if (theta > newton_options_.max_contraction ||
+        on_matrix >= newton_options_.iterations_per_setup) {
       y_stage_ = y + z_;
       setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate
       on_matrix = 0;
@@ -152,8 +152,8 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
   }
   throw SolverError(std::string(name()) + ": Newton did not converge at t = " + format_g(t) +
                     ", |dy| = " + format_g(correction) + " after " +
-                    std::to_string(max_newton_iterations) + " iterations (h = " + format_g(h) +
-                    ", newton_tol = " + format_g(options_.newton_tol) + ")");
+                    std::to_string(newton_options_.max_iterations) + " iterations (h = " +
+                    format_g(h) + ", newton.tol = " + format_g(newton_options_.tol) + ")");
 }
 
 // ------------------------------------------------------------------------------- the methods

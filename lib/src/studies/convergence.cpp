@@ -87,7 +87,7 @@ bool ConvergenceOptions::is_valid(std::string* why) const {
 std::vector<std::string> fixed_step_method_names() {
   std::vector<std::string> names;
   for (const auto& m : methods())
-    if (m.provider == "ordo" && !m.adaptive) names.push_back(m.name);
+    if (m.provider == Provider::ordo && !m.adaptive) names.push_back(m.name);
   return names;
 }
 
@@ -348,21 +348,9 @@ void Study::check_inputs() {
         "--norm max-times: not with --reference richardson (it extrapolates t_end only)");
 
   bool any_fixed = false, any_adaptive = false;
-  for (const auto& name : options_.methods) {
-    const MethodInfo* info = nullptr;
-    for (const auto& m : methods())
-      if (m.name == name) info = &m;
-    if (!info) {
-      std::string known;
-      for (const auto& m : methods()) known += (known.empty() ? "" : ", ") + m.name;
-      throw InputError("--methods: unknown method '" + name + "' (known: " + known + ")");
-    }
-    if (info->needs_second_order && !problem_.system->is_second_order())
-      throw InputError("--methods: " + name + " needs a second-order system x'' = a(t, x, v); " +
-                       problem_.name + " is not one");
-    if (info->needs_split && !problem_.system->has_split())
-      throw InputError("--methods: " + name + " needs an explicit/implicit split of f; " +
-                       problem_.name + " has none");
+  for (const MethodInfo* info :
+       study_methods(options_.methods, *problem_.system, options_.method_options)) {
+    const std::string& name = info->name;
     (info->adaptive ? any_adaptive : any_fixed) = true;
     if (info->adaptive && options_.error == ErrorKind::local)
       throw InputError("--error local: " + name +
@@ -508,7 +496,7 @@ Vector Study::local_start_state(const Run& run) const {
   // No reference: the method's own solution with the finest step (any smooth state will do for
   // a one-step error).
   if (local_start_ == problem_.t0) return problem_.y0;
-  IntegratorOptions o;
+  IntegratorOptions o = options_for(*infos_[run.method], options_.method_options);
   o.h = steps_.back();
   const auto integrator = make_integrator(infos_[run.method]->name, o);
   integrator->init(*problem_.system, problem_.t0, problem_.y0);
@@ -522,7 +510,7 @@ RunOutput Study::execute_local(const Run& run) const {
   const std::string& name = infos_[run.method]->name;
   const Vector y_s = local_start_state(run);
   const Real t1 = local_start_ + run.h;
-  IntegratorOptions o;
+  IntegratorOptions o = options_for(*infos_[run.method], options_.method_options);
   o.h = run.h;
   const auto integrator = make_integrator(name, o);
   integrator->init(*problem_.system, local_start_, y_s);
@@ -559,7 +547,7 @@ RunOutput Study::execute_global(const Run& run) const {
   RunOutput out;
   ConvergencePoint& p = out.point;
   const MethodInfo& info = *infos_[run.method];
-  IntegratorOptions o;
+  IntegratorOptions o = options_for(info, options_.method_options);
   if (run.adaptive) {
     o.rtol = run.rtol;
     o.atol = options_.atol_ratio * run.rtol;
@@ -704,7 +692,7 @@ void Study::assess(MethodConvergence& m) {
   }
   const MethodInfo& info = method_info(m.method);
   // SUNDIALS' own controllers vary the order: their mean-step slope is reported, not judged.
-  const bool sundials_adaptive = m.adaptive && info.provider != "ordo";
+  const bool sundials_adaptive = m.adaptive && info.provider != Provider::ordo;
   const OrderFit fit =
       fit_order(h, e, pre, machine_floor_, reference_floor_, scale_, !sundials_adaptive);
   for (std::size_t i = 0; i < m.points.size(); ++i) {

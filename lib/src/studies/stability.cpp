@@ -15,7 +15,6 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/scenes/mass_spring.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 
 namespace ordo {
 namespace {
@@ -228,13 +227,14 @@ TrialRun run_trial(const Problem& problem, const std::string& method,
 
 MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
                             const StabilityCriterion& criterion, Real t_end,
-                            const MeasureOptions& options, Real h_start) {
+                            const MeasureOptions& options, Real h_start,
+                            const IntegratorOptions& method_options) {
   MeasuredLimit m;
   const Real span = t_end - problem.t0;
   const Real h_min = span / static_cast<Real>(std::max<std::int64_t>(1, options.max_steps));
   auto stable = [&](Real h) {
     ++m.runs;
-    IntegratorOptions o;
+    IntegratorOptions o = method_options;
     o.h = h;
     return run_trial(problem, method, o, criterion, t_end).stable;
   };
@@ -273,22 +273,11 @@ MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
   return m;
 }
 
-void check_methods(const Problem& problem, const std::vector<std::string>& methods) {
-  if (methods.empty()) throw InputError("no method given");
-  for (const auto& name : methods) {
-    const MethodInfo& info = method_info(name);
-    if (info.needs_second_order && !problem.system->is_second_order())
-      throw InputError(info.name + " needs a second-order system x'' = a(t, x, v); " +
-                       problem.name + " is not one");
-    if (info.needs_split && !problem.system->has_split())
-      throw InputError(info.name + " needs an explicit/implicit split of f; " + problem.name +
-                       " has none");
-  }
-}
-
 ProblemStability study_stability(const Problem& problem, const std::vector<std::string>& methods,
                                  const StabilityOptions& options) {
-  check_methods(problem, methods);
+  if (methods.empty()) throw OptionError("methods", "no method given");
+  const std::vector<const MethodInfo*> infos =
+      study_methods(methods, *problem.system, options.method_options);
   ProblemStability out;
   out.params = problem.params;
   out.t_end = options.t_end.value_or(problem.t_end);
@@ -297,24 +286,25 @@ ProblemStability study_stability(const Problem& problem, const std::vector<std::
               static_cast<Real>(std::max<std::int64_t>(1, options.measure.max_steps));
   out.criterion = make_criterion(problem, options.growth, out.t_end);
   out.spectrum = estimate_spectrum(*problem.system, problem.t0, problem.y0, options.spectrum);
-  for (const auto& name : methods) {
-    const MethodInfo& info = method_info(name);
+  for (const MethodInfo* entry : infos) {
+    const MethodInfo& info = *entry;
+    const IntegratorOptions method_options = options_for(info, options.method_options);
     MethodStability r;
     r.method = info.name;
     r.adaptive = info.adaptive;
-    if (!info.adaptive && info.provider == "ordo") {
-      const std::unique_ptr<Stepper> stepper = make_stepper(info.name);
+    if (!info.adaptive && info.provider == Provider::ordo) {
+      const std::unique_ptr<Stepper> stepper = make_stepper(info.name, method_options);
       const PredictedLimit p = predict_h_max(*stepper, out.spectrum);
       r.predicted_h_max = p.h_max;
       r.unstable_for_every_h = p.unstable_for_every_h;
       const MeasuredLimit m = measure_h_max(problem, info.name, out.criterion, out.t_end,
-                                            options.measure, p.h_max.value_or(0));
+                                            options.measure, p.h_max.value_or(0), method_options);
       r.measured_h_max = m.h_max;
       r.measured_capped = m.capped;
       r.runs = m.runs;
       if (r.measured_h_max && r.predicted_h_max) r.ratio = *r.measured_h_max / *r.predicted_h_max;
     } else {
-      r.work = run_trial(problem, info.name, options.adaptive, out.criterion, out.t_end);
+      r.work = run_trial(problem, info.name, method_options, out.criterion, out.t_end);
       r.runs = 1;
     }
     out.methods.push_back(std::move(r));

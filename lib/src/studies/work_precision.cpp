@@ -18,7 +18,6 @@
 
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
-#include "ordo/steppers/stepper_registry.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -233,7 +232,7 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
                                                           const Integrator& integrator,
                                                           const WorkPrecisionOptions& wp) {
   std::vector<std::pair<std::string, std::string>> s;
-  s.emplace_back("provider", info.provider);
+  s.emplace_back("provider", std::string(to_string(info.provider)));
   s.emplace_back("kind", std::string(to_string(info.kind)));
   s.emplace_back("order", std::to_string(info.order));
   if (!info.adaptive) {
@@ -246,7 +245,7 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
     if (key == "rtol" || key == "atol" || key == "h" || key == "method") continue;
     s.emplace_back(key, value);
   }
-  if (info.adaptive && info.provider == "ordo")
+  if (info.adaptive && info.provider == Provider::ordo)
     s.emplace_back("controller", "ordo's step doubling: " + info.description);
   return s;
 }
@@ -430,30 +429,11 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
     throw InputError("--reference: no reference file given");
 
   std::vector<std::vector<Setting>> plan;
-  bool linsol_used = false, max_order_used = false;
-  for (const auto& name : options.methods) {
-    const MethodInfo* info = nullptr;
-    try {
-      info = &method_info(name);
-    } catch (const InputError& e) {
-      throw InputError(std::string("--methods: ") + e.what());
-    }
-    if (info->needs_second_order && !problem.system->is_second_order())
-      throw InputError("--methods: " + name + " needs a second-order system x'' = a(t, x, v); " +
-                       problem.name + " is not one");
-    if (info->needs_split && !problem.system->has_split())
-      throw InputError("--methods: " + name + " needs an explicit/implicit split of f; " +
-                       problem.name + " has none");
-    IntegratorOptions base;
+  for (const MethodInfo* info :
+       study_methods(options.methods, *problem.system, options.method_options)) {
+    const std::string& name = info->name;
+    IntegratorOptions base = options_for(*info, options.method_options);
     base.max_steps = options.max_steps;
-    if (!info->linsols.empty()) {
-      base.linsol = options.linsol;
-      linsol_used = true;
-    }
-    if (takes_max_order(*info)) {
-      base.max_order = options.max_order;
-      max_order_used = true;
-    }
     std::vector<Setting> settings;
     if (info->adaptive) {
       std::vector<Real> tols =
@@ -486,18 +466,14 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
       const auto probe = make_integrator(name, settings.front().options);
       probe->init(*problem.system, problem.t0, problem.y0);
       m.settings = describe(*info, *probe, options);
+    } catch (const OptionError&) {
+      throw;  // names its field already
     } catch (const InputError& e) {
-      const std::string what = e.what();
-      if (what.rfind("--", 0) == 0) throw;  // names its flag already
-      throw InputError(std::string(options.linsol.empty() ? "--methods: " : "--linsol: ") + what);
+      throw OptionError("methods", e.what());
     }
     result.methods.push_back(std::move(m));
     plan.push_back(std::move(settings));
   }
-  if (!options.linsol.empty() && !linsol_used)
-    throw InputError("--linsol: none of the methods in --methods uses a linear solver");
-  if (options.max_order != 0 && !max_order_used)
-    throw InputError("--max-order: none of the methods in --methods is cvode-bdf or cvode-adams");
 
   // 2. The reference, once, outside every timed region.
   ReferenceSolution reference;

@@ -150,13 +150,13 @@ auto find_table(const Entries& entries, std::string_view name, std::string_view 
   if (it != std::end(entries)) {
     const ButcherTablePtr table = load(it->id);
     if (table && table->d != nullptr) return it->id;
-    throw InputError("--table " + std::string(name) + ": has no embedded method, which " +
-                     std::string(method) + "'s adaptive steps need");
+    throw OptionError("table", std::string(name) + " has no embedded method, which " +
+                                   std::string(method) + "'s adaptive steps need");
   }
   std::string valid;
   for (const auto& n : usable_names(entries)) valid += (valid.empty() ? "" : ", ") + n;
-  throw InputError("--table " + std::string(name) + ": unknown " + std::string(kind) +
-                   " table for " + std::string(method) + " (valid: " + valid + ")");
+  throw OptionError("table", "unknown " + std::string(kind) + " table '" + std::string(name) +
+                                 "' for " + std::string(method) + " (valid: " + valid + ")");
 }
 
 }  // namespace
@@ -222,10 +222,10 @@ struct ArkodeIntegrator::Impl {
   }
   /// ARKStepSetLinearSolutionScaling applies (and is on) with a matrix-based solver; ordo's
   /// reduced-klu scales likewise.
-  static bool solution_scaling(sd::Linsol kind) {
+  static bool solution_scaling(LinearSolver kind) {
     return arkode_settings.linear_solution_scaling &&
-           (kind == sd::Linsol::dense || kind == sd::Linsol::band || kind == sd::Linsol::klu ||
-            kind == sd::Linsol::reduced_klu);
+           (kind == LinearSolver::dense || kind == LinearSolver::band ||
+            kind == LinearSolver::klu || kind == LinearSolver::reduced_klu);
   }
 };
 
@@ -234,10 +234,8 @@ ArkodeIntegrator::ArkodeIntegrator(ArkodeMethod method, const IntegratorOptions&
   Impl& m = *impl_;
   switch (method) {
     case ArkodeMethod::erk:
-      if (!options.linsol.empty()) {
-        throw InputError("--linsol " + options.linsol +
-                         ": arkode-erk is explicit and takes no linear solver");
-      }
+      if (options.linsol != LinearSolver::automatic)
+        throw OptionError("linsol", "arkode-erk is explicit and takes no linear solver");
       m.table = options.table.empty() ? std::string(default_erk_table) : options.table;
       m.erk_id = find_table(sd::erk_tables, m.table, "explicit", m.name);
       m.reset_before_each_step = sd::hit_by_erkstep_fsal_bug(load(m.erk_id).get());
@@ -248,15 +246,13 @@ ArkodeIntegrator::ArkodeIntegrator(ArkodeMethod method, const IntegratorOptions&
       break;
     case ArkodeMethod::imex:
       if (!options.table.empty()) {
-        throw InputError("--table " + options.table +
-                         ": arkode-imex uses the ARK4(3)6L pair and takes no table");
+        throw OptionError("table", "arkode-imex uses the ARK4(3)6L pair and takes no table");
       }
       m.table = imex_tables;
       m.erk_id = imex_explicit_table;
       m.dirk_id = imex_implicit_table;
       break;
   }
-  if (method != ArkodeMethod::erk) sd::validate_linsol_name(options.linsol, m.name);
 }
 
 ArkodeIntegrator::~ArkodeIntegrator() = default;
@@ -276,8 +272,8 @@ void ArkodeIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
     throw InputError("arkode-imex needs a system with an explicit/implicit split; system " +
                      std::string(sys.name()) + " has none");
   }
-  sd::Linsol linsol = sd::Linsol::dense;
-  if (!m.is_erk()) linsol = sd::resolve_linsol(m.options.linsol, sys, m.name);
+  LinearSolver linsol = LinearSolver::dense;
+  if (!m.is_erk()) linsol = resolve_linear_solver(m.options.linsol, sys);
 
   // Tear down in dependency order, then build afresh: a re-init gives the same run as a first init.
   m.mem.reset();
@@ -385,8 +381,7 @@ void ArkodeIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
 
     // ARKODE scales direct solutions for a changed gamma; reduced-klu does too.
     m.bridge.linear.create(linsol, sys, imex ? sd::JacobianOf::f_implicit : sd::JacobianOf::f,
-                           m.y_nv.get(), m.context, m.name, parse_klu_ordering(m.options.ordering),
-                           true);
+                           m.y_nv.get(), m.context, m.name, m.options.klu_ordering(), true);
     m.check_ls(ARKStepSetLinearSolver(mem, m.bridge.linear.solver(), m.bridge.linear.matrix()),
                "ARKStepSetLinearSolver");
     if (m.bridge.linear.analytic()) {
@@ -448,9 +443,8 @@ const Vector& ArkodeIntegrator::state() const { return impl_->y; }
 
 std::string_view ArkodeIntegrator::table() const { return impl_->table; }
 
-std::string_view ArkodeIntegrator::linsol() const {
-  return impl_->mem && !impl_->is_erk() ? sd::to_string(impl_->bridge.linear.kind())
-                                        : std::string_view();
+LinearSolver ArkodeIntegrator::linsol() const {
+  return impl_->mem && !impl_->is_erk() ? impl_->bridge.linear.kind() : LinearSolver::automatic;
 }
 
 std::vector<std::pair<std::string, std::string>> ArkodeIntegrator::settings() const {
@@ -510,10 +504,10 @@ std::vector<std::pair<std::string, std::string>> ArkodeIntegrator::settings() co
   add("jac_eval_frequency", setting_text(a.jac_eval_frequency));
   add("eps_lin", setting_text(a.eps_lin));
   if (!initialized) {
-    sd::append_requested_linear_solver_settings(s, m.options.linsol, m.options.ordering);
+    sd::append_requested_linear_solver_settings(s, m.options.linsol, m.options.klu_ordering());
     return s;
   }
-  const sd::Linsol kind = m.bridge.linear.kind();
+  const LinearSolver kind = m.bridge.linear.kind();
   m.bridge.linear.append_settings(s, Impl::solution_scaling(kind));
   return s;
 }

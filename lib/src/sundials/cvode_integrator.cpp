@@ -130,20 +130,17 @@ struct CvodeIntegrator::Impl {
     return options.max_order > 0 ? std::min(options.max_order, largest) : largest;
   }
   /// CVodeSetLinearSolutionScaling applies (and is on) for BDF with a matrix-based solver.
-  bool solution_scaling(sd::Linsol kind) const {
+  bool solution_scaling(LinearSolver kind) const {
     return cvode_settings.linear_solution_scaling && method == CvodeMethod::bdf &&
-           (kind == sd::Linsol::dense || kind == sd::Linsol::band || kind == sd::Linsol::klu ||
-            kind == sd::Linsol::reduced_klu);
+           (kind == LinearSolver::dense || kind == LinearSolver::band ||
+            kind == LinearSolver::klu || kind == LinearSolver::reduced_klu);
   }
 };
 
 CvodeIntegrator::CvodeIntegrator(CvodeMethod method, const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>(method, options)) {
-  if (!options.table.empty()) {
-    throw InputError("--table " + options.table + ": " + std::string(impl_->name) +
-                     " has no Butcher tables");
-  }
-  sd::validate_linsol_name(options.linsol, impl_->name);
+  if (!options.table.empty())
+    throw OptionError("table", std::string(impl_->name) + " has no Butcher tables");
 }
 
 CvodeIntegrator::~CvodeIntegrator() = default;
@@ -159,7 +156,7 @@ void CvodeIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
                      ", system " + std::string(sys.name()) + " has size " +
                      std::to_string(sys.size()));
   }
-  const sd::Linsol linsol = sd::resolve_linsol(m.options.linsol, sys, m.name);
+  const LinearSolver linsol = resolve_linear_solver(m.options.linsol, sys);
 
   // Tear down in dependency order, then build afresh: a re-init gives the same run as a first init.
   m.mem.reset();
@@ -214,7 +211,7 @@ void CvodeIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
 
     // SUNDIALS scales direct solutions for a changed gamma with BDF only; reduced-klu does too.
     m.bridge.linear.create(linsol, sys, sd::JacobianOf::f, m.y_nv.get(), m.context, m.name,
-                           parse_klu_ordering(m.options.ordering), m.method == CvodeMethod::bdf);
+                           m.options.klu_ordering(), m.method == CvodeMethod::bdf);
     m.check_ls(CVodeSetLinearSolver(mem, m.bridge.linear.solver(), m.bridge.linear.matrix()),
                "CVodeSetLinearSolver");
     if (m.bridge.linear.analytic()) {
@@ -267,8 +264,8 @@ Real CvodeIntegrator::time() const { return impl_->t; }
 
 const Vector& CvodeIntegrator::state() const { return impl_->y; }
 
-std::string_view CvodeIntegrator::linsol() const {
-  return impl_->mem ? sd::to_string(impl_->bridge.linear.kind()) : std::string_view();
+LinearSolver CvodeIntegrator::linsol() const {
+  return impl_->mem ? impl_->bridge.linear.kind() : LinearSolver::automatic;
 }
 
 std::vector<std::pair<std::string, std::string>> CvodeIntegrator::settings() const {
@@ -315,10 +312,10 @@ std::vector<std::pair<std::string, std::string>> CvodeIntegrator::settings() con
   add("delta_gamma_max_bad_jac", setting_text(c.delta_gamma_max_bad_jac));
   add("eps_lin", setting_text(c.eps_lin));
   if (!initialized) {
-    sd::append_requested_linear_solver_settings(s, m.options.linsol, m.options.ordering);
+    sd::append_requested_linear_solver_settings(s, m.options.linsol, m.options.klu_ordering());
     return s;
   }
-  const sd::Linsol kind = m.bridge.linear.kind();
+  const LinearSolver kind = m.bridge.linear.kind();
   m.bridge.linear.append_settings(s, m.solution_scaling(kind));
   return s;
 }
@@ -340,6 +337,9 @@ IntegrationStats CvodeIntegrator::stats() const {
   return s;
 }
 
-std::vector<std::string> sundials_linsol_names() { return sd::linsol_names(); }
+std::vector<LinearSolver> sundials_linear_solvers() {
+  return {LinearSolver::dense, LinearSolver::band,        LinearSolver::klu,
+          LinearSolver::gmres, LinearSolver::reduced_klu, LinearSolver::reduced_cg};
+}
 
 }  // namespace ordo

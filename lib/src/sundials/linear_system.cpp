@@ -26,9 +26,6 @@
 namespace ordo::sundials_detail {
 namespace {
 
-constexpr std::array<std::string_view, 6> linsol_ids = {"dense", "band",        "klu",
-                                                        "gmres", "reduced-klu", "reduced-cg"};
-
 /// SUNLinSol_KLUSetOrdering's codes: 0 AMD, 1 COLAMD (SUNDIALS' default). AMD gives about half
 /// the fill and 3x faster factorisations on ordo's cloth Jacobians (docs/performance.md).
 int klu_ordering_code(KluOrdering ordering) { return ordering == KluOrdering::amd ? 0 : 1; }
@@ -36,55 +33,16 @@ int klu_ordering_code(KluOrdering ordering) { return ordering == KluOrdering::am
 /// SPGMR's Krylov dimension: SUNDIALS 6.4's default, set explicitly.
 constexpr int gmres_krylov_dimension = 5;
 
-std::string joined_linsol_names() {
-  std::string s;
-  for (auto id : linsol_ids) {
-    if (!s.empty()) s += ", ";
-    s += id;
-  }
-  return s;
-}
-
 }  // namespace
 
-std::string_view to_string(Linsol kind) { return linsol_ids[static_cast<std::size_t>(kind)]; }
+bool is_iterative(LinearSolver kind) { return kind == LinearSolver::gmres || is_reduced(kind); }
 
-std::vector<std::string> linsol_names() { return {linsol_ids.begin(), linsol_ids.end()}; }
-
-void validate_linsol_name(std::string_view name, std::string_view method) {
-  if (name.empty()) return;
-  if (std::find(linsol_ids.begin(), linsol_ids.end(), name) == linsol_ids.end()) {
-    throw InputError("--linsol " + std::string(name) + ": unknown linear solver for " +
-                     std::string(method) + " (valid: " + joined_linsol_names() + ")");
-  }
-}
-
-Linsol resolve_linsol(std::string_view name, const OdeSystem& sys, std::string_view method) {
-  validate_linsol_name(name, method);
-  if (name.empty()) {
-    if (sys.is_second_order() && (sys.has_acceleration_jacobian() || sys.has_jacobian()))
-      return Linsol::reduced_klu;
-    return sys.has_jacobian() ? Linsol::klu : Linsol::dense;
-  }
-  const auto kind = static_cast<Linsol>(std::find(linsol_ids.begin(), linsol_ids.end(), name) -
-                                        linsol_ids.begin());
-  if (kind == Linsol::klu && !sys.has_jacobian()) {
-    throw InputError("--linsol klu needs an analytic Jacobian; system " + std::string(sys.name()) +
-                     " has none");
-  }
-  if (kind == Linsol::reduced_klu || kind == Linsol::reduced_cg) parse_newton_linsol(name, sys);
-  return kind;
-}
-
-bool is_iterative(Linsol kind) {
-  return kind == Linsol::gmres || kind == Linsol::reduced_klu || kind == Linsol::reduced_cg;
-}
-
-void append_requested_linear_solver_settings(Settings& s, const std::string& linsol,
-                                             const std::string& ordering) {
-  s.emplace_back("linsol", linsol.empty() ? "default" : linsol);
-  if (linsol.empty() || linsol == "klu" || linsol == "reduced-klu")
-    s.emplace_back("klu_ordering", ordering.empty() ? "amd" : ordering);
+void append_requested_linear_solver_settings(Settings& s, LinearSolver linsol,
+                                             KluOrdering ordering) {
+  s.emplace_back("linsol", std::string(to_string(linsol)));
+  if (linsol == LinearSolver::automatic || linsol == LinearSolver::klu ||
+      linsol == LinearSolver::reduced_klu)
+    s.emplace_back("klu_ordering", std::string(to_string(ordering)));
 }
 
 void LinearSystem::append_settings(Settings& s, bool solution_scaling) const {
@@ -92,9 +50,9 @@ void LinearSystem::append_settings(Settings& s, bool solution_scaling) const {
     s.emplace_back(std::move(key), std::move(value));
   };
   add("linsol", std::string(to_string(kind_)));
-  if (kind_ == Linsol::klu || kind_ == Linsol::reduced_klu)
+  if (kind_ == LinearSolver::klu || kind_ == LinearSolver::reduced_klu)
     add("klu_ordering", std::string(to_string(ordering_)));
-  if (kind_ == Linsol::gmres) {
+  if (kind_ == LinearSolver::gmres) {
     add("jacobian", "difference-quotient jacobian-vector products");
     add("gmres_max_krylov_dim", std::to_string(gmres_krylov_dimension));
     add("gmres_gram_schmidt", "modified");
@@ -118,7 +76,7 @@ void LinearSystem::reset() noexcept {
   newton_.reset();
 }
 
-void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N_Vector y,
+void LinearSystem::create(LinearSolver kind, const OdeSystem& sys, JacobianOf which, N_Vector y,
                           SUNContext ctx, std::string_view method, KluOrdering ordering,
                           bool scale_for_gamma) {
   reset();
@@ -127,28 +85,28 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
   which_ = which;
   ordering_ = ordering;
   const auto n = static_cast<sunindextype>(sys.size());
-  if (kind == Linsol::reduced_klu || kind == Linsol::reduced_cg) {
+  if (kind == LinearSolver::reduced_klu || kind == LinearSolver::reduced_cg) {
     analytic_ = false;  // ordo evaluates K and C itself, in reduced_setup()
     jac_ = SparseMatrix();
     nnz_ = 0;
     newton_ = std::make_unique<NewtonSystem>(
-        sys, kind == Linsol::reduced_klu ? NewtonLinsol::reduced_klu : NewtonLinsol::reduced_cg,
-        which == JacobianOf::f ? JacobianPart::full : JacobianPart::implicit_part, ordering);
-    scale_for_gamma_ = scale_for_gamma && kind == Linsol::reduced_klu;
+        sys, kind, which == JacobianOf::f ? JacobianPart::full : JacobianPart::implicit_part,
+        ordering);
+    scale_for_gamma_ = scale_for_gamma && kind == LinearSolver::reduced_klu;
     last_iterations_ = 0;
     weights_.resize(sys.size());
     solver_ = make_shell_linear_solver(ctx, &last_iterations_);
     return;
   }
   const bool has_jac = sys.has_jacobian();
-  analytic_ = has_jac && kind != Linsol::gmres;
+  analytic_ = has_jac && kind != LinearSolver::gmres;
 
   jac_ = SparseMatrix();
   nnz_ = 0;
   colptr_.clear();
   rowind_.clear();
   slot_.clear();
-  if (has_jac && kind != Linsol::gmres) {
+  if (has_jac && kind != LinearSolver::gmres) {
     sys.jacobian_pattern(jac_);
     jac_.makeCompressed();  // a no-op for a pattern that follows the contract
     if (jac_.rows() != sys.size() || jac_.cols() != sys.size()) {
@@ -160,13 +118,13 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
   }
 
   switch (kind) {
-    case Linsol::dense:
+    case LinearSolver::dense:
       matrix_.reset(SUNDenseMatrix(n, n, ctx));
       check_created(matrix_.get(), "SUNDenseMatrix", method);
       solver_.reset(SUNLinSol_Dense(y, matrix_.get(), ctx));
       check_created(solver_.get(), "SUNLinSol_Dense", method);
       break;
-    case Linsol::band: {
+    case LinearSolver::band: {
       sunindextype mu = n > 0 ? n - 1 : 0;
       sunindextype ml = mu;
       if (has_jac) {  // bandwidths of the pattern
@@ -187,7 +145,7 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
       check_created(solver_.get(), "SUNLinSol_Band", method);
       break;
     }
-    case Linsol::klu: {
+    case LinearSolver::klu: {
       build_klu_pattern();
       matrix_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(colptr_.back(), 1), CSC_MAT, ctx));
       check_created(matrix_.get(), "SUNSparseMatrix", method);
@@ -198,7 +156,7 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
             "SUNLinSol_KLUSetOrdering", method, plain_flag_name, no_messages);
       break;
     }
-    case Linsol::gmres: {
+    case LinearSolver::gmres: {
       // SUNDIALS 6.4's defaults, set explicitly: Krylov dimension 5, modified Gram-Schmidt, no
       // restarts, no preconditioner.
       solver_.reset(SUNLinSol_SPGMR(y, SUN_PREC_NONE, gmres_krylov_dimension, ctx));
@@ -210,8 +168,9 @@ void LinearSystem::create(Linsol kind, const OdeSystem& sys, JacobianOf which, N
             method, plain_flag_name, no_messages);
       break;
     }
-    case Linsol::reduced_klu:
-    case Linsol::reduced_cg:
+    case LinearSolver::automatic:  // resolved before create()
+    case LinearSolver::reduced_klu:
+    case LinearSolver::reduced_cg:
       break;  // built above
   }
 }
@@ -245,28 +204,29 @@ int LinearSystem::reduced_solve(N_Vector r, N_Vector z, Real gamma, Real tol) {
 
 void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
   switch (kind_) {
-    case Linsol::dense:
+    case LinearSolver::dense:
       s.factorizations = setups;
       if (matrix_) s.matrix_nonzeros = SM_ROWS_D(matrix_.get()) * SM_COLUMNS_D(matrix_.get());
       break;
-    case Linsol::band:
+    case LinearSolver::band:
       s.factorizations = setups;
       if (matrix_) {
         s.matrix_nonzeros = SM_COLUMNS_B(matrix_.get()) *
                             (SM_UBAND_B(matrix_.get()) + SM_LBAND_B(matrix_.get()) + 1);
       }
       break;
-    case Linsol::klu: {
+    case LinearSolver::klu: {
       s.factorizations = setups;
       s.matrix_nonzeros = colptr_.empty() ? 0 : colptr_.back();
       const auto* numeric = solver_ ? SUNLinSol_KLUGetNumeric(solver_.get()) : nullptr;
       if (numeric != nullptr) s.factor_nonzeros = numeric->lnz + numeric->unz + numeric->nzoff;
       break;
     }
-    case Linsol::gmres:
+    case LinearSolver::automatic:
+    case LinearSolver::gmres:
       break;
-    case Linsol::reduced_klu:
-    case Linsol::reduced_cg: {
+    case LinearSolver::reduced_klu:
+    case LinearSolver::reduced_cg: {
       const NewtonStats& ns = newton_->stats();
       s.jac_evals = ns.jac_evals;
       s.factorizations = ns.factorizations;
@@ -328,21 +288,21 @@ void LinearSystem::fill(Real t, N_Vector y, SUNMatrix A) {
   const auto* inner = jac_.innerIndexPtr();
   const Real* values = jac_.valuePtr();
   switch (kind_) {
-    case Linsol::dense:
+    case LinearSolver::dense:
       SUNMatZero(A);
       for (Index j = 0; j < n; ++j) {
         Real* column = SM_COLUMN_D(A, j);
         for (auto k = outer[j]; k < outer[j + 1]; ++k) column[inner[k]] = values[k];
       }
       break;
-    case Linsol::band:
+    case LinearSolver::band:
       SUNMatZero(A);
       for (Index j = 0; j < n; ++j) {
         Real* column = SM_COLUMN_B(A, j);  // points at the diagonal entry of column j
         for (auto k = outer[j]; k < outer[j + 1]; ++k) column[inner[k] - j] = values[k];
       }
       break;
-    case Linsol::klu: {
+    case LinearSolver::klu: {
       const sunindextype nnz = colptr_.back();
       if (SM_NNZ_S(A) < nnz && SUNSparseMatrix_Reallocate(A, nnz) != 0) {
         throw SolverError("SUNSparseMatrix_Reallocate failed");
@@ -358,9 +318,10 @@ void LinearSystem::fill(Real t, N_Vector y, SUNMatrix A) {
       }
       break;
     }
-    case Linsol::gmres:
-    case Linsol::reduced_klu:
-    case Linsol::reduced_cg:
+    case LinearSolver::automatic:
+    case LinearSolver::gmres:
+    case LinearSolver::reduced_klu:
+    case LinearSolver::reduced_cg:
       break;  // no SUNMatrix: never called
   }
 }

@@ -14,6 +14,23 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// @brief Bad value of a library option, naming the option's field ("linsol", "newton.tol",
+/// "reference.rtol"). what() is "<field>: <message>"; a front end that knows its own names for
+/// the fields (the CLI's flags) prints "<flag>: <message>" from field() and message() instead.
+class OptionError : public InputError {
+ public:
+  OptionError(std::string field, std::string message)
+      : InputError(field + ": " + message),
+        field_(std::move(field)),
+        message_(std::move(message)) {}
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string field_;
+  std::string message_;
+};
+
 /// A solver failed (a SUNDIALS error flag, a step budget exhausted); the tool exits with status 1.
 class SolverError : public std::runtime_error {
  public:

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The integrator interface shared by the fixed-step driver, step doubling and the SUNDIALS
-// adapters, and the options every integrator understands.
+// adapters (the options every integrator understands are in options.hpp).
 #pragma once
 
 #include <cstdint>
@@ -11,32 +11,9 @@
 
 #include "ordo/core/ode_system.hpp"
 #include "ordo/core/stats.hpp"
+#include "ordo/integrate/options.hpp"
 
 namespace ordo {
-
-/// @brief Options of every integrator. Each integrator reads the fields that apply to it.
-struct IntegratorOptions {
-  Real h = 0;        ///< fixed step size (fixed-step methods; required there)
-  Real rtol = 1e-6;  ///< relative tolerance (adaptive methods)
-  Real atol = 1e-9;  ///< absolute tolerance (adaptive methods)
-  Real h_init = 0;   ///< initial step of adaptive methods; 0 lets the method estimate it
-  Real h_max = 0;    ///< largest step of adaptive methods; 0 means unbounded
-  std::int64_t max_steps = 10'000'000;  ///< budget of accepted + failed steps per integration
-  /// Implicit methods: dense, band, klu, gmres, reduced-klu, reduced-cg ("" = the method's
-  /// default); see each method's documentation for what it accepts.
-  std::string linsol;
-  std::string ordering;  ///< KLU's ordering for klu and reduced-klu: amd, colamd ("" = amd)
-  /// Hand-written implicit methods: Newton stops when the correction's max norm is below
-  /// newton_tol * (1 + |y|_inf).
-  Real newton_tol = 1e-12;
-  std::string table;  ///< arkode-erk / arkode-dirk: an ARKODE Butcher table name ("" = default)
-  /// cvode-bdf (1..5) and cvode-adams (1..12): the largest order CVODE may use (0 = the
-  /// method's largest). BDF2 is A-stable, orders 3-5 are not stable on the whole imaginary axis.
-  int max_order = 0;
-
-  /// @return true when the options are usable; otherwise false with the reason in *why.
-  bool is_valid(std::string* why) const;
-};
 
 /// @brief Advances an ODE system in time.
 ///

@@ -12,38 +12,17 @@
 #include <vector>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/integrate/options.hpp"
 
 namespace ordo {
 
-/// How a NewtonSystem solves.
-enum class NewtonLinsol {
-  /// Sparse LU (KLU) of the full n x n matrix I - gamma J (any system with a Jacobian).
-  klu,
-  /// Second-order systems: sparse LU (KLU) of the reduced matrix A = I - gamma C - gamma^2 K.
-  reduced_klu,
-  /// Second-order systems: conjugate gradients on M A (symmetric for forces from a potential
-  /// and a dissipation function), block-Jacobi (3x3) preconditioned; a direct solve of A where
-  /// CG does not converge (counted in NewtonStats::cg_fallbacks).
-  reduced_cg
-};
-
-/// "klu", "reduced-klu", "reduced-cg".
-std::string_view to_string(NewtonLinsol kind);
-/// @brief The solver of a --linsol name.
-/// @throws InputError for any other name, or for a reduced solver on a system without
-///         second-order structure or without an analytic Jacobian.
-NewtonLinsol parse_newton_linsol(std::string_view name, const OdeSystem& sys);
-/// True for "reduced-klu" and "reduced-cg".
-bool is_reduced_linsol(std::string_view name);
-
-/// KLU's fill-reducing ordering.
-enum class KluOrdering {
-  amd,  ///< AMD on A + A^T (ordo's default: measured faster on ordo's sheets, docs/performance.md)
-  colamd  ///< COLAMD on A (SUNDIALS' default)
-};
-/// @throws InputError naming --ordering unless name is "amd", "colamd" or "" (amd).
-KluOrdering parse_klu_ordering(std::string_view name);
-std::string_view to_string(KluOrdering ordering);
+/// @brief The linear solvers a NewtonSystem has: LinearSolver::klu (sparse LU of the full
+/// n x n matrix I - gamma J, any system with a Jacobian), reduced_klu (second-order systems: LU
+/// of the reduced matrix A = I - gamma C - gamma^2 K) and reduced_cg (second-order systems:
+/// conjugate gradients on M A, symmetric for forces from a potential and a dissipation function,
+/// block-Jacobi (3x3) preconditioned; a direct solve of A where CG does not converge, counted in
+/// NewtonStats::cg_fallbacks).
+bool is_newton_linear_solver(LinearSolver solver);
 
 /// Which Jacobian the Newton matrix is built from.
 enum class JacobianPart {
@@ -88,9 +67,10 @@ struct NewtonStats {
 ///   solve() throw SolverError); the caller reduces the step.
 class NewtonSystem {
  public:
-  /// @throws InputError for a system the solver cannot use (see parse_newton_linsol()), and a
+  /// @throws OptionError on "linsol" for a solver that is not is_newton_linear_solver() or that
+  ///         the system cannot use (resolve_linear_solver()); InputError for a
   ///         JacobianPart::implicit_part on a system without a split.
-  NewtonSystem(const OdeSystem& sys, NewtonLinsol kind, JacobianPart part = JacobianPart::full,
+  NewtonSystem(const OdeSystem& sys, LinearSolver kind, JacobianPart part = JacobianPart::full,
                KluOrdering ordering = KluOrdering::amd);
   ~NewtonSystem();
   NewtonSystem(const NewtonSystem&) = delete;
@@ -98,7 +78,7 @@ class NewtonSystem {
   NewtonSystem(NewtonSystem&&) noexcept;
   NewtonSystem& operator=(NewtonSystem&&) noexcept;
 
-  NewtonLinsol kind() const;
+  LinearSolver kind() const;
   KluOrdering ordering() const;
   /// Size n of the full system.
   Index size() const;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The registry of every method ordo offers, hand-written and SUNDIALS: the one list that the
-// tool, the tests and the studies enumerate.
+// The method table: every method ordo offers, hand-written and SUNDIALS, one entry each
+// (lib/src/methods/method_table.cpp). The tool, the tests and the studies all enumerate it;
+// docs/adding_a_method.md says how to add one.
 #pragma once
 
 #include <memory>
@@ -9,45 +10,91 @@
 #include <vector>
 
 #include "ordo/integrate/integrator.hpp"
+#include "ordo/steppers/stepper.hpp"
 
 namespace ordo {
 
-enum class MethodKind { explicit_method, implicit_method, imex_method };
-
-/// @brief What the registry knows of a method.
-struct MethodInfo {
-  std::string name;      ///< registry id, e.g. "rk4", "cvode-bdf"
-  std::string provider;  ///< "ordo" (hand-written) or "sundials"
-  MethodKind kind = MethodKind::explicit_method;
-  bool adaptive = false;  ///< false: fixed step (needs IntegratorOptions::h)
-  int order = 0;          ///< theoretical global order (the maximum order for variable-order)
-  bool needs_second_order = false;   ///< needs y = [x; v] structure (symplectic methods)
-  bool needs_split = false;          ///< needs f = f_E + f_I (IMEX)
-  std::vector<std::string> linsols;  ///< linear solvers it accepts (--linsol; implicit methods)
-  std::string description;
+/// Who implements a method.
+enum class Provider {
+  ordo,     ///< hand-written (a Stepper, fixed step or step doubling)
+  sundials  ///< a SUNDIALS adapter (CVODE, ARKODE)
 };
+/// "ordo" or "sundials".
+std::string_view to_string(Provider provider);
 
+enum class MethodKind { explicit_method, implicit_method, imex_method };
 /// "explicit", "implicit" or "imex".
 std::string_view to_string(MethodKind kind);
 
-/// @return true for the variable-order methods whose largest order IntegratorOptions::max_order
-/// (--max-order) may lower, from info.order: cvode-bdf and cvode-adams.
-bool takes_max_order(const MethodInfo& info);
+/// @brief What the table knows of a method. For hand-written methods order, stages, FSAL, kind
+/// and the second-order need are read off the stepper itself, so they cannot disagree with it.
+struct MethodInfo {
+  std::string name;  ///< registry id, e.g. "rk4", "cvode-bdf"
+  Provider provider = Provider::ordo;
+  MethodKind kind = MethodKind::explicit_method;
+  bool adaptive = false;  ///< false: fixed step (needs IntegratorOptions::h)
+  int order = 0;          ///< global order (the largest order for variable-order methods)
+  int stages = 0;         ///< hand-written: f evaluations per step (explicit) or stages; else 0
+  bool fsal = false;      ///< hand-written: first same as last
+  bool needs_second_order = false;    ///< needs y = [x; v] structure (symplectic methods)
+  bool needs_split = false;           ///< needs f = f_E + f_I (IMEX)
+  bool needs_jacobian = false;        ///< needs an analytic Jacobian (hand-written implicit)
+  std::vector<LinearSolver> linsols;  ///< linear solvers it accepts (implicit methods)
+  bool takes_newton = false;          ///< reads IntegratorOptions::newton
+  bool takes_table = false;           ///< reads IntegratorOptions::table (ARKODE tables)
+  bool takes_max_order = false;       ///< reads IntegratorOptions::max_order (1..order)
+  std::string description;
 
-/// Every registered method, in a stable order.
+  /// True when the method accepts solver.
+  bool accepts(LinearSolver solver) const;
+};
+
+/// Every method, in the table's order.
 const std::vector<MethodInfo>& methods();
 
 /// @brief The entry of a method.
-/// @throws InputError naming the unknown method and listing the known ones.
+/// @throws OptionError on field "method" naming the unknown method and listing the known ones.
 const MethodInfo& method_info(std::string_view name);
 
-/// @brief Creates an integrator for a registered method.
-/// @throws InputError for an unknown method or options the method cannot use (missing --dt for
-///         a fixed-step method, a linear solver it does not accept, a KLU ordering for a method
-///         or linear solver without KLU).
-/// The hand-written implicit methods (implicit-euler, implicit-euler-1, implicit-midpoint) take
-/// options.linsol, options.ordering and options.newton_tol (NewtonOptions).
+/// @brief Can the method run on sys? False with the reason in *why when the method needs
+/// second-order structure, a split or an analytic Jacobian that sys lacks.
+bool applies_to(const MethodInfo& info, const OdeSystem& sys, std::string* why = nullptr);
+
+/// @brief Checks options against the method: the values themselves (IntegratorOptions::validate)
+/// and that every field set away from its default is one the method takes.
+/// (A fixed-step method's step h is checked when its integrator is made: OptionError on "h".)
+/// @throws OptionError naming the field: "linsol" (a solver the method does not accept), "ordering"
+/// (no KLU in use), "newton.*", "table",
+///         "max_order" (a method without the option, or an order out of 1..info.order).
+void check_options(const MethodInfo& info, const IntegratorOptions& options);
+
+/// @brief The options one method of a study takes from options shared by several methods:
+/// the method-specific fields the method does not take (linsol, ordering, newton, table,
+/// max_order) are reset to their defaults; tolerances, steps and budgets are kept.
+IntegratorOptions options_for(const MethodInfo& info, const IntegratorOptions& options);
+
+/// @brief The methods of a study on one system, with the method options they share.
+/// - Each method gets options_for(info, shared), checked by check_options().
+/// - A method-specific field of shared (linsol, ordering, newton, table, max_order) set away
+///   from its default must be taken by at least one of the methods.
+/// @throws OptionError on "methods" for an unknown method or one that does not apply to sys
+///         (applies_to()); on the field for options no method takes or a method rejects.
+std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& names,
+                                             const OdeSystem& sys, const IntegratorOptions& shared);
+
+/// @brief Creates an integrator for a method of the table.
+/// @throws OptionError for an unknown method or options it cannot use (check_options()).
 std::unique_ptr<Integrator> make_integrator(std::string_view name,
                                             const IntegratorOptions& options);
+
+/// @brief A new stepper of a hand-written method (a fixed-step entry of the table).
+/// @throws OptionError on "method" for a name that is not one; OptionError from the implicit
+///         methods' constructors for bad options (they read linsol, ordering and newton).
+std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options = {});
+
+/// Names of the hand-written fixed-step explicit methods, in the table's order.
+std::vector<std::string> stepper_names();
+/// Names of the hand-written fixed-step implicit methods (NewtonStepper), in the table's order.
+std::vector<std::string> implicit_stepper_names();
 
 }  // namespace ordo

@@ -16,22 +16,14 @@
 
 namespace ordo {
 
-/// @brief What the implicit steppers need besides the system: the linear solver and the Newton
-/// tolerance (IntegratorOptions::linsol, ordering, newton_tol).
-struct NewtonOptions {
-  /// "klu", "reduced-klu", "reduced-cg", or "" for the default: reduced-klu for a second-order
-  /// system (sys.is_second_order()) with a Jacobian, klu otherwise.
-  std::string linsol;
-  std::string ordering;     ///< KLU's ordering: "amd", "colamd" or "" (amd)
-  Real newton_tol = 1e-12;  ///< Newton stops when |dy|_inf <= newton_tol (1 + |y|_inf)
-};
-
 /// @brief The Newton machinery shared by the implicit steppers: the NewtonSystem built by
 /// init(), the workspace, and the solver counters.
 ///
 /// Contract (in addition to Stepper's):
-/// - The constructor checks the options (InputError for an unknown linear solver or ordering,
-///   or a newton_tol that is not > 0): bad options fail before any system is seen.
+/// - The constructor reads options.linsol (automatic: reduced-klu for a second-order system with
+///   a Jacobian, klu otherwise), options.klu_ordering() and options.newton, and checks them
+///   (OptionError naming "linsol" for a solver other than klu, reduced-klu, reduced-cg, or the
+///   bad newton.* field): bad options fail before any system is seen.
 /// - init(sys) builds the NewtonSystem for sys (InputError when the system has no analytic
 ///   Jacobian, or a reduced solver is asked for a system without second-order structure); step()
 ///   then allocates nothing except in KLU's first factorisation (and a first CG fallback).
@@ -42,24 +34,23 @@ struct NewtonOptions {
 ///   reduce its step; the driver reports the failure).
 class NewtonStepper : public Stepper {
  public:
-  static constexpr int max_newton_iterations = 30;  ///< give up after this many iterations
-  static constexpr int iterations_per_setup = 8;    ///< re-setup after this many on one matrix
-  static constexpr Real max_contraction = 0.5;      ///< re-setup when theta exceeds this
-  static constexpr Real roundoff_ulps = 1e3;        ///< the floor: 1e3 eps (1 + |y|_inf)
+  static constexpr Real roundoff_ulps = 1e3;  ///< the floor: 1e3 eps (1 + |y|_inf)
 
-  explicit NewtonStepper(NewtonOptions options);
+  explicit NewtonStepper(const IntegratorOptions& options);
   ~NewtonStepper() override;
 
   void init(const OdeSystem& sys) override;
   /// Jacobian evaluations, setups, solves and the linear solver's counters since init().
   void linear_stats(IntegrationStats& stats) const override;
-  /// linsol (resolved after init(), else as requested or "default"), klu_ordering, newton_tol,
-  /// newton (the strategy and its limits).
+  bool is_implicit() const override { return true; }
+  /// linsol (resolved after init(), else as requested), klu_ordering, and for the iterating
+  /// methods newton_tol, newton_max_iterations, newton_iterations_per_setup,
+  /// newton_max_contraction.
   std::vector<std::pair<std::string, std::string>> settings() const override;
 
-  const NewtonOptions& options() const { return options_; }
-  /// The linear solver in use ("klu", "reduced-klu", "reduced-cg"); empty before init().
-  std::string_view linsol() const;
+  const NewtonOptions& newton_options() const { return newton_options_; }
+  /// The linear solver in use (klu, reduced_klu, reduced_cg); `automatic` before init().
+  LinearSolver linsol() const;
   /// Newton iterations since init() (equal to rhs_evals() for the Newton methods).
   std::int64_t newton_iterations() const { return newton_iterations_; }
 
@@ -78,9 +69,13 @@ class NewtonStepper : public Stepper {
   void linear_solve(Real gamma, Real y_norm);
 
   NewtonSystem& newton() { return *newton_; }
+  /// False for a method that takes one linearised step instead of iterating (its Newton
+  /// settings then do not apply and are not reported).
+  virtual bool iterates() const { return true; }
 
-  NewtonOptions options_;
+  LinearSolver requested_linsol_ = LinearSolver::automatic;
   KluOrdering ordering_ = KluOrdering::amd;
+  NewtonOptions newton_options_;
   std::unique_ptr<NewtonSystem> newton_;
   Vector z_, dz_, r_, f_, y_stage_;
   std::int64_t newton_iterations_ = 0;
@@ -96,7 +91,7 @@ class NewtonStepper : public Stepper {
 /// Reference: Hairer, Wanner, Solving ODEs II, sec. IV.3 and IV.8 (simplified Newton).
 class ImplicitEuler final : public NewtonStepper {
  public:
-  explicit ImplicitEuler(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  explicit ImplicitEuler(const IntegratorOptions& options = {}) : NewtonStepper(options) {}
   std::string_view name() const override { return "implicit-euler"; }
   int order() const override { return 1; }
   int stages() const override { return 1; }
@@ -114,12 +109,12 @@ class ImplicitEuler final : public NewtonStepper {
 /// dv = (I - h C - h^2 K)^{-1} (h a_n + h^2 K v_n), v_{n+1} = v_n + dv, x_{n+1} = x_n + h v_{n+1},
 /// K = da/dx, C = da/dv at (t_n, x_n, v_n). On a linear autonomous system it equals backward Euler.
 /// R(z) = 1 / (1 - z): A- and L-stable on linear problems. The linear solve is accurate to
-/// newton_tol (1 + |y_n|_inf) for the iterative solver (reduced-cg), exact for the direct ones.
+/// newton.tol (1 + |y_n|_inf) for the iterative solver (reduced-cg), exact for the direct ones.
 /// Reference: D. Baraff, A. Witkin, Large steps in cloth simulation, SIGGRAPH 1998, sec. 4-5;
 /// Hairer, Wanner, Solving ODEs II, sec. IV.9 (linearly implicit Euler, Rosenbrock order 1).
 class LinearlyImplicitEuler final : public NewtonStepper {
  public:
-  explicit LinearlyImplicitEuler(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  explicit LinearlyImplicitEuler(const IntegratorOptions& options = {}) : NewtonStepper(options) {}
   std::string_view name() const override { return "implicit-euler-1"; }
   int order() const override { return 1; }
   int stages() const override { return 1; }
@@ -127,6 +122,9 @@ class LinearlyImplicitEuler final : public NewtonStepper {
   StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
   /// R(z) - 1 = z / (1 - z).
   std::complex<Real> stability_increment(std::complex<Real> z) const override;
+
+ protected:
+  bool iterates() const override { return false; }
 };
 
 /// @brief The implicit midpoint rule: y_{n+1} = y_n + h f(t_n + h/2, (y_n + y_{n+1}) / 2).
@@ -141,7 +139,7 @@ class LinearlyImplicitEuler final : public NewtonStepper {
 /// Reference: Hairer, Lubich, Wanner, Geometric Numerical Integration, sec. IV.2 and VI.4.
 class ImplicitMidpoint final : public NewtonStepper {
  public:
-  explicit ImplicitMidpoint(NewtonOptions options = {}) : NewtonStepper(std::move(options)) {}
+  explicit ImplicitMidpoint(const IntegratorOptions& options = {}) : NewtonStepper(options) {}
   std::string_view name() const override { return "implicit-midpoint"; }
   int order() const override { return 2; }
   int stages() const override { return 1; }

@@ -48,6 +48,10 @@ class Stepper {
   /// Evaluations of f per step (the work model).
   virtual int stages() const = 0;
   virtual bool needs_second_order() const { return false; }
+  /// True for the methods that solve a nonlinear system per step (NewtonStepper).
+  virtual bool is_implicit() const { return false; }
+  /// True when the last stage's evaluation is the next step's first (first same as last).
+  virtual bool fsal() const { return false; }
   virtual void init(const OdeSystem& sys) = 0;
   virtual void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) = 0;
   /// Evaluations of f (or of the acceleration) since the last init().

@@ -41,6 +41,10 @@ struct ConvergenceOptions {
   Real atol_ratio = 1;               ///< adaptive methods: atol = atol_ratio * rtol
   std::optional<Real> t_end;         ///< replaces the problem's t_end
   ReferenceOptions reference;        ///< kind, and the SUNDIALS settings
+  /// Method options shared by the methods (linear solver, ordering, Newton, table, max order,
+  /// step budget); each method takes the fields it has (options_for()), the study sets h, rtol
+  /// and atol per run.
+  IntegratorOptions method_options;
   ErrorKind error = ErrorKind::global;
   std::optional<ErrorNorm> norm;    ///< the fitted measure; default: default_norm(problem)
   Real order_tol = 0.15;            ///< verdict pass when |observed - expected| <= order_tol

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ordo/integrate/options.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/studies/error_norms.hpp"
 
@@ -30,8 +31,8 @@ struct ReferenceOptions {
   ReferenceKind kind = ReferenceKind::analytic;
   std::string method = "cvode-bdf";  ///< any adaptive method of the registry
   Real rtol = 1e-12;                 ///< relative tolerance of the reference run
-  Real atol = 0;       ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
-  std::string linsol;  ///< linear solver of an implicit method ("" = the method's default)
+  Real atol = 0;  ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
+  LinearSolver linsol = LinearSolver::automatic;  ///< linear solver of an implicit method
 
   /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
   bool is_valid(std::string* why) const;

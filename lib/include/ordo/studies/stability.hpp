@@ -130,9 +130,11 @@ struct MeasuredLimit {
 /// Contract: doubles (or halves) h from h_start until a stable and an unstable step bracket the
 /// limit, then bisects geometrically to rel_tol. Assumes stability is monotone in h (one
 /// transition); a run that fails in the solver counts as unstable.
+/// @param[in] method_options the method's options; h is set per run
 MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
                             const StabilityCriterion& criterion, Real t_end,
-                            const MeasureOptions& options, Real h_start = 0);
+                            const MeasureOptions& options, Real h_start = 0,
+                            const IntegratorOptions& method_options = {});
 ///@}
 
 /// @name Studies
@@ -141,7 +143,10 @@ struct StabilityOptions {
   Real growth = 10;
   std::optional<Real> t_end;  ///< default: the problem's
   MeasureOptions measure;
-  IntegratorOptions adaptive;  ///< rtol, atol, max_steps of adaptive/implicit methods
+  /// Method options shared by the methods: rtol, atol and max_steps of the adaptive ones, the
+  /// linear solver, ordering, Newton settings, table and max order where a method takes them
+  /// (options_for()); fixed-step runs get h from the search.
+  IntegratorOptions method_options;
   SpectrumOptions spectrum;
 };
 
@@ -166,13 +171,9 @@ struct ProblemStability {
   std::vector<MethodStability> methods;
 };
 
-/// @brief Checks that every method exists and can run on the problem.
-/// @throws InputError "unknown method ..." or "<method> needs a second-order system ..."
-void check_methods(const Problem& problem, const std::vector<std::string>& methods);
-
 /// @brief Measures and predicts the limits of every method on one problem.
 /// Contract: the spectrum is estimated at (t0, y0); fixed-step methods are measured (starting
-/// from their prediction) and predicted; adaptive methods run once with options.adaptive.
+/// from their prediction) and predicted; adaptive methods run once with options.method_options.
 ProblemStability study_stability(const Problem& problem, const std::vector<std::string>& methods,
                                  const StabilityOptions& options);
 

@@ -28,10 +28,12 @@ struct WorkPrecisionOptions {
   std::optional<Real> t_end;         ///< replaces the problem's t_end
   ReferenceOptions reference;        ///< analytic, sundials or file (not richardson)
   std::optional<ErrorNorm> norm;     ///< final-time measure; default: default_norm(problem)
-  std::string linsol;                ///< implicit SUNDIALS methods ("" = each method's default)
-  int max_order = 0;                 ///< cvode-bdf, cvode-adams: CVodeSetMaxOrd (0 = default)
-  int repeat = 3;                    ///< timed runs per setting (the median is reported)
-  int warmup = 1;                    ///< untimed runs before them
+  /// Method options shared by the methods (linear solver, ordering, Newton, table, max order);
+  /// each method takes the fields it has (options_for()); h, rtol, atol and max_steps are the
+  /// study's.
+  IntegratorOptions method_options;
+  int repeat = 3;  ///< timed runs per setting (the median is reported)
+  int warmup = 1;  ///< untimed runs before them
   /// A setting whose first run takes >= budget_s seconds is timed by that run alone (runs = 1):
   /// first-run effects are noise at that length, and the sweep stays affordable.
   double budget_s = 2;

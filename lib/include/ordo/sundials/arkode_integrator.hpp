@@ -23,7 +23,7 @@ enum class ArkodeMethod {
 /// @brief ARKODE as an ordo Integrator ("arkode-erk", "arkode-dirk", "arkode-imex").
 ///
 /// - arkode-erk calls only sys.rhs(); it builds no matrix and never asks for a Jacobian.
-///   options.table picks any table of arkode_erk_table_names(); options.linsol must be empty.
+///   options.table picks any table of arkode_erk_table_names(); options.linsol must be automatic.
 ///   SUNDIALS 6.4's ERKStep wrongly reuses the last stage of every table with c_s = 1 as the next
 ///   step's first stage (llnl/sundials#311), which changes non-FSAL tables such as Heun-Euler,
 ///   Verner 8(5)6, Fehlberg 7(8), Sayfy-Aburub and the ARK*_ERK tables into lower-order methods.
@@ -36,7 +36,7 @@ enum class ArkodeMethod {
 ///   sys.rhs_implicit() implicitly with the Jacobian sys.implicit_jacobian(); options.table must
 ///   be empty.
 /// - Implicit stages are solved by Newton iteration with options.linsol, exactly as for
-///   CvodeIntegrator (sundials_linsol_names(); default reduced-klu for a second-order system with
+///   CvodeIntegrator (sundials_linear_solvers(); default reduced-klu for a second-order system with
 ///   a Jacobian, else klu with a Jacobian, else dense). For IMEX the reduced solvers use the
 ///   blocks of f_I's Jacobian (sys.implicit_acceleration_jacobian(), or cut out of
 ///   sys.implicit_jacobian()).
@@ -89,7 +89,7 @@ class ArkodeIntegrator final : public Integrator {
   /// "ARKODE_ARK436L2SA_ERK_6_3_4 + ARKODE_ARK436L2SA_DIRK_6_3_4".
   std::string_view table() const;
   /// The linear solver in use since the last init() ("" for arkode-erk and before init()).
-  std::string_view linsol() const;
+  LinearSolver linsol() const;
 
  protected:
   Real do_step(Real t_stop) override;
@@ -109,6 +109,6 @@ std::vector<std::string> arkode_dirk_table_names();
 /// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres",
 /// "reduced-klu", "reduced-cg"}.
 /// (Declared identically in cvode_integrator.hpp.)
-std::vector<std::string> sundials_linsol_names();
+std::vector<LinearSolver> sundials_linear_solvers();
 
 }  // namespace ordo

@@ -22,7 +22,7 @@ enum class CvodeMethod {
 /// @brief CVODE as an ordo Integrator ("cvode-bdf", "cvode-adams").
 ///
 /// Both methods solve their implicit corrector equations by Newton iteration with the linear
-/// solver options.linsol (see sundials_linsol_names()):
+/// solver options.linsol (see sundials_linear_solvers()):
 /// - "dense": SUNDIALS' dense LU; the analytic Jacobian (copied from the sparse one) when
 ///   sys.has_jacobian(), otherwise SUNDIALS' difference quotient.
 /// - "band": band LU with bandwidths read from sys.jacobian_pattern() (full bandwidth without a
@@ -65,7 +65,7 @@ enum class CvodeMethod {
 class CvodeIntegrator final : public Integrator {
  public:
   /// @throws InputError when options.table is set (CVODE has no tables) or options.linsol is not
-  ///         one of sundials_linsol_names().
+  ///         one of sundials_linear_solvers().
   CvodeIntegrator(CvodeMethod method, const IntegratorOptions& options);
   ~CvodeIntegrator() override;
   CvodeIntegrator(const CvodeIntegrator&) = delete;
@@ -87,8 +87,9 @@ class CvodeIntegrator final : public Integrator {
   /// "klu_ordering" (klu, reduced-klu), the Jacobian source and the linear solver's own options.
   std::vector<std::pair<std::string, std::string>> settings() const override;
 
-  /// The linear solver in use since the last init() (one of sundials_linsol_names(); "" before).
-  std::string_view linsol() const;
+  /// The linear solver in use since the last init() (one of sundials_linear_solvers();
+  /// `automatic` before).
+  LinearSolver linsol() const;
 
  protected:
   Real do_step(Real t_stop) override;
@@ -98,9 +99,8 @@ class CvodeIntegrator final : public Integrator {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Linear solvers accepted by implicit SUNDIALS methods: {"dense", "band", "klu", "gmres",
-/// "reduced-klu", "reduced-cg"}.
-/// (Declared identically in arkode_integrator.hpp.)
-std::vector<std::string> sundials_linsol_names();
+/// Linear solvers accepted by implicit SUNDIALS methods: dense, band, klu, gmres, reduced-klu,
+/// reduced-cg. (Declared identically in arkode_integrator.hpp.)
+std::vector<LinearSolver> sundials_linear_solvers();
 
 }  // namespace ordo

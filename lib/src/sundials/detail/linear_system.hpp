@@ -23,30 +23,15 @@
 
 namespace ordo::sundials_detail {
 
-enum class Linsol { dense, band, klu, gmres, reduced_klu, reduced_cg };
-
-/// "dense", "band", "klu", "gmres", "reduced-klu", "reduced-cg".
-std::string_view to_string(Linsol kind);
-/// Every linear solver name, in the order of the enum.
-std::vector<std::string> linsol_names();
-/// @throws InputError unless name is "" or one of linsol_names().
-void validate_linsol_name(std::string_view name, std::string_view method);
-/// @brief The linear solver to use: name, or the default for sys when name is "" (reduced-klu
-/// for a second-order system with an analytic Jacobian, else klu when the system has a Jacobian,
-/// otherwise dense).
-/// @throws InputError for klu on a system without an analytic Jacobian, a reduced solver on a
-///         system without second-order structure or Jacobian.
-Linsol resolve_linsol(std::string_view name, const OdeSystem& sys, std::string_view method);
-
 /// True for the solvers SUNDIALS sees as iterative (gmres and the reduced solvers' shell).
-bool is_iterative(Linsol kind);
+bool is_iterative(LinearSolver kind);
 
 /// A report's settings: (key, value) text.
 using Settings = std::vector<std::pair<std::string, std::string>>;
-/// @brief Appends the linear solver as requested, before init() resolved it: "linsol" (the
-/// name or "default") and "klu_ordering" where a KLU may be used.
-void append_requested_linear_solver_settings(Settings& s, const std::string& linsol,
-                                             const std::string& ordering);
+/// @brief Appends the linear solver as requested, before init() resolved it: "linsol" (its
+/// name, or "automatic") and "klu_ordering" where a KLU may be used.
+void append_requested_linear_solver_settings(Settings& s, LinearSolver linsol,
+                                             KluOrdering ordering);
 
 /// Which Jacobian the matrix holds: of f (CVODE, DIRK) or of the implicit part f_I (IMEX).
 enum class JacobianOf { f, f_implicit };
@@ -60,17 +45,18 @@ enum class JacobianOf { f, f_implicit };
 class LinearSystem {
  public:
   /// @brief Creates the matrix (none for gmres and the reduced solvers) and the linear solver.
+  /// @param[in] kind a resolved solver (resolve_linear_solver(), never automatic)
   /// @param[in] y a template vector of the system's size
   /// @param[in] ordering KLU's ordering (klu, reduced-klu)
   /// @param[in] scale_for_gamma reduced-klu: scale each solution by 2 / (1 + gamma / gamma_setup)
   ///            when gamma changed since the setup, as SUNDIALS does for its direct solvers with
   ///            BDF and ARKODE (CVODE's Adams methods do not)
-  void create(Linsol kind, const OdeSystem& sys, JacobianOf which, N_Vector y, SUNContext ctx,
+  void create(LinearSolver kind, const OdeSystem& sys, JacobianOf which, N_Vector y, SUNContext ctx,
               std::string_view method, KluOrdering ordering, bool scale_for_gamma);
   /// Releases matrix and solver (the solver memory using them must be freed first).
   void reset() noexcept;
 
-  Linsol kind() const { return kind_; }
+  LinearSolver kind() const { return kind_; }
   SUNMatrix matrix() const { return matrix_.get(); }
   SUNLinearSolver solver() const { return solver_.get(); }
   /// True when a Jacobian callback should be attached (analytic Jacobian and a matrix).
@@ -105,7 +91,7 @@ class LinearSystem {
  private:
   void build_klu_pattern();
 
-  Linsol kind_ = Linsol::dense;
+  LinearSolver kind_ = LinearSolver::dense;
   bool analytic_ = false;
   const OdeSystem* sys_ = nullptr;
   JacobianOf which_ = JacobianOf::f;

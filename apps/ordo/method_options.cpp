@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The one reader of the method options, shared by run, converge, bench and stability.
+#include "method_options.hpp"
+
+#include "cli.hpp"
+#include "ordo/core/errors.hpp"
+
+namespace po = boost::program_options;
+
+namespace ordo::cli {
+namespace {
+
+/// Re-raises the library's OptionError from a parser as an InputError naming the flag.
+template <class F>
+auto parsed(const char* flag, F&& parse) {
+  try {
+    return parse();
+  } catch (const OptionError& e) {
+    throw InputError(std::string(flag) + ": " + e.message());
+  }
+}
+
+int bounded_int(const char* flag, const std::string& text, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t v = parse_integer(flag, text);
+  if (v < lo || v > hi)
+    reject(flag, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+           text);
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+void add_method_options(po::options_description& options) {
+  const NewtonOptions newton;
+  const auto text = [](const char* name) { return po::value<std::string>()->value_name(name); };
+  const std::string tol =
+      "hand-written implicit methods: Newton stops when |dy| <= TOL (1 + |y|) "
+      "(default " +
+      table_number(newton.tol) + ")";
+  const std::string iters =
+      "hand-written implicit methods: Newton iterations before a step "
+      "fails (default " +
+      std::to_string(newton.max_iterations) + ")";
+  const std::string setup =
+      "hand-written implicit methods: iterations on one Newton matrix "
+      "(default " +
+      std::to_string(newton.iterations_per_setup) + ")";
+  const std::string theta =
+      "hand-written implicit methods: a new Newton matrix when the "
+      "contraction exceeds THETA (default " +
+      table_number(newton.max_contraction) + ")";
+  options.add_options()         //
+      ("linsol", text("NAME"),  //
+       "linear solver of implicit methods: dense, band, klu, gmres, reduced-klu, reduced-cg "
+       "(`ordo methods` lists each method's)")                                            //
+      ("ordering", text("amd|colamd"), "KLU's fill-reducing ordering (default amd)")      //
+      ("table", text("NAME"), "ARKODE Butcher table (arkode-erk, arkode-dirk)")           //
+      ("max-order", text("K"), "largest order of cvode-bdf (1-5) or cvode-adams (1-12)")  //
+      ("newton-tol", text("TOL"), tol.c_str())                                            //
+      ("newton-max-iterations", text("N"), iters.c_str())                                 //
+      ("newton-iterations-per-setup", text("N"), setup.c_str())                           //
+      ("newton-max-contraction", text("THETA"), theta.c_str());
+}
+
+void read_method_options(const po::variables_map& vm, IntegratorOptions& options) {
+  if (const auto v = option_value(vm, "linsol"))
+    options.linsol = parsed("--linsol", [&] { return parse_linear_solver(*v); });
+  if (const auto v = option_value(vm, "ordering"))
+    options.ordering = parsed("--ordering", [&] { return parse_klu_ordering(*v); });
+  if (const auto v = option_value(vm, "table")) {
+    if (v->empty()) reject("--table", "must name an ARKODE Butcher table", *v);
+    options.table = *v;  // the method checks the name against ARKODE's tables
+  }
+  if (const auto v = option_value(vm, "max-order"))
+    options.max_order = bounded_int("--max-order", *v, 1, 12);  // each method's range: library
+  if (const auto v = option_value(vm, "newton-tol")) {
+    options.newton.tol = parse_real("--newton-tol", *v);
+    if (!(options.newton.tol > 0)) reject("--newton-tol", "must be > 0", *v);
+  }
+  if (const auto v = option_value(vm, "newton-max-iterations"))
+    options.newton.max_iterations = bounded_int("--newton-max-iterations", *v, 1, 1000);
+  if (const auto v = option_value(vm, "newton-iterations-per-setup"))
+    options.newton.iterations_per_setup = bounded_int("--newton-iterations-per-setup", *v, 1, 1000);
+  if (const auto v = option_value(vm, "newton-max-contraction")) {
+    options.newton.max_contraction = parse_real("--newton-max-contraction", *v);
+    if (!(options.newton.max_contraction > 0 && options.newton.max_contraction < 1))
+      reject("--newton-max-contraction", "must be in (0, 1)", *v);
+  }
+}
+
+nlohmann::json method_options_json(const IntegratorOptions& o) {
+  return {{"linsol", to_string(o.linsol)},
+          {"ordering", o.ordering ? nlohmann::json(to_string(*o.ordering)) : nlohmann::json()},
+          {"table", o.table},
+          {"max_order", o.max_order},
+          {"newton",
+           {{"tol", json_number(o.newton.tol)},
+            {"max_iterations", o.newton.max_iterations},
+            {"iterations_per_setup", o.newton.iterations_per_setup},
+            {"max_contraction", json_number(o.newton.max_contraction)}}}};
+}
+
+std::string flag_of_field(std::string_view field) {
+  if (field == "h") return "--dt";
+  if (field == "newton") return "--newton-*";
+  std::string flag = "--";
+  for (char c : field) flag += (c == '.' || c == '_') ? '-' : c;
+  return flag;
+}
+
+}  // namespace ordo::cli

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The method options every command takes, read by one reader: the linear solver, KLU ordering,
+// ARKODE table, CVODE's largest order and the Newton settings of the hand-written implicit
+// methods; and the map from the library's option fields to the tool's flags.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ordo/integrate/options.hpp"
+
+namespace ordo::cli {
+
+/// @brief Adds --linsol, --ordering, --table, --max-order, --newton-tol,
+/// --newton-max-iterations, --newton-iterations-per-setup and --newton-max-contraction.
+void add_method_options(boost::program_options::options_description& options);
+
+/// @brief Parses the method options that were given into options (the others keep their
+/// values). Text becomes the library's enums here, once; the values are then checked by the
+/// library against each method (check_options(), study_methods()).
+/// @throws InputError naming the flag for text that is not a value of its type.
+void read_method_options(const boost::program_options::variables_map& vm,
+                         IntegratorOptions& options);
+
+/// @brief The method options as JSON, for metadata: every field, named as in the library.
+nlohmann::json method_options_json(const IntegratorOptions& options);
+
+/// @brief The tool's flag for a library option field: "linsol" -> "--linsol", "newton.tol" ->
+/// "--newton-tol", "reference.rtol" -> "--reference-rtol", "h" -> "--dt"; in general "--" and the
+/// field with '.' and '_' read as '-'.
+std::string flag_of_field(std::string_view field);
+
+}  // namespace ordo::cli

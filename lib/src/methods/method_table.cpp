@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The method table: one entry per method (designated initialisers), holding its factory and
+// what only the table can say (its description; for SUNDIALS methods their kind, order and
+// options). Hand-written entries read order, stages, FSAL, kind and needs off their stepper.
+#include <stdexcept>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/integrate/step_doubling_integrator.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/steppers/constant_acceleration.hpp"
+#include "ordo/steppers/explicit_euler.hpp"
+#include "ordo/steppers/explicit_midpoint.hpp"
+#include "ordo/steppers/explicit_rk.hpp"
+#include "ordo/steppers/implicit_steppers.hpp"
+#include "ordo/steppers/rk4.hpp"
+#include "ordo/steppers/symplectic_euler.hpp"
+#include "ordo/steppers/velocity_verlet.hpp"
+#include "ordo/sundials/arkode_integrator.hpp"
+#include "ordo/sundials/cvode_integrator.hpp"
+
+namespace ordo {
+namespace {
+
+using StepperFactory = std::unique_ptr<Stepper> (*)(const IntegratorOptions&);
+using IntegratorFactory = std::unique_ptr<Integrator> (*)(const IntegratorOptions&);
+
+/// How a hand-written method controls its step.
+enum class Control { fixed_step, step_doubling };
+
+/// @brief One method. A hand-written method names its stepper (and its control); a SUNDIALS
+/// method names its integrator and declares what cannot be read off an adapter.
+struct MethodEntry {
+  const char* name;
+  const char* description;
+  StepperFactory stepper = nullptr;  ///< hand-written methods
+  Control control = Control::fixed_step;
+  IntegratorFactory integrator = nullptr;  ///< SUNDIALS methods; the fields below are theirs
+  MethodKind kind = MethodKind::explicit_method;
+  int order = 0;
+  std::vector<LinearSolver> linsols = {};
+  bool needs_split = false;
+  bool takes_table = false;
+  bool takes_max_order = false;
+};
+
+template <class S>
+std::unique_ptr<Stepper> stepper(const IntegratorOptions&) {
+  return std::make_unique<S>();
+}
+template <class S>
+std::unique_ptr<Stepper> newton_stepper(const IntegratorOptions& options) {
+  return std::make_unique<S>(options);
+}
+template <CvodeMethod M>
+std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
+  return std::make_unique<CvodeIntegrator>(M, options);
+}
+template <ArkodeMethod M>
+std::unique_ptr<Integrator> arkode(const IntegratorOptions& options) {
+  return std::make_unique<ArkodeIntegrator>(M, options);
+}
+
+constexpr auto implicit = MethodKind::implicit_method;
+
+// clang-format off
+const std::vector<MethodEntry>& method_entries() {
+  static const std::vector<MethodEntry> entries = {
+      {.name = "euler", .description = "explicit (forward) Euler",
+       .stepper = stepper<ExplicitEuler>},
+      {.name = "symplectic-euler", .description = "symplectic Euler: v += h a(x, v), then x += h v",
+       .stepper = stepper<SymplecticEuler>},
+      {.name = "const-accel", .description = "constant acceleration: x += h v + h^2/2 a, v += h a",
+       .stepper = stepper<ConstantAcceleration>},
+      {.name = "midpoint", .description = "explicit midpoint rule",
+       .stepper = stepper<ExplicitMidpoint>},
+      {.name = "rk4", .description = "classical fourth-order Runge-Kutta",
+       .stepper = stepper<Rk4>},
+      {.name = "verlet", .description = "velocity Verlet (Stormer-Verlet)",
+       .stepper = stepper<VelocityVerlet>},
+      {.name = "implicit-euler", .description = "backward Euler, simplified Newton to newton.tol",
+       .stepper = newton_stepper<ImplicitEuler>},
+      {.name = "implicit-euler-1",
+       .description = "linearly implicit Euler, one Newton step per step (Baraff-Witkin cloth step)",
+       .stepper = newton_stepper<LinearlyImplicitEuler>},
+      {.name = "implicit-midpoint",
+       .description = "implicit midpoint rule (symplectic), simplified Newton to newton.tol",
+       .stepper = newton_stepper<ImplicitMidpoint>},
+      {.name = "euler-adaptive", .description = "explicit Euler with step-doubling error control",
+       .stepper = stepper<ExplicitEuler>, .control = Control::step_doubling},
+      {.name = "midpoint-adaptive",
+       .description = "explicit midpoint with step-doubling error control",
+       .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
+      {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
+       .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "cvode-bdf",
+       .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
+       .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
+       .linsols = sundials_linear_solvers(), .takes_max_order = true},
+      {.name = "cvode-adams",
+       .description = "CVODE variable-order Adams-Moulton (orders 1-12), Newton iteration",
+       .integrator = cvode<CvodeMethod::adams>, .kind = implicit, .order = 12,
+       .linsols = sundials_linear_solvers(), .takes_max_order = true},
+      {.name = "arkode-erk",
+       .description = "ARKODE ERKStep explicit Runge-Kutta (default order 4; --table for any ERK table)",
+       .integrator = arkode<ArkodeMethod::erk>, .order = 4, .takes_table = true},
+      {.name = "arkode-dirk",
+       .description = "ARKODE ARKStep diagonally implicit Runge-Kutta (default order 4)",
+       .integrator = arkode<ArkodeMethod::dirk>, .kind = implicit, .order = 4,
+       .linsols = sundials_linear_solvers(), .takes_table = true},
+      {.name = "arkode-imex",
+       .description = "ARKODE ARKStep additive (IMEX) Runge-Kutta ARK4(3)6L on the system's split",
+       .integrator = arkode<ArkodeMethod::imex>, .kind = MethodKind::imex_method, .order = 4,
+       .linsols = sundials_linear_solvers(), .needs_split = true},
+  };
+  return entries;
+}
+// clang-format on
+
+/// The entry's info; for a hand-written method read off a default-constructed stepper.
+MethodInfo info_of(const MethodEntry& e) {
+  MethodInfo info;
+  info.name = e.name;
+  info.description = e.description;
+  if (!e.stepper) {
+    info.provider = Provider::sundials;
+    info.kind = e.kind;
+    info.adaptive = true;
+    info.order = e.order;
+    info.linsols = e.linsols;
+    info.needs_split = e.needs_split;
+    info.takes_table = e.takes_table;
+    info.takes_max_order = e.takes_max_order;
+    return info;
+  }
+  const std::unique_ptr<Stepper> s = e.stepper(IntegratorOptions{});
+  info.provider = Provider::ordo;
+  info.adaptive = e.control == Control::step_doubling;
+  info.order = s->order();
+  info.stages = s->stages();
+  info.fsal = s->fsal();
+  info.needs_second_order = s->needs_second_order();
+  if (s->is_implicit()) {
+    info.kind = implicit;
+    info.needs_jacobian = true;
+    info.takes_newton = true;
+    info.linsols = {LinearSolver::klu, LinearSolver::reduced_klu, LinearSolver::reduced_cg};
+  }
+  return info;
+}
+
+const MethodEntry& entry_of(const MethodInfo& info) {
+  return method_entries()[static_cast<std::size_t>(&info - methods().data())];
+}
+
+std::string known_names() {
+  std::string s;
+  for (const auto& info : methods()) s += (s.empty() ? "" : ", ") + info.name;
+  return s;
+}
+
+std::string accepted_solvers(const MethodInfo& info) {
+  std::string s;
+  for (LinearSolver l : info.linsols) s += (s.empty() ? "" : ", ") + std::string(to_string(l));
+  return s;
+}
+
+std::vector<std::string> hand_written_fixed_step(MethodKind kind) {
+  std::vector<std::string> names;
+  for (const auto& info : methods())
+    if (info.provider == Provider::ordo && !info.adaptive && info.kind == kind)
+      names.push_back(info.name);
+  return names;
+}
+
+}  // namespace
+
+std::string_view to_string(Provider provider) {
+  return provider == Provider::ordo ? "ordo" : "sundials";
+}
+
+std::string_view to_string(MethodKind kind) {
+  switch (kind) {
+    case MethodKind::explicit_method:
+      return "explicit";
+    case MethodKind::implicit_method:
+      return "implicit";
+    case MethodKind::imex_method:
+      return "imex";
+  }
+  return "unknown";
+}
+
+bool MethodInfo::accepts(LinearSolver solver) const {
+  for (LinearSolver l : linsols)
+    if (l == solver) return true;
+  return false;
+}
+
+const std::vector<MethodInfo>& methods() {
+  static const std::vector<MethodInfo> table = [] {
+    std::vector<MethodInfo> infos;
+    for (const auto& e : method_entries()) infos.push_back(info_of(e));
+    return infos;
+  }();
+  return table;
+}
+
+const MethodInfo& method_info(std::string_view name) {
+  for (const auto& info : methods())
+    if (info.name == name) return info;
+  throw OptionError("method",
+                    "unknown method '" + std::string(name) + "' (known: " + known_names() + ")");
+}
+
+bool applies_to(const MethodInfo& info, const OdeSystem& sys, std::string* why) {
+  const auto fail = [&](const std::string& what) {
+    if (why) *why = info.name + " needs " + what + "; " + std::string(sys.name()) + " has none";
+    return false;
+  };
+  if (info.needs_second_order && !sys.is_second_order())
+    return fail("a second-order system x'' = a(t, x, v)");
+  if (info.needs_split && !sys.has_split()) return fail("an explicit/implicit split of f");
+  if (info.needs_jacobian && !sys.has_jacobian() && !sys.has_acceleration_jacobian())
+    return fail("an analytic Jacobian");
+  return true;
+}
+
+void check_options(const MethodInfo& info, const IntegratorOptions& options) {
+  options.validate();
+  const std::string& m = info.name;
+  if (options.linsol != LinearSolver::automatic && !info.accepts(options.linsol))
+    throw OptionError("linsol", info.linsols.empty()
+                                    ? m + " takes no linear solver"
+                                    : m + " does not accept linear solver " +
+                                          std::string(to_string(options.linsol)) +
+                                          " (valid: " + accepted_solvers(info) + ")");
+  if (options.ordering) {
+    // KLU's ordering applies to the KLU-based solvers; a method's default may be one of them.
+    if (info.linsols.empty()) throw OptionError("ordering", m + " takes no linear solver");
+    if (options.linsol != LinearSolver::automatic && !uses_klu(options.linsol))
+      throw OptionError("ordering", "linear solver " + std::string(to_string(options.linsol)) +
+                                        " uses no KLU (only klu, reduced-klu and reduced-cg do)");
+  }
+  if (!(options.newton == NewtonOptions{}) && !info.takes_newton)
+    throw OptionError("newton", m + " has no Newton settings of ordo's (only the hand-written "
+                                    "implicit methods do)");
+  if (!options.table.empty() && !info.takes_table)
+    throw OptionError("table", m + " takes no Butcher table");
+  if (options.max_order != 0) {
+    if (!info.takes_max_order) throw OptionError("max_order", m + " has no order to limit");
+    if (options.max_order > info.order)
+      throw OptionError("max_order", m + " has orders 1 to " + std::to_string(info.order) +
+                                         " (got " + std::to_string(options.max_order) + ")");
+  }
+}
+
+IntegratorOptions options_for(const MethodInfo& info, const IntegratorOptions& options) {
+  IntegratorOptions o = options;
+  const IntegratorOptions defaults;
+  if (!info.accepts(o.linsol)) o.linsol = defaults.linsol;
+  if (info.linsols.empty() || (o.linsol != LinearSolver::automatic && !uses_klu(o.linsol)))
+    o.ordering = defaults.ordering;
+  if (!info.takes_newton) o.newton = defaults.newton;
+  if (!info.takes_table) o.table = defaults.table;
+  if (!info.takes_max_order) o.max_order = defaults.max_order;
+  return o;
+}
+
+std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& names,
+                                             const OdeSystem& sys,
+                                             const IntegratorOptions& shared) {
+  std::vector<const MethodInfo*> infos;
+  for (const auto& name : names) {
+    const MethodInfo* info = nullptr;
+    try {
+      info = &method_info(name);
+    } catch (const OptionError& e) {
+      throw OptionError("methods", e.message());
+    }
+    std::string why;
+    if (!applies_to(*info, sys, &why)) throw OptionError("methods", why);
+    check_options(*info, options_for(*info, shared));
+    infos.push_back(info);
+  }
+  const auto any = [&](auto&& takes) {
+    for (const MethodInfo* info : infos)
+      if (takes(*info)) return true;
+    return false;
+  };
+  const auto unused = [](const char* field, const std::string& what) {
+    throw OptionError(field, "none of the listed methods " + what);
+  };
+  if (shared.linsol != LinearSolver::automatic &&
+      !any([&](const MethodInfo& i) { return i.accepts(shared.linsol); }))
+    unused("linsol", "accepts linear solver " + std::string(to_string(shared.linsol)));
+  if (shared.ordering && !any([](const MethodInfo& i) { return !i.linsols.empty(); }))
+    unused("ordering", "uses a linear solver");
+  if (!(shared.newton == NewtonOptions{}) &&
+      !any([](const MethodInfo& i) { return i.takes_newton; }))
+    unused("newton", "is a hand-written implicit method");
+  if (!shared.table.empty() && !any([](const MethodInfo& i) { return i.takes_table; }))
+    unused("table", "takes a Butcher table (arkode-erk, arkode-dirk)");
+  if (shared.max_order != 0 && !any([](const MethodInfo& i) { return i.takes_max_order; }))
+    unused("max_order", "has an order to limit (cvode-bdf, cvode-adams)");
+  return infos;
+}
+
+std::unique_ptr<Integrator> make_integrator(std::string_view name,
+                                            const IntegratorOptions& options) {
+  const MethodInfo& info = method_info(name);
+  check_options(info, options);
+  const MethodEntry& e = entry_of(info);
+  if (e.integrator) return e.integrator(options);
+  if (e.control == Control::step_doubling)
+    return std::make_unique<StepDoublingIntegrator>(e.stepper(options), options);
+  return std::make_unique<FixedStepIntegrator>(e.stepper(options), options.h);
+}
+
+std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options) {
+  const MethodInfo& info = method_info(name);
+  const MethodEntry& e = entry_of(info);
+  if (!e.stepper || e.control != Control::fixed_step)
+    throw OptionError("method", info.name + " is not a hand-written fixed-step method");
+  return e.stepper(options);
+}
+
+std::vector<std::string> stepper_names() {
+  return hand_written_fixed_step(MethodKind::explicit_method);
+}
+
+std::vector<std::string> implicit_stepper_names() {
+  return hand_written_fixed_step(MethodKind::implicit_method);
+}
+
+}  // namespace ordo
