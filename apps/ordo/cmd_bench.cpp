@@ -192,9 +192,7 @@ BenchRequest read_request(const po::variables_map& vm) {
   return r;
 }
 
-/// The default linear solver of implicit SUNDIALS methods (docs/bench.md, "Defaults"): the
-/// reduced KLU solver where the system has the structure it exploits, GMRES elsewhere (a full
-/// KLU setup on membrane N=32 costs 20-40 ms).
+/// The machine and the timing protocol, for the report.
 nlohmann::json machine_json(const BenchRequest& request, const WorkPrecisionResult& r,
                             const std::vector<std::string>& argv) {
   std::string cpu = "unknown";
