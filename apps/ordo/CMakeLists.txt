@@ -218,6 +218,27 @@ ordo_cli_check(max_order_range STATUS 2 ${bad}
 ordo_cli_check(bench_max_order_unused STATUS 2
   STDERR "^ordo bench: --max-order: none of the listed methods has an order to limit \\(cvode-bdf, cvode-adams\\)\n$"
   ARGS bench --problem harmonic --methods rk4,arkode-dirk --max-order 2)
+# The method options reach every command through one reader (method_options.cpp).
+ordo_cli_check(newton_tol_not_for_rk4 STATUS 2 ${bad}
+  STDERR "^ordo run: --newton-tol: rk4 has no Newton settings of ordo's \\(only the hand-written implicit methods do\\)\n$"
+  ARGS ${ok_run} --newton-tol 1e-8)
+ordo_cli_check(newton_tol_bad STATUS 2 ${bad} STDERR "^ordo run: --newton-tol: must be > 0 \\(got 0\\)\n$"
+  ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --newton-tol 0 --out bad.csv)
+ordo_cli_check(newton_iterations_reach_the_stepper STATUS 1 ${bad}
+  STDERR "^ordo run: implicit-midpoint: Newton did not converge at t = 0, .* after 1 iterations"
+  ARGS run --problem kepler --method implicit-midpoint --dt 1e-1 --newton-max-iterations 1 --out bad.csv)
+ordo_cli_check(converge_linsol_unused STATUS 2
+  STDERR "^ordo converge: --linsol: none of the listed methods accepts linear solver klu\n$"
+  ARGS converge --problem harmonic --methods rk4,verlet --dt0 1e-2 --linsol klu)
+ordo_cli_check(converge_newton_options STATUS 0 STDOUT "implicit-euler +1 +"
+  ARGS converge --problem stiff-decay --methods implicit-euler --dt0 1e-2 --levels 3 --linsol klu
+       --ordering colamd --newton-tol 1e-10 --newton-iterations-per-setup 2)
+ordo_cli_check(stability_table_unused STATUS 2
+  STDERR "^ordo stability: --table: none of the listed methods takes a Butcher table \\(arkode-erk, arkode-dirk\\)\n$"
+  ARGS stability --problem harmonic --methods rk4 --table ARKODE_HEUN_EULER_2_1_2)
+ordo_cli_check(bench_ordering_needs_klu STATUS 2
+  STDERR "^ordo bench: --ordering: linear solver gmres uses no KLU"
+  ARGS bench --problem harmonic --methods cvode-bdf --linsol gmres --ordering amd)
 ordo_cli_check(linsol_not_for_implicit_euler STATUS 2 ${bad}
   STDERR "^ordo run: --linsol: implicit-euler does not accept linear solver gmres \\(valid: klu, reduced-klu, reduced-cg\\)"
   ARGS run --problem harmonic --method implicit-euler --dt 1e-2 --linsol gmres --out bad.csv)

@@ -84,33 +84,26 @@ Real positive(const char* flag, const std::string& text) {
   return v;
 }
 
-ConvergeRequest read_request(const po::variables_map& vm) {
-  ConvergeRequest r;
-  ConvergenceOptions& s = r.study;
-  const std::string format = vm["format"].as<std::string>();
-  if (format == "table")
-    r.format = OutputFormat::table;
-  else if (format == "json")
-    r.format = OutputFormat::json;
-  else if (format == "csv")
-    r.format = OutputFormat::csv;
-  else
-    reject("--format", "must be table, json or csv", format);
-  r.problem = read_problem_spec(vm);
+/// Which kinds of method --methods lists.
+struct MethodMix {
+  bool fixed = false, adaptive = false;
+};
 
+/// --methods, with `fixed` expanded; each name once.
+MethodMix read_methods(const po::variables_map& vm, ConvergenceOptions& s) {
   const auto methods = option_value(vm, "methods");
   if (!methods)
     throw InputError(
         "--methods: required (see `ordo methods`; `fixed` selects all "
         "hand-written fixed-step methods)");
-  bool any_fixed = false, any_adaptive = false;
+  MethodMix mix;
   for (const auto& name : split_list("--methods", *methods)) {
     std::vector<std::string> names = {name};
     if (name == "fixed") names = fixed_step_method_names();
     for (const auto& n : names) {
       try {
         const MethodInfo& info = method_info(n);
-        (info.adaptive ? any_adaptive : any_fixed) = true;
+        (info.adaptive ? mix.adaptive : mix.fixed) = true;
       } catch (const OptionError& e) {
         throw InputError("--methods: " + e.message());
       }
@@ -119,12 +112,12 @@ ConvergeRequest read_request(const po::variables_map& vm) {
       s.methods.push_back(n);
     }
   }
+  return mix;
+}
 
-  std::int64_t levels = 5;
-  if (const auto v = option_value(vm, "levels")) {
-    levels = parse_integer("--levels", *v);
-    if (levels < 2 || levels > 40) reject("--levels", "must be an integer in [2, 40]", *v);
-  }
+/// The fixed-step sweep: --dt0 with --levels and --refine, or --dts.
+void read_steps(const po::variables_map& vm, bool any_fixed, std::int64_t levels,
+                ConvergenceOptions& s) {
   Real refine = 2;
   if (const auto v = option_value(vm, "refine")) {
     refine = parse_real("--refine", *v);
@@ -133,62 +126,54 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   const auto dt0 = option_value(vm, "dt0");
   const auto dts = option_value(vm, "dts");
   if (dt0 && dts) throw InputError("--dts: cannot be combined with --dt0");
-  if (any_fixed) {
-    if (dts) {
-      if (vm.count("refine"))
-        throw InputError("--refine: not with --dts (the list gives the steps)");
-      for (const auto& item : split_list("--dts", *dts)) s.steps.push_back(positive("--dts", item));
-      if (s.steps.size() < 2) reject("--dts", "needs at least 2 steps", *dts);
-      for (std::size_t i = 0; i < s.steps.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-          if (s.steps[i] == s.steps[j]) reject("--dts", "steps must differ", *dts);
-    } else if (dt0) {
-      const Real h0 = positive("--dt0", *dt0);
-      for (std::int64_t k = 0; k < levels; ++k)
-        s.steps.push_back(h0 / std::pow(refine, static_cast<Real>(k)));
-    } else {
-      throw InputError("--dt0: required by the fixed-step method(s) in --methods (or give --dts)");
-    }
-  } else if (dt0 || dts) {
-    throw InputError(std::string(dt0 ? "--dt0" : "--dts") +
-                     ": every method in --methods is adaptive; give --rtol0 instead");
+  if (!any_fixed) {
+    if (dt0 || dts)
+      throw InputError(std::string(dt0 ? "--dt0" : "--dts") +
+                       ": every method in --methods is adaptive; give --rtol0 instead");
+    return;
   }
-  if (any_adaptive) {
-    Real rtol0 = 1e-3, tol_refine = 10;
-    if (const auto v = option_value(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
-    if (const auto v = option_value(vm, "tol-refine")) {
-      tol_refine = parse_real("--tol-refine", *v);
-      if (!(tol_refine > 1)) reject("--tol-refine", "must be > 1", *v);
-    }
-    if (const auto v = option_value(vm, "atol-ratio")) {
-      s.atol_ratio = parse_real("--atol-ratio", *v);
-      if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
-    }
+  if (dts) {
+    if (vm.count("refine")) throw InputError("--refine: not with --dts (the list gives the steps)");
+    for (const auto& item : split_list("--dts", *dts)) s.steps.push_back(positive("--dts", item));
+    if (s.steps.size() < 2) reject("--dts", "needs at least 2 steps", *dts);
+    for (std::size_t i = 0; i < s.steps.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (s.steps[i] == s.steps[j]) reject("--dts", "steps must differ", *dts);
+  } else if (dt0) {
+    const Real h0 = positive("--dt0", *dt0);
     for (std::int64_t k = 0; k < levels; ++k)
-      s.tolerances.push_back(rtol0 / std::pow(tol_refine, static_cast<Real>(k)));
+      s.steps.push_back(h0 / std::pow(refine, static_cast<Real>(k)));
   } else {
+    throw InputError("--dt0: required by the fixed-step method(s) in --methods (or give --dts)");
+  }
+}
+
+/// The adaptive sweep: --rtol0, --tol-refine, --atol-ratio.
+void read_tolerances(const po::variables_map& vm, bool any_adaptive, std::int64_t levels,
+                     ConvergenceOptions& s) {
+  if (!any_adaptive) {
     for (const char* flag : {"rtol0", "tol-refine", "atol-ratio"})
       if (vm.count(flag))
         throw InputError(std::string("--") + flag + ": no adaptive method in --methods");
+    return;
   }
+  Real rtol0 = 1e-3, tol_refine = 10;
+  if (const auto v = option_value(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
+  if (const auto v = option_value(vm, "tol-refine")) {
+    tol_refine = parse_real("--tol-refine", *v);
+    if (!(tol_refine > 1)) reject("--tol-refine", "must be > 1", *v);
+  }
+  if (const auto v = option_value(vm, "atol-ratio")) {
+    s.atol_ratio = parse_real("--atol-ratio", *v);
+    if (!(s.atol_ratio >= 0)) reject("--atol-ratio", "must be >= 0", *v);
+  }
+  for (std::int64_t k = 0; k < levels; ++k)
+    s.tolerances.push_back(rtol0 / std::pow(tol_refine, static_cast<Real>(k)));
+}
 
-  if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
-  r.reference_given = read_reference_flags(vm, true, s.reference, r.reference_file);
-  if (const auto v = option_value(vm, "error")) {
-    if (*v == "global")
-      s.error = ErrorKind::global;
-    else if (*v == "local")
-      s.error = ErrorKind::local;
-    else
-      reject("--error", "must be global or local", *v);
-  }
-  if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
-  if (const auto v = option_value(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
-  if (const auto v = option_value(vm, "jobs")) {
-    const std::int64_t jobs = parse_integer("--jobs", *v);
-    if (jobs < 1 || jobs > 256) reject("--jobs", "must be an integer in [1, 256]", *v);
-    s.jobs = static_cast<int>(jobs);
-  }
+/// --trace, --trace-method, --trace-level, --save-reference.
+void read_outputs(const po::variables_map& vm, std::int64_t levels, ConvergeRequest& r) {
+  ConvergenceOptions& s = r.study;
   if (const auto v = option_value(vm, "plot")) {
     if (!plot_extension_ok(*v)) reject("--plot", "must name a .png, .svg or .pdf file", *v);
     r.plot = *v;
@@ -215,6 +200,47 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     if (v->empty()) reject("--save-reference", "must name a file", *v);
     r.save_reference = *v;
   }
+}
+
+ConvergeRequest read_request(const po::variables_map& vm) {
+  ConvergeRequest r;
+  ConvergenceOptions& s = r.study;
+  const std::string format = vm["format"].as<std::string>();
+  if (format == "table")
+    r.format = OutputFormat::table;
+  else if (format == "json")
+    r.format = OutputFormat::json;
+  else if (format == "csv")
+    r.format = OutputFormat::csv;
+  else
+    reject("--format", "must be table, json or csv", format);
+  r.problem = read_problem_spec(vm);
+  const MethodMix mix = read_methods(vm, s);
+  std::int64_t levels = 5;
+  if (const auto v = option_value(vm, "levels")) {
+    levels = parse_integer("--levels", *v);
+    if (levels < 2 || levels > 40) reject("--levels", "must be an integer in [2, 40]", *v);
+  }
+  read_steps(vm, mix.fixed, levels, s);
+  read_tolerances(vm, mix.adaptive, levels, s);
+  if (const auto v = option_value(vm, "t-end")) s.t_end = parse_real("--t-end", *v);
+  r.reference_given = read_reference_flags(vm, true, s.reference, r.reference_file);
+  if (const auto v = option_value(vm, "error")) {
+    if (*v == "global")
+      s.error = ErrorKind::global;
+    else if (*v == "local")
+      s.error = ErrorKind::local;
+    else
+      reject("--error", "must be global or local", *v);
+  }
+  if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
+  if (const auto v = option_value(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
+  if (const auto v = option_value(vm, "jobs")) {
+    const std::int64_t jobs = parse_integer("--jobs", *v);
+    if (jobs < 1 || jobs > 256) reject("--jobs", "must be an integer in [1, 256]", *v);
+    s.jobs = static_cast<int>(jobs);
+  }
+  read_outputs(vm, levels, r);
   read_method_options(vm, s.method_options);
   std::string why;
   if (!s.is_valid(&why)) throw InputError(why);

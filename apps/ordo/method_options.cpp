@@ -102,7 +102,6 @@ nlohmann::json method_options_json(const IntegratorOptions& o) {
 
 std::string flag_of_field(std::string_view field) {
   if (field == "h") return "--dt";
-  if (field == "newton") return "--newton-*";
   std::string flag = "--";
   for (char c : field) flag += (c == '.' || c == '_') ? '-' : c;
   return flag;

@@ -105,7 +105,8 @@ BOOST_AUTO_TEST_CASE(bad_options_name_their_field) {
   BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "table");
   options.table.clear();
   options.newton.max_iterations = 3;
-  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) == "newton");
+  BOOST_TEST(field_of([&] { ordo::make_integrator("cvode-bdf", options); }) ==
+             "newton.max_iterations");
   options.newton = {};
   options.max_order = 3;
   BOOST_TEST(field_of([&] { ordo::make_integrator("arkode-dirk", options); }) == "max_order");
@@ -124,7 +125,11 @@ BOOST_AUTO_TEST_CASE(a_study_checks_the_shared_options_against_all_its_methods) 
              }) == "linsol");  // no method takes it
   BOOST_TEST(field_of([&] {
                ordo::study_methods({"rk4", "implicit-euler"}, *p.system, shared);
-             }) == "linsol");  // the one that could take it rejects it
+             }) == "linsol");                   // the one that could take it rejects it
+  shared.ordering = ordo::KluOrdering::colamd;  // gmres has no KLU to order
+  BOOST_TEST(field_of([&] { ordo::study_methods({"cvode-bdf"}, *p.system, shared); }) ==
+             "ordering");
+  shared.ordering.reset();
   const ordo::Problem decay = ordo::make_problem("stiff-decay");
   BOOST_TEST(field_of([&] { ordo::study_methods({"verlet"}, *decay.system, {}); }) == "methods");
   // each method gets the fields it takes

@@ -165,6 +165,16 @@ std::string accepted_solvers(const MethodInfo& info) {
   return s;
 }
 
+/// The field of the first Newton setting away from its default ("newton.tol", ...), or nullptr.
+const char* changed_newton_field(const NewtonOptions& n) {
+  const NewtonOptions d;
+  if (n.tol != d.tol) return "newton.tol";
+  if (n.max_iterations != d.max_iterations) return "newton.max_iterations";
+  if (n.iterations_per_setup != d.iterations_per_setup) return "newton.iterations_per_setup";
+  if (n.max_contraction != d.max_contraction) return "newton.max_contraction";
+  return nullptr;
+}
+
 std::vector<std::string> hand_written_fixed_step(MethodKind kind) {
   std::vector<std::string> names;
   for (const auto& info : methods())
@@ -242,9 +252,9 @@ void check_options(const MethodInfo& info, const IntegratorOptions& options) {
       throw OptionError("ordering", "linear solver " + std::string(to_string(options.linsol)) +
                                         " uses no KLU (only klu, reduced-klu and reduced-cg do)");
   }
-  if (!(options.newton == NewtonOptions{}) && !info.takes_newton)
-    throw OptionError("newton", m + " has no Newton settings of ordo's (only the hand-written "
-                                    "implicit methods do)");
+  if (const char* field = changed_newton_field(options.newton); field && !info.takes_newton)
+    throw OptionError(field, m + " has no Newton settings of ordo's (only the hand-written "
+                                 "implicit methods do)");
   if (!options.table.empty() && !info.takes_table)
     throw OptionError("table", m + " takes no Butcher table");
   if (options.max_order != 0) {
@@ -294,11 +304,16 @@ std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& nam
   if (shared.linsol != LinearSolver::automatic &&
       !any([&](const MethodInfo& i) { return i.accepts(shared.linsol); }))
     unused("linsol", "accepts linear solver " + std::string(to_string(shared.linsol)));
-  if (shared.ordering && !any([](const MethodInfo& i) { return !i.linsols.empty(); }))
-    unused("ordering", "uses a linear solver");
-  if (!(shared.newton == NewtonOptions{}) &&
-      !any([](const MethodInfo& i) { return i.takes_newton; }))
-    unused("newton", "is a hand-written implicit method");
+  if (shared.ordering) {
+    if (shared.linsol != LinearSolver::automatic && !uses_klu(shared.linsol))
+      throw OptionError("ordering", "linear solver " + std::string(to_string(shared.linsol)) +
+                                        " uses no KLU (only klu, reduced-klu and reduced-cg do)");
+    if (!any([](const MethodInfo& i) { return !i.linsols.empty(); }))
+      unused("ordering", "uses a linear solver");
+  }
+  if (const char* field = changed_newton_field(shared.newton);
+      field && !any([](const MethodInfo& i) { return i.takes_newton; }))
+    unused(field, "is a hand-written implicit method");
   if (!shared.table.empty() && !any([](const MethodInfo& i) { return i.takes_table; }))
     unused("table", "takes a Butcher table (arkode-erk, arkode-dirk)");
   if (shared.max_order != 0 && !any([](const MethodInfo& i) { return i.takes_max_order; }))
