@@ -177,9 +177,9 @@ ordo_cli_check(param_without_equals STATUS 2 ${bad}
   STDERR "^ordo run: --param: expected KEY=VALUE \\(got k\\)\n$" ARGS ${ok_run} --param k)
 ordo_cli_check(param_duplicate STATUS 2 ${bad} STDERR "^ordo run: --param: duplicate key 'k'"
   ARGS ${ok_run} --param k=1 --param k=2)
-ordo_cli_check(param_unknown STATUS 2 ${bad} STDERR "^ordo run: .*nosuchkey" ARGS ${ok_run} --param nosuchkey=1)
+ordo_cli_check(param_unknown STATUS 2 ${bad} STDERR "^ordo run: --param nosuchkey: unknown parameter of problem 'harmonic'" ARGS ${ok_run} --param nosuchkey=1)
 ordo_cli_check(param_bad_value STATUS 2 ${bad} STDERR "^ordo run: .*k" ARGS ${ok_run} --param k=abc)
-ordo_cli_check(problem_unknown STATUS 2 ${bad} STDERR "^ordo run: .*nosuchproblem"
+ordo_cli_check(problem_unknown STATUS 2 ${bad} STDERR "^ordo run: --problem: unknown problem 'nosuchproblem'"
   ARGS run --problem nosuchproblem --method rk4 --dt 1e-2 --out bad.csv)
 ordo_cli_check(problem_missing STATUS 2 ${bad} STDERR "^ordo run: --problem: required"
   ARGS run --method rk4 --dt 1e-2 --out bad.csv)

@@ -102,6 +102,7 @@ nlohmann::json method_options_json(const IntegratorOptions& o) {
 
 std::string flag_of_field(std::string_view field) {
   if (field == "h") return "--dt";
+  if (field.rfind("params.", 0) == 0) return "--param " + std::string(field.substr(7));
   std::string flag = "--";
   for (char c : field) flag += (c == '.' || c == '_') ? '-' : c;
   return flag;

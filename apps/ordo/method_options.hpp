@@ -29,7 +29,8 @@ void read_method_options(const boost::program_options::variables_map& vm,
 nlohmann::json method_options_json(const IntegratorOptions& options);
 
 /// @brief The tool's flag for a library option field: "linsol" -> "--linsol", "newton.tol" ->
-/// "--newton-tol", "reference.rtol" -> "--reference-rtol", "h" -> "--dt"; in general "--" and the
+/// "--newton-tol", "reference.rtol" -> "--reference-rtol", "h" -> "--dt", "params.k" ->
+/// "--param k"; in general "--" and the
 /// field with '.' and '_' read as '-'.
 std::string flag_of_field(std::string_view field);
 

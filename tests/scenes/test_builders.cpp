@@ -275,30 +275,30 @@ BOOST_AUTO_TEST_CASE(scene_parameters_reach_the_scene) {
 
 BOOST_AUTO_TEST_CASE(bad_scene_parameters_are_input_errors_naming_the_flag) {
   BOOST_TEST(input_error_of("cloth", {{"N", "1"}}) ==
-             "--param N: expected an integer in [2, 2048], got '1'");
+             "params.N: expected an integer in [2, 2048], got '1'");
   BOOST_TEST(input_error_of("cloth", {{"N", "2.5"}}) ==
-             "--param N: expected an integer in [2, 2048], got '2.5'");
+             "params.N: expected an integer in [2, 2048], got '2.5'");
   BOOST_TEST(input_error_of("cloth", {{"N", "many"}}) ==
-             "--param N: expected an integer in [2, 2048], got 'many'");
+             "params.N: expected an integer in [2, 2048], got 'many'");
   BOOST_TEST(input_error_of("membrane", {{"N", "2"}}) ==
-             "--param N: expected an integer in [3, 2048], got '2'");
+             "params.N: expected an integer in [3, 2048], got '2'");
   BOOST_TEST(input_error_of("softbody", {{"N", "129"}}) ==
-             "--param N: expected an integer in [2, 128], got '129'");
+             "params.N: expected an integer in [2, 128], got '129'");
   BOOST_TEST(input_error_of("rope", {{"N", "0"}}) ==
-             "--param N: expected an integer in [2, 1000000], got '0'");
-  BOOST_TEST(input_error_of("rope", {{"k", "0"}}) == "--param k: expected a number > 0, got '0'");
+             "params.N: expected an integer in [2, 1000000], got '0'");
+  BOOST_TEST(input_error_of("rope", {{"k", "0"}}) == "params.k: expected a number > 0, got '0'");
   BOOST_TEST(input_error_of("softbody", {{"c", "-1"}}) ==
-             "--param c: expected a number >= 0, got '-1'");
-  BOOST_TEST(input_error_of("cloth", {{"bend", "2"}}) == "--param bend: expected 0 or 1, got '2'");
+             "params.c: expected a number >= 0, got '-1'");
+  BOOST_TEST(input_error_of("cloth", {{"bend", "2"}}) == "params.bend: expected 0 or 1, got '2'");
   BOOST_TEST(input_error_of("membrane", {{"tension", "0"}}) ==
-             "--param tension: expected a number > 0, got '0'");
+             "params.tension: expected a number > 0, got '0'");
   BOOST_TEST(input_error_of("rope", {{"drag", "-0.1"}}) ==
-             "--param drag: expected a number >= 0, got '-0.1'");
+             "params.drag: expected a number >= 0, got '-0.1'");
   BOOST_TEST(
       input_error_of("membrane", {{"bend", "1"}}) ==
-      "--param bend: unknown parameter of problem 'membrane' (known: N, k, c, tension, drag)");
+      "params.bend: unknown parameter of problem 'membrane' (known: N, k, c, tension, drag)");
   BOOST_TEST(input_error_of("rope", {{"n", "5"}}) ==
-             "--param n: unknown parameter of problem 'rope' (known: N, k, c, drag)");
+             "params.n: unknown parameter of problem 'rope' (known: N, k, c, drag)");
 }
 
 BOOST_AUTO_TEST_CASE(builders_reject_parameters_out_of_range) {

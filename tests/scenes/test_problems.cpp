@@ -368,33 +368,33 @@ BOOST_AUTO_TEST_CASE(particle_error_is_the_largest_position_distance) {
 BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
   const std::string msg = input_error_of("pendulum", {});
   BOOST_TEST(msg ==
-             "--problem pendulum: unknown problem (known: harmonic, damped, projectile, kepler, "
+             "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, kepler, "
              "stiff-decay, rope, cloth, membrane, softbody)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_parameter_names_the_flag_and_the_known_ones) {
   BOOST_TEST(input_error_of("cloth", {{"Q", "1"}}) ==
-             "--param Q: unknown parameter of problem 'cloth' (known: N, k, c, bend, drag)");
+             "params.Q: unknown parameter of problem 'cloth' (known: N, k, c, bend, drag)");
   BOOST_TEST(input_error_of("damped", {{"zeta", "1"}}) ==
-             "--param zeta: unknown parameter of problem 'damped' (known: m, k, c)");
+             "params.zeta: unknown parameter of problem 'damped' (known: m, k, c)");
 }
 
 BOOST_AUTO_TEST_CASE(bad_parameter_values_are_input_errors_naming_the_flag) {
   BOOST_TEST(input_error_of("harmonic", {{"m", "0"}}) ==
-             "--param m: expected a number > 0, got '0'");
+             "params.m: expected a number > 0, got '0'");
   BOOST_TEST(input_error_of("harmonic", {{"k", "abc"}}) ==
-             "--param k: expected a number > 0, got 'abc'");
+             "params.k: expected a number > 0, got 'abc'");
   BOOST_TEST(input_error_of("damped", {{"c", "-0.1"}}) ==
-             "--param c: expected a number >= 0, got '-0.1'");
+             "params.c: expected a number >= 0, got '-0.1'");
   BOOST_TEST(input_error_of("kepler", {{"e", "1"}}) ==
-             "--param e: expected a number in [0, 1), got '1'");
+             "params.e: expected a number in [0, 1), got '1'");
   BOOST_TEST(input_error_of("projectile", {{"g", "inf"}}) ==
-             "--param g: expected a finite number, got 'inf'");
+             "params.g: expected a finite number, got 'inf'");
   BOOST_TEST(input_error_of("stiff-decay", {{"lambda", "5"}}) ==
-             "--param lambda: expected a number <= 0, got '5'");
+             "params.lambda: expected a number <= 0, got '5'");
   BOOST_TEST(input_error_of("harmonic", {{"m", "1.5x"}}) ==
-             "--param m: expected a number > 0, got '1.5x'");
-  BOOST_TEST(input_error_of("harmonic", {{"m", ""}}) == "--param m: expected a number > 0, got ''");
+             "params.m: expected a number > 0, got '1.5x'");
+  BOOST_TEST(input_error_of("harmonic", {{"m", ""}}) == "params.m: expected a number > 0, got ''");
 }
 
 BOOST_AUTO_TEST_CASE(parameter_text_allows_blanks_sign_and_exponent) {

@@ -100,6 +100,11 @@ struct NewtonSystem::Impl {
 
   void build_full_pattern();
   void build_reduced_pattern();
+  /// The pattern of the matrix solved with (the Jacobian's, or K's and C's, and the diagonal)
+  /// and the slots the Jacobian entries are added into.
+  void build_matrix_pattern();
+  /// reduced-cg: the mass diagonal, the block-Jacobi slots and CG's vectors.
+  void build_cg_workspace();
   void evaluate(Real t, ConstVectorRef y);
   void assemble(Real gamma);
   void build_preconditioner();
@@ -327,6 +332,73 @@ bool NewtonSystem::Impl::cg(ConstVectorRef rhs, VectorRef x, Real tol, const Vec
   return false;
 }
 
+void NewtonSystem::Impl::build_matrix_pattern() {
+  // Pattern of the matrix solved with: the Jacobian's (or K's and C's) and the diagonal.
+  std::vector<std::vector<StorageIndex>> cols(static_cast<std::size_t>(m));
+  for (Index j = 0; j < m; ++j) cols[static_cast<std::size_t>(j)].push_back(j);
+  if (reduced) {
+    build_reduced_pattern();
+    for (const SparseMatrix* B : {&K, &C}) {
+      for (Index j = 0; j < m; ++j) {
+        for_each_in_column(*B, j, [&](StorageIndex row, StorageIndex) {
+          cols[static_cast<std::size_t>(j)].push_back(row);
+        });
+      }
+    }
+  } else {
+    build_full_pattern();
+    for (Index j = 0; j < m; ++j) {
+      for_each_in_column(J, j, [&](StorageIndex row, StorageIndex) {
+        cols[static_cast<std::size_t>(j)].push_back(row);
+      });
+    }
+  }
+  for (auto& col : cols) {
+    std::sort(col.begin(), col.end());
+    col.erase(std::unique(col.begin(), col.end()), col.end());
+    a.rowind.insert(a.rowind.end(), col.begin(), col.end());
+    a.colptr.push_back(static_cast<StorageIndex>(a.rowind.size()));
+  }
+  a_values.assign(a.rowind.size(), Real(0));
+  slot_diag.resize(static_cast<std::size_t>(m));
+  for (Index j = 0; j < m; ++j) slot_diag[static_cast<std::size_t>(j)] = a.slot(j, j);
+  const auto slots_of = [this](const SparseMatrix& B, std::vector<StorageIndex>& slots) {
+    slots.resize(static_cast<std::size_t>(B.nonZeros()));
+    for (Index j = 0; j < B.cols(); ++j) {
+      for_each_in_column(B, j, [&](StorageIndex row, StorageIndex k) {
+        slots[static_cast<std::size_t>(k)] = a.slot(row, j);
+      });
+    }
+  };
+  if (reduced) {
+    slots_of(K, slot_k);
+    slots_of(C, slot_c);
+  } else {
+    slots_of(J, slot_j);
+  }
+  stats.matrix_nonzeros = static_cast<std::int64_t>(a_values.size());
+}
+
+void NewtonSystem::Impl::build_cg_workspace() {
+  mass.resize(m);
+  sys->mass_diagonal(mass);
+  block = m % 3 == 0 ? 3 : 1;
+  const Index bb = block * block;
+  block_slots.assign(static_cast<std::size_t>(m * block), -1);
+  block_inverse.assign(static_cast<std::size_t>(m * block), Real(0));
+  for (Index blk = 0; blk < m / block; ++blk) {
+    for (Index e = 0; e < bb; ++e) {
+      const Index row = blk * block + e % block;
+      const Index col = blk * block + e / block;
+      const StorageIndex slot = a.slot(row, col);
+      const bool present = slot < a.colptr[static_cast<std::size_t>(col) + 1] &&
+                           a.rowind[static_cast<std::size_t>(slot)] == row;
+      block_slots[static_cast<std::size_t>(blk * bb + e)] = present ? slot : -1;
+    }
+  }
+  for (Vector* v : {&res, &z, &p, &q}) v->resize(m);
+}
+
 NewtonSystem::NewtonSystem(const OdeSystem& sys, LinearSolver kind, JacobianPart part,
                            KluOrdering ordering)
     : impl_(std::make_unique<Impl>()) {
@@ -348,73 +420,9 @@ NewtonSystem::NewtonSystem(const OdeSystem& sys, LinearSolver kind, JacobianPart
   s.reduced = kind != LinearSolver::klu;
   s.native_blocks = s.reduced && sys.has_acceleration_jacobian();
   s.m = s.reduced ? s.n / 2 : s.n;
-  const Index m = s.m;
-
-  // Pattern of the matrix solved with: the Jacobian's (or K's and C's) and the diagonal.
-  std::vector<std::vector<StorageIndex>> cols(static_cast<std::size_t>(m));
-  for (Index j = 0; j < m; ++j) cols[static_cast<std::size_t>(j)].push_back(j);
-  if (s.reduced) {
-    s.build_reduced_pattern();
-    for (const SparseMatrix* B : {&s.K, &s.C}) {
-      for (Index j = 0; j < m; ++j) {
-        for_each_in_column(*B, j, [&](StorageIndex row, StorageIndex) {
-          cols[static_cast<std::size_t>(j)].push_back(row);
-        });
-      }
-    }
-  } else {
-    s.build_full_pattern();
-    for (Index j = 0; j < m; ++j) {
-      for_each_in_column(s.J, j, [&](StorageIndex row, StorageIndex) {
-        cols[static_cast<std::size_t>(j)].push_back(row);
-      });
-    }
-  }
-  for (auto& col : cols) {
-    std::sort(col.begin(), col.end());
-    col.erase(std::unique(col.begin(), col.end()), col.end());
-    s.a.rowind.insert(s.a.rowind.end(), col.begin(), col.end());
-    s.a.colptr.push_back(static_cast<StorageIndex>(s.a.rowind.size()));
-  }
-  s.a_values.assign(s.a.rowind.size(), Real(0));
-  s.slot_diag.resize(static_cast<std::size_t>(m));
-  for (Index j = 0; j < m; ++j) s.slot_diag[static_cast<std::size_t>(j)] = s.a.slot(j, j);
-  const auto slots_of = [&](const SparseMatrix& B, std::vector<StorageIndex>& slots) {
-    slots.resize(static_cast<std::size_t>(B.nonZeros()));
-    for (Index j = 0; j < B.cols(); ++j) {
-      for_each_in_column(B, j, [&](StorageIndex row, StorageIndex k) {
-        slots[static_cast<std::size_t>(k)] = s.a.slot(row, j);
-      });
-    }
-  };
-  if (s.reduced) {
-    slots_of(s.K, s.slot_k);
-    slots_of(s.C, s.slot_c);
-  } else {
-    slots_of(s.J, s.slot_j);
-  }
-  s.stats.matrix_nonzeros = static_cast<std::int64_t>(s.a_values.size());
-
-  if (kind == LinearSolver::reduced_cg) {
-    s.mass.resize(m);
-    sys.mass_diagonal(s.mass);
-    s.block = m % 3 == 0 ? 3 : 1;
-    const Index bb = s.block * s.block;
-    s.block_slots.assign(static_cast<std::size_t>(m * s.block), -1);
-    s.block_inverse.assign(static_cast<std::size_t>(m * s.block), Real(0));
-    for (Index blk = 0; blk < m / s.block; ++blk) {
-      for (Index e = 0; e < bb; ++e) {
-        const Index row = blk * s.block + e % s.block;
-        const Index col = blk * s.block + e / s.block;
-        const StorageIndex slot = s.a.slot(row, col);
-        const bool present = slot < s.a.colptr[static_cast<std::size_t>(col) + 1] &&
-                             s.a.rowind[static_cast<std::size_t>(slot)] == row;
-        s.block_slots[static_cast<std::size_t>(blk * bb + e)] = present ? slot : -1;
-      }
-    }
-    for (Vector* v : {&s.res, &s.z, &s.p, &s.q}) v->resize(m);
-  }
-  s.b.resize(m);
+  s.build_matrix_pattern();
+  if (kind == LinearSolver::reduced_cg) s.build_cg_workspace();
+  s.b.resize(s.m);
 }
 
 NewtonSystem::~NewtonSystem() = default;

@@ -226,20 +226,20 @@ Problem make_problem(const std::string& name, const ParamMap& params) {
   if (entry == nullptr) {
     std::string known;
     for (const std::string& n : problem_names()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("--problem " + name + ": unknown problem (known: " + known + ")");
+    throw OptionError("problem", "unknown problem '" + name + "' (known: " + known + ")");
   }
   detail::ResolvedParams resolved;
   for (const detail::ParamSpec& spec : entry->params) resolved[spec.name] = spec.default_value;
   for (const auto& [key, text] : params) {
     const detail::ParamSpec* spec = entry->find_param(key);
     if (spec == nullptr) {
-      throw InputError("--param " + key + ": unknown parameter of problem '" + name +
-                       "' (known: " + entry->param_list() + ")");
+      throw OptionError("params." + key, "unknown parameter of problem '" + name +
+                                             "' (known: " + entry->param_list() + ")");
     }
     const std::optional<Real> value = detail::parse_number(text);
     if (!value || !detail::accepts(*spec, *value)) {
-      throw InputError("--param " + key + ": expected " + detail::requirement(*spec) + ", got '" +
-                       text + "'");
+      throw OptionError("params." + key,
+                        "expected " + detail::requirement(*spec) + ", got '" + text + "'");
     }
     resolved[key] = *value;
   }

@@ -7,8 +7,8 @@
 
 namespace ordo {
 
-/// Bad user input: a parameter, a flag, a scene file. The message names the place
-/// ("scene.toml:12:5: ..." or "--param k: ..."); the tool exits with status 2.
+/// Bad user input: a parameter, an option, a scene file. The message names the place
+/// ("scene.toml:12:5: ..."; an option's field through OptionError); the tool exits with status 2.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

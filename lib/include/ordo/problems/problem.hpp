@@ -38,8 +38,9 @@ Real measure_error(const Problem& problem, ConstVectorRef y, ConstVectorRef y_re
 
 /// @brief Builds a built-in problem.
 /// @param[in] name one of problem_names()
-/// @param[in] params overrides of the defaults; an unknown key or a bad value throws InputError
-///            naming the parameter ("--param k: ...")
+/// @param[in] params overrides of the defaults
+/// @throws OptionError on field "problem" for an unknown name, "params.<key>" for an unknown key
+///         or a bad value
 Problem make_problem(const std::string& name, const ParamMap& params = {});
 
 /// Names of the built-in problems, in a stable order.
