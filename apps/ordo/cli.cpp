@@ -103,10 +103,20 @@ po::variables_map parse_options(const po::options_description& options,
   return vm;
 }
 
-Format parse_format(const std::string& text) {
+Format parse_format(const std::string& text, bool csv) {
   if (text == "table") return Format::table;
   if (text == "json") return Format::json;
-  reject("--format", "must be table or json", text);
+  if (csv && text == "csv") return Format::csv;
+  reject("--format", csv ? "must be table, json or csv" : "must be table or json", text);
+}
+
+int parse_integer_in(std::string_view flag, const std::string& text, std::int64_t lo,
+                     std::int64_t hi) {
+  const std::int64_t v = parse_integer(flag, text);
+  if (v < lo || v > hi)
+    reject(flag, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+           text);
+  return static_cast<int>(v);
 }
 
 void reject(std::string_view flag, std::string_view requirement, std::string_view text) {

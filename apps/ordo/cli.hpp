@@ -50,14 +50,18 @@ boost::program_options::variables_map parse_options(
     const boost::program_options::options_description& options,
     const std::vector<std::string>& args);
 
-/// @brief "table" or "json"; anything else throws InputError naming --format.
-enum class Format { table, json };
-Format parse_format(const std::string& text);
+/// @brief "table" or "json", and "csv" where the command writes CSV; anything else throws
+/// InputError naming --format.
+enum class Format { table, json, csv };
+Format parse_format(const std::string& text, bool csv = false);
 
 /// @brief A finite real number, the whole text consumed; otherwise InputError naming flag.
 Real parse_real(std::string_view flag, const std::string& text);
 /// @brief An integer (also accepted in exponent form if integral, "1e6"); otherwise InputError.
 std::int64_t parse_integer(std::string_view flag, const std::string& text);
+/// @brief An integer in [lo, hi]; otherwise InputError "<flag>: must be an integer in [lo, hi]".
+int parse_integer_in(std::string_view flag, const std::string& text, std::int64_t lo,
+                     std::int64_t hi);
 
 /// The text of an option, or nothing when it was not given.
 std::optional<std::string> option_value(const boost::program_options::variables_map& vm,

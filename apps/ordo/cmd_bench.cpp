@@ -40,14 +40,12 @@ namespace po = boost::program_options;
 namespace ordo::cli {
 namespace {
 
-enum class BenchFormat { table, json, csv };
-
 struct BenchRequest {
   ProblemSpec problem;
   WorkPrecisionOptions study;
   std::string reference_file;
   bool reference_given = false;
-  BenchFormat format = BenchFormat::table;
+  Format format = Format::table;
   std::string plot;
   CrossoverOptions crossover;  ///< with --sweep (crossover.sweeps not empty); study is above
 };
@@ -92,14 +90,6 @@ Real positive_real(const char* flag, const std::string& text) {
   return v;
 }
 
-int count_in(const char* flag, const std::string& text, std::int64_t lo, std::int64_t hi) {
-  const std::int64_t v = parse_integer(flag, text);
-  if (v < lo || v > hi)
-    reject(flag, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
-           text);
-  return static_cast<int>(v);
-}
-
 /// "A:B:K" (K log-spaced values from A to B) or "r1,r2,...".
 std::vector<Real> parse_tols(const std::string& text) {
   const char* flag = "--tols";
@@ -113,7 +103,7 @@ std::vector<Real> parse_tols(const std::string& text) {
     reject(flag, "must be A:B:K or a comma-separated list", text);
   const Real first = positive_real(flag, text.substr(0, a));
   const Real last = positive_real(flag, text.substr(a + 1, b - a - 1));
-  const int k = count_in(flag, text.substr(b + 1), 2, 40);
+  const int k = parse_integer_in(flag, text.substr(b + 1), 2, 40);
   for (int i = 0; i < k; ++i)
     tols.push_back(first * std::pow(last / first, static_cast<Real>(i) / (k - 1)));
   return tols;
@@ -122,11 +112,7 @@ std::vector<Real> parse_tols(const std::string& text) {
 BenchRequest read_request(const po::variables_map& vm) {
   BenchRequest r;
   WorkPrecisionOptions& s = r.study;
-  const std::string format = vm["format"].as<std::string>();
-  const char* const formats[] = {"table", "json", "csv"};  // BenchFormat order
-  const auto f = std::find(std::begin(formats), std::end(formats), format);
-  if (f == std::end(formats)) reject("--format", "must be table, json or csv", format);
-  r.format = static_cast<BenchFormat>(f - std::begin(formats));
+  r.format = parse_format(vm["format"].as<std::string>(), true);
   r.problem = read_problem_spec(vm);
   const auto methods = option_value(vm, "methods");
   if (!methods) throw InputError("--methods: required (see `ordo methods`)");
@@ -149,8 +135,10 @@ BenchRequest read_request(const po::variables_map& vm) {
   }
   // Without --linsol every method uses its own default for the system (docs/bench.md).
   read_method_options(vm, s.method_options);
-  if (const auto v = option_value(vm, "repeat")) s.repeat = count_in("--repeat", *v, 1, 1000);
-  if (const auto v = option_value(vm, "warmup")) s.warmup = count_in("--warmup", *v, 0, 1000);
+  if (const auto v = option_value(vm, "repeat"))
+    s.repeat = parse_integer_in("--repeat", *v, 1, 1000);
+  if (const auto v = option_value(vm, "warmup"))
+    s.warmup = parse_integer_in("--warmup", *v, 0, 1000);
   if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
   r.crossover.sweeps = read_sweeps(vm, !r.problem.scene.empty());
   const bool sweep = !r.crossover.sweeps.empty();
@@ -537,18 +525,18 @@ int run_sweep(const BenchRequest& request, const Problem& base,
       run_crossover(request.problem.problem, request.problem.params, options);
   const nlohmann::json json = crossover_json(request, result, base, argv);
   switch (request.format) {
-    case BenchFormat::json:
+    case Format::json:
       std::cout << json.dump(2) << '\n';
       break;
-    case BenchFormat::csv:
+    case Format::csv:
       print_crossover_csv(std::cout, result);
       break;
-    case BenchFormat::table:
+    case Format::table:
       print_crossover_table(std::cout, json, request, result);
       break;
   }
   std::cout.flush();
-  if (request.format != BenchFormat::table)
+  if (request.format != Format::table)
     for (const auto& p : result.points)
       for (const auto& w : p.study.warnings)
         std::cerr << "ordo bench: warning:" << point_text(result, p) << ": " << w << '\n';
@@ -594,22 +582,22 @@ int cmd_bench(const Invocation& invocation) {
       run_work_precision(problem, request.study, file_reference ? &*file_reference : nullptr);
   const nlohmann::json json = bench_json(request, result, problem, invocation.argv);
   switch (request.format) {
-    case BenchFormat::json:
+    case Format::json:
       std::cout << json.dump(2) << '\n';
       break;
-    case BenchFormat::csv:
+    case Format::csv:
       print_csv(std::cout, result);
       break;
-    case BenchFormat::table:
+    case Format::table:
       print_table(std::cout, json, result);
       break;
   }
   std::cout.flush();
-  if (request.format != BenchFormat::table)
+  if (request.format != Format::table)
     for (const auto& w : result.warnings) std::cerr << "ordo bench: warning: " << w << '\n';
   if (!request.plot.empty()) {
     draw_plot(json, request.plot, plot_work_precision_script);
-    if (request.format == BenchFormat::table) std::cout << "plot       " << request.plot << '\n';
+    if (request.format == Format::table) std::cout << "plot       " << request.plot << '\n';
   }
   return exit_ok;
 }

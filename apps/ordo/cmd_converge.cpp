@@ -30,14 +30,12 @@ namespace po = boost::program_options;
 namespace ordo::cli {
 namespace {
 
-enum class OutputFormat { table, json, csv };
-
 struct ConvergeRequest {
   ProblemSpec problem;
   ConvergenceOptions study;
   std::string reference_file;  ///< --reference FILE
   bool reference_given = false;
-  OutputFormat format = OutputFormat::table;
+  Format format = Format::table;
   std::string plot, trace, save_reference;
 };
 
@@ -205,15 +203,7 @@ void read_outputs(const po::variables_map& vm, std::int64_t levels, ConvergeRequ
 ConvergeRequest read_request(const po::variables_map& vm) {
   ConvergeRequest r;
   ConvergenceOptions& s = r.study;
-  const std::string format = vm["format"].as<std::string>();
-  if (format == "table")
-    r.format = OutputFormat::table;
-  else if (format == "json")
-    r.format = OutputFormat::json;
-  else if (format == "csv")
-    r.format = OutputFormat::csv;
-  else
-    reject("--format", "must be table, json or csv", format);
+  r.format = parse_format(vm["format"].as<std::string>(), true);
   r.problem = read_problem_spec(vm);
   const MethodMix mix = read_methods(vm, s);
   std::int64_t levels = 5;
@@ -476,22 +466,22 @@ int cmd_converge(const Invocation& invocation) {
   }
   const nlohmann::json json = study_json(result, problem);
   switch (request.format) {
-    case OutputFormat::json:
+    case Format::json:
       std::cout << json.dump(2) << '\n';
       break;
-    case OutputFormat::csv:
+    case Format::csv:
       print_csv(std::cout, result);
       break;
-    case OutputFormat::table:
+    case Format::table:
       print_table(std::cout, result);
       break;
   }
   std::cout.flush();
-  if (request.format != OutputFormat::table)
+  if (request.format != Format::table)
     for (const auto& w : result.warnings) std::cerr << "ordo converge: warning: " << w << '\n';
   if (!request.plot.empty()) {
     draw_plot(json, request.plot);
-    if (request.format == OutputFormat::table) std::cout << "plot       " << request.plot << '\n';
+    if (request.format == Format::table) std::cout << "plot       " << request.plot << '\n';
   }
   return exit_ok;
 }

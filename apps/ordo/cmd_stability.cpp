@@ -28,15 +28,13 @@ using nlohmann::json;
 namespace ordo::cli {
 namespace {
 
-enum class StabilityFormat { table, json, csv };
-
 struct StabilityRequest {
   ProblemSpec problem;
   std::vector<std::string> methods;
   StabilityOptions options;
   std::string t_end_text;
   std::optional<ParameterSweep> sweep;
-  StabilityFormat format = StabilityFormat::table;
+  Format format = Format::table;
   std::string plot;  ///< empty: no plot
 };
 
@@ -96,15 +94,7 @@ std::vector<std::string> split_methods(const std::string& text) {
 
 StabilityRequest read_request(const po::variables_map& vm) {
   StabilityRequest r;
-  const std::string format = vm["format"].as<std::string>();
-  if (format == "table")
-    r.format = StabilityFormat::table;
-  else if (format == "json")
-    r.format = StabilityFormat::json;
-  else if (format == "csv")
-    r.format = StabilityFormat::csv;
-  else
-    reject("--format", "must be table, json or csv", format);
+  r.format = parse_format(vm["format"].as<std::string>(), true);
   r.problem = read_problem_spec(vm);
   const auto methods = option_value(vm, "methods");
   if (!methods) throw InputError("--methods: required (see `ordo methods`)");
@@ -407,9 +397,9 @@ int cmd_stability(const Invocation& invocation) {
 
   // 3. The report, then the plot.
   const json report = report_json(base_problem.name, request, base, sweep);
-  if (request.format == StabilityFormat::json)
+  if (request.format == Format::json)
     std::cout << report.dump(2) << '\n';
-  else if (request.format == StabilityFormat::csv)
+  else if (request.format == Format::csv)
     print_csv(std::cout, request, base, sweep);
   else
     print_table(std::cout, base_problem.name, request, base, sweep);

@@ -20,14 +20,6 @@ auto parsed(const char* flag, F&& parse) {
   }
 }
 
-int bounded_int(const char* flag, const std::string& text, std::int64_t lo, std::int64_t hi) {
-  const std::int64_t v = parse_integer(flag, text);
-  if (v < lo || v > hi)
-    reject(flag, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
-           text);
-  return static_cast<int>(v);
-}
-
 }  // namespace
 
 void add_method_options(po::options_description& options) {
@@ -72,15 +64,16 @@ void read_method_options(const po::variables_map& vm, IntegratorOptions& options
     options.table = *v;  // the method checks the name against ARKODE's tables
   }
   if (const auto v = option_value(vm, "max-order"))
-    options.max_order = bounded_int("--max-order", *v, 1, 12);  // each method's range: library
+    options.max_order = parse_integer_in("--max-order", *v, 1, 12);  // each method's range: library
   if (const auto v = option_value(vm, "newton-tol")) {
     options.newton.tol = parse_real("--newton-tol", *v);
     if (!(options.newton.tol > 0)) reject("--newton-tol", "must be > 0", *v);
   }
   if (const auto v = option_value(vm, "newton-max-iterations"))
-    options.newton.max_iterations = bounded_int("--newton-max-iterations", *v, 1, 1000);
+    options.newton.max_iterations = parse_integer_in("--newton-max-iterations", *v, 1, 1000);
   if (const auto v = option_value(vm, "newton-iterations-per-setup"))
-    options.newton.iterations_per_setup = bounded_int("--newton-iterations-per-setup", *v, 1, 1000);
+    options.newton.iterations_per_setup =
+        parse_integer_in("--newton-iterations-per-setup", *v, 1, 1000);
   if (const auto v = option_value(vm, "newton-max-contraction")) {
     options.newton.max_contraction = parse_real("--newton-max-contraction", *v);
     if (!(options.newton.max_contraction > 0 && options.newton.max_contraction < 1))
