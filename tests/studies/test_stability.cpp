@@ -9,6 +9,8 @@
 #include <complex>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
@@ -36,19 +38,40 @@ class ComplexDecay final : public ordo::OdeSystem {
   std::complex<Real> l_;
 };
 
-const char* const dahlquist_methods[] = {"euler", "midpoint", "rk4"};
 const char* const oscillator_methods[] = {"symplectic-euler", "const-accel", "verlet"};
+
+/// Every explicit method with a Dahlquist-model R(z) and its tableau (the tableau-driven methods
+/// run on theirs; the hand-written ones must agree with theirs).
+std::vector<std::pair<std::string, const ordo::ButcherTableau*>> dahlquist_methods() {
+  const std::pair<std::string, const ordo::ButcherTableau*> hand_written[] = {
+      {"euler", &ordo::euler_1_1()},
+      {"midpoint", &ordo::midpoint_2_2()},
+      {"rk4", &ordo::rk4_4_4()}};
+  std::vector<std::pair<std::string, const ordo::ButcherTableau*>> methods;
+  for (const std::string& name : ordo::stepper_names()) {
+    const auto stepper = ordo::make_stepper(name);
+    if (stepper->stability_model() != ordo::Stepper::StabilityModel::dahlquist) continue;
+    const ordo::ButcherTableau* tableau = nullptr;
+    if (const auto* rk = dynamic_cast<const ordo::ExplicitRk*>(stepper.get()))
+      tableau = &rk->tableau();
+    for (const auto& [hand_name, t] : hand_written)
+      if (hand_name == name) tableau = t;
+    methods.emplace_back(name, tableau);
+  }
+  return methods;
+}
 
 }  // namespace
 
-// R(z) as declared equals one step of the method on y' = lambda y, and the tableau's R(z).
+// R(z) as declared equals one step of the method on y' = lambda y, and the tableau's R(z), for
+// every explicit method with a Dahlquist model (the others declare an oscillator model, below).
 BOOST_AUTO_TEST_CASE(stability_function_is_the_step) {
   const std::complex<Real> zs[] = {{-0.3, 0.0}, {-1.2, 0.7}, {0.0, 2.5}, {-2.7, -0.1}, {0.4, 1e-3}};
-  const ordo::ButcherTableau* tableaux[] = {&ordo::euler_1_1(), &ordo::midpoint_2_2(),
-                                            &ordo::rk4_4_4()};
-  for (int m = 0; m < 3; ++m) {
-    auto stepper = ordo::make_stepper(dahlquist_methods[m]);
-    const ordo::ExplicitRk generic(*tableaux[m]);
+  const auto methods = dahlquist_methods();
+  for (const auto& [name, tableau] : methods) {
+    BOOST_REQUIRE_MESSAGE(tableau, name << " has no tableau to compare R(z) with");
+    auto stepper = ordo::make_stepper(name);
+    const ordo::ExplicitRk generic(*tableau);
     BOOST_TEST((stepper->stability_model() == ordo::Stepper::StabilityModel::dahlquist));
     for (const auto z : zs) {
       const Real h = 0.1;
@@ -58,7 +81,7 @@ BOOST_AUTO_TEST_CASE(stability_function_is_the_step) {
       y << 1, 0;
       stepper->step(sys, 0, h, y, y1);
       const std::complex<Real> r = stepper->stability_function(z);
-      BOOST_TEST_CONTEXT(dahlquist_methods[m] << " z = " << z) {
+      BOOST_TEST_CONTEXT(name << " z = " << z) {
         BOOST_TEST(std::abs(r - std::complex<Real>(y1[0], y1[1])) <= 1e-14 * std::abs(r));
         BOOST_TEST(std::abs(generic.stability_function(z) - r) <= 1e-15 * std::abs(r));
       }
@@ -121,6 +144,17 @@ BOOST_AUTO_TEST_CASE(known_limits) {
              tt::tolerance(1e-13));
   BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("euler"), imag_axis) == 0.0);
   BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("midpoint"), imag_axis) == 0.0);
+  // Ralston's method has the midpoint rule's R(z) (every two-stage second-order method does), and
+  // SSPRK3 that of every three-stage third-order method: 1 + z + z^2/2 + z^3/6, real root of
+  // x^3 + 3 x^2 + 6 x + 12 at -2.5127453266183286, |R(iy)|^2 = 1 - y^4/12 + y^6/36 <= 1 for
+  // |y| <= sqrt 3.
+  BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("ralston"), real_axis) == 2.0,
+             tt::tolerance(1e-13));
+  BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("ralston"), imag_axis) == 0.0);
+  BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("ssprk3"), real_axis) == 2.5127453266183286,
+             tt::tolerance(1e-13));
+  BOOST_TEST(ordo::ray_limit(*ordo::make_stepper("ssprk3"), imag_axis) == std::sqrt(3.0),
+             tt::tolerance(1e-13));
   // The tableau-driven RK4 has the same region.
   BOOST_TEST(ordo::ray_limit(ordo::ExplicitRk(ordo::rk4_4_4()), real_axis) == 2.785293563405282,
              tt::tolerance(1e-13));

@@ -23,6 +23,8 @@ BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
                                                {"symplectic-euler", 1},
                                                {"const-accel", 1},
                                                {"midpoint", 2},
+                                               {"ralston", 2},
+                                               {"ssprk3", 3},
                                                {"rk4", 4},
                                                {"verlet", 2},
                                                {"euler-adaptive", 1},

@@ -38,6 +38,15 @@ Vector formula_step(const std::string& method, const ordo::OdeSystem& sys, Real 
   Vector out(y.size());
   if (method == "euler") return y + h * f(t, y);
   if (method == "midpoint") return y + h * f(t + h / 2, y + h / 2 * f(t, y));
+  if (method == "ralston") {
+    const Vector k1 = f(t, y), k2 = f(t + 2 * h / 3, y + 2 * h / 3 * k1);
+    return y + h * (k1 / 4 + 3 * k2 / 4);
+  }
+  if (method == "ssprk3") {  // the Shu-Osher form: convex combinations of Euler steps
+    const Vector u1 = y + h * f(t, y);
+    const Vector u2 = 3 * y / 4 + (u1 + h * f(t + h, u1)) / 4;
+    return y / 3 + 2 * (u2 + h * f(t + h / 2, u2)) / 3;
+  }
   if (method == "rk4") {
     const Vector k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2),
                  k4 = f(t + h, y + h * k3);
@@ -72,6 +81,14 @@ Real global_error(const std::string& method, const ordo::Problem& p, std::int64_
   Vector exact(p.y0.size());
   p.exact->exact(p.t_end, exact);
   return ordo::measure_error(p, integrator.state(), exact);
+}
+
+/// The explicit methods that run on a first-order system (all but those needing y = [x; v]).
+std::vector<std::string> first_order_capable() {
+  std::vector<std::string> names;
+  for (const auto& name : ordo::stepper_names())
+    if (!ordo::method_info(name).needs_second_order) names.push_back(name);
+  return names;
 }
 
 }  // namespace
@@ -119,25 +136,23 @@ BOOST_AUTO_TEST_CASE(hand_written_equal_tableau_version) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(stage_times_are_used) {
+BOOST_DATA_TEST_CASE(stage_times_are_used, bdata::make(first_order_capable()), name) {
   // y' = -y + sin t is non-autonomous: a method that evaluated f at the wrong stage times would
   // lose its order. Error ratio on halving h is 2^p within 10 % (rk4's error constant at t = 2 is
   // small, so its asymptotic range starts later: ratios 9.8, 13.5, 14.9, 15.5 from n = 20 up).
   const ordo::test::ForcedDecay sys;
-  for (const char* name : {"euler", "midpoint", "rk4"}) {
-    auto error = [&](int n) {
-      ordo::FixedStepIntegrator integrator(ordo::make_stepper(name), 2.0 / n);
-      Vector y0(1);
-      y0 << 1.0;
-      integrator.init(sys, 0.0, y0);
-      integrator.advance_to(2.0);
-      return std::abs(integrator.state()[0] - ordo::test::ForcedDecay::exact(2.0, 1.0));
-    };
-    const int p = ordo::make_stepper(name)->order();
-    const int n = p == 4 ? 160 : 40;
-    const Real ratio = error(n) / error(2 * n);
-    BOOST_TEST(std::abs(ratio / std::pow(2.0, p) - 1) < 0.1, name << " ratio " << ratio);
-  }
+  auto error = [&](int n) {
+    ordo::FixedStepIntegrator integrator(ordo::make_stepper(name), 2.0 / n);
+    Vector y0(1);
+    y0 << 1.0;
+    integrator.init(sys, 0.0, y0);
+    integrator.advance_to(2.0);
+    return std::abs(integrator.state()[0] - ordo::test::ForcedDecay::exact(2.0, 1.0));
+  };
+  const int p = ordo::make_stepper(name)->order();
+  const int n = p == 4 ? 160 : 40;
+  const Real ratio = error(n) / error(2 * n);
+  BOOST_TEST(std::abs(ratio / std::pow(2.0, p) - 1) < 0.1, name << " ratio " << ratio);
 }
 
 BOOST_DATA_TEST_CASE(error_shrinks_by_two_to_the_p_on_harmonic_and_kepler,

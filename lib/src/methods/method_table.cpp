@@ -2,6 +2,8 @@
 // The method table: one entry per method (designated initialisers), holding its factory and
 // what only the table can say (its description; for SUNDIALS methods their kind, order and
 // options). Hand-written entries read order, stages, FSAL, kind and needs off their stepper.
+#include <algorithm>
+#include <cstddef>
 #include <stdexcept>
 
 #include "ordo/core/errors.hpp"
@@ -52,6 +54,17 @@ template <class S>
 std::unique_ptr<Stepper> newton_stepper(const IntegratorOptions& options) {
   return std::make_unique<S>(options);
 }
+/// A registry id as a template argument: explicit_rk<ralston_2_2, "ralston">.
+template <std::size_t N>
+struct Id {
+  char text[N];
+  constexpr Id(const char (&s)[N]) { std::copy_n(s, N, text); }  // NOLINT: implicit on purpose
+};
+/// The generic explicit RK stepper on a tableau, reporting the entry's name.
+template <const ButcherTableau& (*T)(), Id name>
+std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
+  return std::make_unique<ExplicitRk>(T(), name.text);
+}
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
   return std::make_unique<CvodeIntegrator>(M, options);
@@ -74,6 +87,10 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ConstantAcceleration>},
       {.name = "midpoint", .description = "explicit midpoint rule",
        .stepper = stepper<ExplicitMidpoint>},
+      {.name = "ralston", .description = "Ralston's second-order Runge-Kutta (a21 = 2/3)",
+       .stepper = explicit_rk<ralston_2_2, "ralston">},
+      {.name = "ssprk3", .description = "Shu-Osher strong-stability-preserving RK3 (3 stages)",
+       .stepper = explicit_rk<ssprk3_3_3, "ssprk3">},
       {.name = "rk4", .description = "classical fourth-order Runge-Kutta",
        .stepper = stepper<Rk4>},
       {.name = "verlet", .description = "velocity Verlet (Stormer-Verlet)",

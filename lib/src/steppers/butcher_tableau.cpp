@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The tableaux of explicit Euler, the explicit midpoint rule and classical RK4, and the check of
-// their order conditions (Butcher, Numerical Methods for ODEs, 2016, sec. 31: the eight
-// conditions up to order 4).
+// The tableaux of explicit Euler, the explicit midpoint rule, Ralston's method, SSPRK3 and
+// classical RK4, and the check of their order conditions (Butcher, Numerical Methods for ODEs,
+// 2016, sec. 31: the eight conditions up to order 4).
 #include "ordo/steppers/butcher_tableau.hpp"
 
 #include <cmath>
@@ -71,6 +71,21 @@ const ButcherTableau& midpoint_2_2() {
   return t;
 }
 
+const ButcherTableau& ralston_2_2() {
+  static const ButcherTableau t =
+      make("ralston_2_2", 2, {0.0, 0.0, 2.0 / 3, 0.0}, {1.0 / 4, 3.0 / 4});
+  return t;
+}
+
+const ButcherTableau& ssprk3_3_3() {
+  static const ButcherTableau t = make("ssprk3_3_3", 3,
+                                       {0.0, 0.0, 0.0,  //
+                                        1.0, 0.0, 0.0,  //
+                                        0.25, 0.25, 0.0},
+                                       {1.0 / 6, 1.0 / 6, 2.0 / 3});
+  return t;
+}
+
 const ButcherTableau& rk4_4_4() {
   static const ButcherTableau t =
       make("rk4_4_4", 4,
@@ -80,7 +95,7 @@ const ButcherTableau& rk4_4_4() {
 }
 
 std::vector<const ButcherTableau*> tableaux() {
-  return {&euler_1_1(), &midpoint_2_2(), &rk4_4_4()};
+  return {&euler_1_1(), &midpoint_2_2(), &ralston_2_2(), &ssprk3_3_3(), &rk4_4_4()};
 }
 
 }  // namespace ordo

@@ -72,7 +72,8 @@ std::complex<Real> ExplicitRk::stability_increment(std::complex<Real> z) const {
   return butcher_stability_increment(tableau_, z);
 }
 
-ExplicitRk::ExplicitRk(ButcherTableau tableau) : tableau_(std::move(tableau)) {}
+ExplicitRk::ExplicitRk(ButcherTableau tableau, std::string name)
+    : tableau_(std::move(tableau)), name_(name.empty() ? tableau_.name : std::move(name)) {}
 
 void ExplicitRk::init(const OdeSystem& sys) {
   k_.resize(sys.size(), tableau_.stages());

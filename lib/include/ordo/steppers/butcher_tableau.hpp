@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Butcher tableaux of the explicit Runge-Kutta methods ordo hand-writes, as plain data, with a
-// check of the row-sum and order conditions. Named SUNDIALS-style: <method>_<stages>_<order>.
+// Butcher tableaux of the explicit Runge-Kutta methods ordo runs from a tableau or hand-writes,
+// as plain data, with a check of the row-sum and order conditions. Named SUNDIALS-style:
+// <method>_<stages>_<order>.
 #pragma once
 
 #include <complex>
@@ -35,7 +36,14 @@ std::complex<Real> butcher_stability_increment(const ButcherTableau& tableau, st
 
 const ButcherTableau& euler_1_1();     ///< explicit Euler
 const ButcherTableau& midpoint_2_2();  ///< explicit midpoint rule
-const ButcherTableau& rk4_4_4();       ///< classical Runge-Kutta (Kutta 1901)
+/// Ralston's second-order method, a21 = 2/3, b = (1/4, 3/4): the two-stage second-order method
+/// with the smallest bound on the local error (Ralston, Math. Comp. 16, 1962).
+const ButcherTableau& ralston_2_2();
+/// Shu and Osher's strong-stability-preserving third-order method SSPRK(3,3): c = (0, 1, 1/2),
+/// a21 = 1, a31 = a32 = 1/4, b = (1/6, 1/6, 2/3) (Shu, Osher, J. Comput. Phys. 77, 1988;
+/// Gottlieb, Shu, Math. Comp. 67, 1998).
+const ButcherTableau& ssprk3_3_3();
+const ButcherTableau& rk4_4_4();  ///< classical Runge-Kutta (Kutta 1901)
 /// Every tableau above.
 std::vector<const ButcherTableau*> tableaux();
 
