@@ -140,8 +140,12 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
     const Real size = 1 + y_norm;
     if (correction <= newton_options_.tol * size) return;
     const Real theta = previous > 0 ? correction / previous : 0;
-    // At the round-off floor the corrections stop contracting: what is left is noise.
-    if (theta > newton_options_.max_contraction && correction <= roundoff_ulps * eps * size) return;
+    // At the round-off floor the corrections stop contracting: what is left is noise. The floor
+    // is relative to the terms the residual gamma f - z cancels, z as well as y + z: a DIRK stage
+    // whose base carries a large explicit stage (TR-BDF2 at h |lambda| >> 1) has |z| >> |y + z|.
+    const Real terms = 1 + std::max(y_norm, scale * z_.lpNorm<Eigen::Infinity>());
+    if (theta > newton_options_.max_contraction && correction <= roundoff_ulps * eps * terms)
+      return;
     if (theta > newton_options_.max_contraction ||
         on_matrix >= newton_options_.iterations_per_setup) {
       y_stage_ = y + z_;

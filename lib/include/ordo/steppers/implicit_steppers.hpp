@@ -34,7 +34,8 @@ namespace ordo {
 ///   reduce its step; the driver reports the failure).
 class NewtonStepper : public Stepper {
  public:
-  static constexpr Real roundoff_ulps = 1e3;  ///< the floor: 1e3 eps (1 + |y|_inf)
+  /// The round-off floor of solve_stage(): 1e3 eps (1 + max(|y + scale z|_inf, scale |z|_inf)).
+  static constexpr Real roundoff_ulps = 1e3;
 
   explicit NewtonStepper(const IntegratorOptions& options);
   ~NewtonStepper() override;
