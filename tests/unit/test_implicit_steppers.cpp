@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The hand-written implicit methods (implicit-euler, implicit-euler-1, implicit-midpoint):
+// The hand-written implicit methods (implicit-euler, implicit-euler-1, implicit-midpoint, and
+// trbdf2, the DIRK stepper on the TR-BDF2 tableau):
 // stability functions against one step on y' = lambda y, global orders on problems with exact
 // solutions, boundedness far past every explicit limit, conservation of quadratic invariants by
 // the midpoint rule, agreement of the linear solvers, counters, no allocation after the first
@@ -32,7 +33,8 @@ namespace {
 
 constexpr Real eps = std::numeric_limits<Real>::epsilon();
 const std::vector<std::string> implicit_methods = {"implicit-euler", "implicit-euler-1",
-                                                   "implicit-midpoint"};
+                                                   "implicit-midpoint", "trbdf2"};
+const int orders[] = {1, 1, 2, 2};
 const std::vector<std::string> linsols = {"klu", "reduced-klu", "reduced-cg"};
 
 /// Fills J with a dense n x n pattern (the test systems are tiny).
@@ -152,36 +154,48 @@ BOOST_AUTO_TEST_SUITE(implicit_steppers)
 
 BOOST_AUTO_TEST_CASE(registry_knows_the_implicit_methods) {
   BOOST_TEST(ordo::implicit_stepper_names() == implicit_methods, tt::per_element());
-  const int orders[] = {1, 1, 2};
+  const int stages[] = {1, 1, 1, 3};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {
     const auto stepper = ordo::make_stepper(implicit_methods[i]);
     BOOST_REQUIRE(stepper);
     BOOST_TEST(stepper->name() == implicit_methods[i]);
     BOOST_TEST(stepper->order() == orders[i]);
-    BOOST_TEST(stepper->stages() == 1);
+    BOOST_TEST(stepper->stages() == stages[i]);
     BOOST_TEST(!stepper->needs_second_order());
     BOOST_TEST((stepper->stability_model() == ordo::Stepper::StabilityModel::dahlquist));
   }
 }
 
+/// The closed form of R(z): 1/(1-z) (the Euler methods), (1+z/2)/(1-z/2) (midpoint), and for
+/// TR-BDF2 (stiffly accurate, so R = g_3) (1 + (sqrt 2 - 1) z) / (1 - d z)^2, d = 1 - sqrt(2)/2.
+std::complex<Real> closed_form_r(const std::string& method, std::complex<Real> z) {
+  const Real one = 1;
+  if (method == "implicit-midpoint") return (one + z / Real(2)) / (one - z / Real(2));
+  if (method == "trbdf2") {
+    const Real d = 1 - std::sqrt(2.0) / 2;
+    return (one + (std::sqrt(2.0) - 1) * z) / ((one - d * z) * (one - d * z));
+  }
+  return one / (one - z);
+}
+
 BOOST_AUTO_TEST_CASE(stability_increment_matches_the_closed_forms) {
-  // R(z) - 1 against the closed forms 1/(1-z) - 1 and (1+z/2)/(1-z/2) - 1 away from 0, where
-  // the subtraction loses nothing, to a few ulps; near 0 against the series z + z^2 (backward
-  // Euler) and z + z^2/2 (midpoint), which a form with cancellation would miss by |1 - z| eps /
-  // |z| relative: 1e-6 at z = 1e-10.
+  // R(z) - 1 against the closed forms (closed_form_r) minus 1 away from 0, where the subtraction
+  // loses nothing, to a few ulps; near 0 against the series z + z^2 (backward Euler) and
+  // z + z^2/2 (the second-order methods), which a form with cancellation would miss by
+  // |1 - z| eps / |z| relative: 1e-6 at z = 1e-10.
   using C = std::complex<Real>;
   const C zs[] = {{-0.3, 0.0}, {-1.2, 0.7}, {0.0, 2.5}, {-2.7, -0.1}, {-1e4, 0.0}, {0.0, 1e3}};
-  for (const auto& method : implicit_methods) {
+  for (std::size_t m = 0; m < implicit_methods.size(); ++m) {
+    const std::string& method = implicit_methods[m];
     const auto stepper = ordo::make_stepper(method);
-    const bool midpoint = method == "implicit-midpoint";
+    const bool second_order = orders[m] == 2;
     for (const C z : zs) {
-      const C want = midpoint ? (Real(1) + z / Real(2)) / (Real(1) - z / Real(2)) - Real(1)
-                              : Real(1) / (Real(1) - z) - Real(1);
+      const C want = closed_form_r(method, z) - Real(1);
       BOOST_TEST(std::abs(stepper->stability_increment(z) - want) <= 8 * eps * std::abs(want),
                  method << " z = " << z);
     }
     for (const C z : {C(1e-10, 0), C(-3e-9, 2e-9), C(0, 1e-12)}) {
-      const C series = z + (midpoint ? z * z / Real(2) : z * z);
+      const C series = z + (second_order ? z * z / Real(2) : z * z);
       BOOST_TEST(std::abs(stepper->stability_increment(z) - series) <= 4 * eps * std::abs(z),
                  method << " z = " << z);
     }
@@ -191,16 +205,20 @@ BOOST_AUTO_TEST_CASE(stability_increment_matches_the_closed_forms) {
 BOOST_AUTO_TEST_CASE(one_step_on_linear_decay_multiplies_by_r_of_z) {
   // On y' = lambda y (linear: Newton's first iterate is exact, the second correction is
   // round-off) one step multiplies y0 = 1 by R(z) to a few ulps of |R|, from z = -0.5 to far
-  // outside every explicit stability region.
+  // outside every explicit stability region. TR-BDF2's explicit first stage k_1 = lambda y0
+  // enters the later stages and the step as h a_i1 k_1 = a_i1 z y0: terms of size |z| that cancel
+  // to R, so its round-off is a few ulps of |z|.
   using C = std::complex<Real>;
   const C zs[] = {{-0.5, 0},  {-10, 0}, {-1e4, 0},  {0, 1},   {0, 1e3},
                   {-2, 30.0}, {0.3, 0}, {-1e-3, 0}, {-50, -5}};
   for (const auto& method : implicit_methods) {
     const auto stepper = ordo::make_stepper(method);
+    const bool explicit_first_stage = method == "trbdf2";
     for (const C z : zs) {
       const C got = one_step_factor(method, z, 0.1);
       const C want = stepper->stability_function(z);
-      BOOST_TEST(std::abs(got - want) <= 16 * eps * std::max<Real>(1, std::abs(want)),
+      const Real size = std::max<Real>({1, std::abs(want), explicit_first_stage ? std::abs(z) : 0});
+      BOOST_TEST(std::abs(got - want) <= 16 * eps * size,
                  method << " z = " << z << ": " << got << " vs R(z) = " << want);
     }
   }
@@ -231,7 +249,6 @@ BOOST_AUTO_TEST_CASE(error_shrinks_by_two_to_the_p_on_harmonic_kepler_and_forced
   // Global error C h^p + O(h^{p+1}): observed order log(e(h)/e(h/2)) / log 2 within 0.1 of p at
   // the step counts where the second term is below 5 % of the first (the same counts the
   // explicit methods are checked at, tests/unit/test_steppers.cpp).
-  const int orders[] = {1, 1, 2};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {
     const std::string& method = implicit_methods[i];
     for (const auto& [name, n] :
@@ -369,9 +386,12 @@ BOOST_AUTO_TEST_CASE(the_linear_solvers_agree_on_a_membrane) {
         BOOST_TEST(s.lin_solves == 20);
         BOOST_TEST(s.jac_evals == 20);
       } else {
-        BOOST_TEST(s.rhs_evals == s.lin_solves);  // one f and one solve per Newton iteration
-        BOOST_TEST(s.rhs_evals >= 40);            // at least two iterations to see convergence
-        BOOST_TEST(stepper.newton_iterations() == s.rhs_evals);
+        // one f and one solve per Newton iteration, and one f without a solve per explicit stage
+        // (TR-BDF2's first)
+        const std::int64_t explicit_evals = method == "trbdf2" ? s.steps : 0;
+        BOOST_TEST(s.rhs_evals == s.lin_solves + explicit_evals);
+        BOOST_TEST(s.lin_solves >= 40);  // at least two iterations to see convergence
+        BOOST_TEST(stepper.newton_iterations() == s.rhs_evals - explicit_evals);
       }
       if (linsol == "reduced-cg") {
         BOOST_TEST(s.lin_iters > 0);

@@ -37,7 +37,8 @@ BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
                                                {"arkode-imex", 4},
                                                {"implicit-euler", 1},
                                                {"implicit-euler-1", 1},
-                                               {"implicit-midpoint", 2}};
+                                               {"implicit-midpoint", 2},
+                                               {"trbdf2", 2}};
   BOOST_TEST(ordo::methods().size() >= expected.size());
   for (const auto& [name, order] : expected)
     BOOST_TEST(ordo::method_info(name).order == order, name);

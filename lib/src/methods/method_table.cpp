@@ -11,6 +11,7 @@
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/steppers/constant_acceleration.hpp"
+#include "ordo/steppers/dirk.hpp"
 #include "ordo/steppers/explicit_euler.hpp"
 #include "ordo/steppers/explicit_midpoint.hpp"
 #include "ordo/steppers/explicit_rk.hpp"
@@ -65,6 +66,11 @@ template <const ButcherTableau& (*T)(), Id name>
 std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
   return std::make_unique<ExplicitRk>(T(), name.text);
 }
+/// The generic DIRK stepper on a tableau, reporting the entry's name.
+template <const ButcherTableau& (*T)(), Id name>
+std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
+  return std::make_unique<Dirk>(T(), name.text, options);
+}
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
   return std::make_unique<CvodeIntegrator>(M, options);
@@ -103,6 +109,9 @@ const std::vector<MethodEntry>& method_entries() {
       {.name = "implicit-midpoint",
        .description = "implicit midpoint rule (symplectic), simplified Newton to newton.tol",
        .stepper = newton_stepper<ImplicitMidpoint>},
+      {.name = "trbdf2",
+       .description = "TR-BDF2, L-stable 3-stage ESDIRK (ARKODE_TRBDF2_3_3_2), simplified Newton",
+       .stepper = dirk<trbdf2_3_2, "trbdf2">},
       {.name = "euler-adaptive", .description = "explicit Euler with step-doubling error control",
        .stepper = stepper<ExplicitEuler>, .control = Control::step_doubling},
       {.name = "midpoint-adaptive",

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The tableaux of explicit Euler, the explicit midpoint rule, Ralston's method, SSPRK3 and
-// classical RK4, and the check of their order conditions (Butcher, Numerical Methods for ODEs,
-// 2016, sec. 31: the eight conditions up to order 4).
+// The tableaux ordo runs (explicit: Euler, midpoint, Ralston, SSPRK3, RK4; diagonally implicit:
+// TR-BDF2), and the check of their order conditions (Butcher, Numerical Methods for ODEs, 2016,
+// sec. 31: the eight conditions up to order 4, which hold for any Runge-Kutta matrix A).
 #include "ordo/steppers/butcher_tableau.hpp"
 
 #include <cmath>
@@ -23,7 +23,19 @@ ButcherTableau make(std::string name, int order, std::initializer_list<double> a
   return t;
 }
 
+ButcherTableau make_dirk(std::string name, int order, std::initializer_list<double> a,
+                         std::initializer_list<double> b) {
+  ButcherTableau t = make(std::move(name), order, a, b);
+  t.diagonally_implicit = true;
+  return t;
+}
+
 }  // namespace
+
+bool ButcherTableau::stiffly_accurate() const {
+  const int s = stages();
+  return s > 0 && A.rows() == s && A.row(s - 1) == b.transpose();
+}
 
 bool ButcherTableau::validate(std::string* why) const {
   auto fail = [&](const std::string& what) {
@@ -35,8 +47,10 @@ bool ButcherTableau::validate(std::string* why) const {
   if (order < 1 || order > 4) return fail("order must be in 1..4 to be checked");
   constexpr double tol = 1e-14;
   for (int i = 0; i < s; ++i) {
-    for (int j = i; j < s; ++j)
-      if (A(i, j) != 0.0) return fail("A is not strictly lower triangular");
+    for (int j = diagonally_implicit ? i + 1 : i; j < s; ++j)
+      if (A(i, j) != 0.0)
+        return fail(diagonally_implicit ? "A is not lower triangular"
+                                        : "A is not strictly lower triangular");
     if (std::abs(c(i) - A.row(i).sum()) > tol) return fail("row-sum condition c_i = sum_j a_ij");
   }
   const Vector Ac = A * c;
@@ -94,9 +108,23 @@ const ButcherTableau& rk4_4_4() {
   return t;
 }
 
+const ButcherTableau& trbdf2_3_2() {
+  static const ButcherTableau t = [] {
+    const double d = 1 - std::sqrt(2.0) / 2, w = std::sqrt(2.0) / 4;
+    return make_dirk("trbdf2_3_2", 2,
+                     {0.0, 0.0, 0.0,  //
+                      d, d, 0.0,      //
+                      w, w, d},
+                     {w, w, d});
+  }();
+  return t;
+}
+
 std::vector<const ButcherTableau*> tableaux() {
   return {&euler_1_1(), &midpoint_2_2(), &ralston_2_2(), &ssprk3_3_3(), &rk4_4_4()};
 }
+
+std::vector<const ButcherTableau*> dirk_tableaux() { return {&trbdf2_3_2()}; }
 
 }  // namespace ordo
 
@@ -111,6 +139,7 @@ std::complex<Real> butcher_stability_increment(const ButcherTableau& tableau,
     std::complex<Real> acc = 0;
     for (int j = 0; j < i; ++j) acc += tableau.A(i, j) * g[static_cast<std::size_t>(j)];
     g[static_cast<std::size_t>(i)] = Real(1) + z * acc;
+    if (tableau.A(i, i) != 0.0) g[static_cast<std::size_t>(i)] /= Real(1) - z * tableau.A(i, i);
     sum += tableau.b(i) * g[static_cast<std::size_t>(i)];
   }
   return z * sum;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Explicit Euler, the explicit midpoint rule, classical RK4 and the generic tableau-driven ERK.
+#include <stdexcept>
 #include <utility>
 
 #include "ordo/steppers/explicit_euler.hpp"
@@ -73,7 +74,11 @@ std::complex<Real> ExplicitRk::stability_increment(std::complex<Real> z) const {
 }
 
 ExplicitRk::ExplicitRk(ButcherTableau tableau, std::string name)
-    : tableau_(std::move(tableau)), name_(name.empty() ? tableau_.name : std::move(name)) {}
+    : tableau_(std::move(tableau)), name_(name.empty() ? tableau_.name : std::move(name)) {
+  if (tableau_.diagonally_implicit)
+    throw std::invalid_argument("ExplicitRk: " + tableau_.name +
+                                " is diagonally implicit (use Dirk, dirk.hpp)");
+}
 
 void ExplicitRk::init(const OdeSystem& sys) {
   k_.resize(sys.size(), tableau_.stages());

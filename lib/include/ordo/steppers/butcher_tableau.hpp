@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Butcher tableaux of the explicit Runge-Kutta methods ordo runs from a tableau or hand-writes,
-// as plain data, with a check of the row-sum and order conditions. Named SUNDIALS-style:
-// <method>_<stages>_<order>.
+// Butcher tableaux of the Runge-Kutta methods ordo runs from a tableau (explicit, and diagonally
+// implicit), as plain data, with a check of the row-sum and order conditions. Named
+// SUNDIALS-style: <method>_<stages>_<order>.
 #pragma once
 
 #include <complex>
@@ -14,24 +14,32 @@
 
 namespace ordo {
 
-/// @brief An explicit Runge-Kutta method: c, A (strictly lower triangular), b.
+/// @brief A Runge-Kutta method: c, A, b. Explicit (A strictly lower triangular) or diagonally
+/// implicit (A lower triangular, its diagonal a_ii the implicit stages; a_ii = 0 is an explicit
+/// stage, as in the first stage of an ESDIRK).
 struct ButcherTableau {
   std::string name;
   int order = 0;
   Eigen::MatrixXd A;
   Vector b;
   Vector c;
+  bool diagonally_implicit = false;  ///< false: explicit, A must be strictly lower triangular
 
   int stages() const { return static_cast<int>(b.size()); }
-  /// @return true when c_i = sum_j a_ij, A is strictly lower triangular and the order
-  ///         conditions hold (to 1e-14) up to order() (order() <= 4); otherwise false with the
-  ///         first failed condition in *why.
+  /// True when b_i = a_si (the last stage is the solution: R(-inf) = 0 for an A-stable DIRK).
+  bool stiffly_accurate() const;
+  /// @return true when c_i = sum_j a_ij, A is strictly lower triangular (explicit) or lower
+  ///         triangular (diagonally_implicit) and the order conditions hold (to 1e-14) up to
+  ///         order() (order() <= 4); otherwise false with the first failed condition in *why.
+  ///         The conditions are those of general Runge-Kutta methods, so they hold for DIRKs too.
   bool validate(std::string* why = nullptr) const;
 };
 
-/// @brief R(z) - 1 of an explicit tableau, R(z) = 1 + z b^T (I - z A)^{-1} 1, by forward
-/// substitution g_i = 1 + z sum_{j<i} a_ij g_j, R - 1 = z sum_i b_i g_i (no cancellation near 0).
-/// @param[in] tableau an explicit tableau (A strictly lower triangular)
+/// @brief R(z) - 1 of an explicit or diagonally implicit tableau,
+/// R(z) = 1 + z b^T (I - z A)^{-1} 1, by forward substitution
+/// g_i = (1 + z sum_{j<i} a_ij g_j) / (1 - z a_ii), R - 1 = z sum_i b_i g_i (no cancellation
+/// near 0). For an explicit tableau the division is skipped (a_ii = 0).
+/// @param[in] tableau a tableau with A lower triangular
 std::complex<Real> butcher_stability_increment(const ButcherTableau& tableau, std::complex<Real> z);
 
 const ButcherTableau& euler_1_1();     ///< explicit Euler
@@ -44,7 +52,14 @@ const ButcherTableau& ralston_2_2();
 /// Gottlieb, Shu, Math. Comp. 67, 1998).
 const ButcherTableau& ssprk3_3_3();
 const ButcherTableau& rk4_4_4();  ///< classical Runge-Kutta (Kutta 1901)
-/// Every tableau above.
+/// TR-BDF2 as a three-stage ESDIRK (ARKODE's ARKODE_TRBDF2_3_3_2 without its embedding), with
+/// d = 1 - sqrt(2)/2: c = (0, 2d, 1), a21 = a22 = d, a31 = a32 = sqrt(2)/4, a33 = d,
+/// b = (sqrt(2)/4, sqrt(2)/4, d). Order 2, stiffly accurate, L-stable (Bank et al., IEEE Trans.
+/// CAD 4, 1985; Hosea, Shampine, Appl. Numer. Math. 20, 1996).
+const ButcherTableau& trbdf2_3_2();
+/// Every explicit tableau above.
 std::vector<const ButcherTableau*> tableaux();
+/// Every diagonally implicit tableau above.
+std::vector<const ButcherTableau*> dirk_tableaux();
 
 }  // namespace ordo

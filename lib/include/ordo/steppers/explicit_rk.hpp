@@ -17,7 +17,7 @@ namespace ordo {
 /// Reference: Hairer, Norsett, Wanner, Solving ODEs I, sec. II.1.
 class ExplicitRk final : public Stepper {
  public:
-  /// @param[in] tableau an explicit tableau
+  /// @param[in] tableau an explicit tableau (std::invalid_argument for a diagonally implicit one)
   /// @param[in] name the registry id the stepper reports (name()); empty: the tableau's name
   explicit ExplicitRk(ButcherTableau tableau, std::string name = {});
   std::string_view name() const override { return name_; }

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The diagonally implicit Runge-Kutta stepper: one Newton solve per implicit stage
+// (NewtonStepper::solve_stage), the stage derivatives recovered from the solved increments.
+#include "ordo/steppers/dirk.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace ordo {
+
+Dirk::Dirk(ButcherTableau tableau, std::string name, const IntegratorOptions& options)
+    : NewtonStepper(options), tableau_(std::move(tableau)), name_(std::move(name)) {
+  if (!tableau_.diagonally_implicit)
+    throw std::invalid_argument("Dirk: " + tableau_.name +
+                                " is not diagonally implicit (use ExplicitRk, explicit_rk.hpp)");
+}
+
+void Dirk::init(const OdeSystem& sys) {
+  NewtonStepper::init(sys);
+  k_.setZero(sys.size(), tableau_.stages());
+  base_.setZero(sys.size());
+}
+
+void Dirk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  const int s = tableau_.stages();
+  for (int i = 0; i < s; ++i) {
+    base_ = y;
+    for (int j = 0; j < i; ++j)
+      if (tableau_.A(i, j) != 0.0) base_ += (h * tableau_.A(i, j)) * k_.col(j);
+    const Real t_i = t + tableau_.c(i) * h;
+    const Real gamma = h * tableau_.A(i, i);
+    if (gamma == 0.0) {  // an explicit stage
+      sys.rhs(t_i, base_, k_.col(i));
+      ++rhs_evals_;
+      continue;
+    }
+    solve_stage(sys, t, h, t_i, gamma, base_, 1);  // z = gamma f(t_i, base_i + z)
+    k_.col(i) = z_ / gamma;
+  }
+  y_next = y;
+  for (int i = 0; i < s; ++i)
+    if (tableau_.b(i) != 0.0) y_next += (h * tableau_.b(i)) * k_.col(i);
+}
+
+std::complex<Real> Dirk::stability_increment(std::complex<Real> z) const {
+  return butcher_stability_increment(tableau_, z);
+}
+
+}  // namespace ordo
