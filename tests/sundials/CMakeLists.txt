@@ -1,9 +1,14 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Tests of the SUNDIALS adapters (label: sundials). The custom-table test calls ARKODE directly.
+# Tests of the SUNDIALS adapters (label: sundials). The custom-table and DIRK tests call ARKODE
+# directly.
 ordo_add_test(FOLDER sundials SOURCE test_cvode_integrator.cpp)
 ordo_add_test(FOLDER sundials SOURCE test_arkode_integrator.cpp)
 ordo_add_test(FOLDER sundials SOURCE test_arkode_custom_tables.cpp
               LIBS SUNDIALS::arkode SUNDIALS::nvecserial)
+ordo_add_test(FOLDER sundials SOURCE test_arkode_dirk.cpp
+              LIBS SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+                   SUNDIALS::sunlinsoldense)
+target_include_directories(sundials_test_arkode_dirk PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sanitizers own
   ordo_add_test(FOLDER sundials SOURCE test_no_allocation.cpp)
 endif()

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// ordo's Butcher tableaux (Euler, midpoint, RK4) as custom ARKODE tables: ARKODE's own order
-// checker confirms their orders, and ERKStep with a fixed step reproduces the explicit
-// Runge-Kutta formula evaluated by hand to round-off. SUNDIALS 6.4 has none of these three tables
-// built in, so a custom table is the only way to cross-check ordo's steppers against ARKODE.
+// ordo's explicit Butcher tableaux (Euler, midpoint, Ralston, SSPRK3, RK4) as custom ARKODE
+// tables: ARKODE's own order checker confirms their orders, and ERKStep with a fixed step
+// reproduces the explicit Runge-Kutta formula evaluated by hand to round-off. SUNDIALS 6.4 has
+// none of these tables built in, so a custom table is the only way to cross-check ordo's steppers
+// against ARKODE. (The DIRK tableau: test_arkode_dirk.cpp.)
 #define BOOST_TEST_MODULE arkode_custom_tables
 #include "ordo/steppers/butcher_tableau.hpp"
 
@@ -18,43 +19,21 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.hpp>
 
+#include "arkode_tables.hpp"
 #include "sundials_test_systems.hpp"
 
 namespace {
 
 using namespace ordo;
+using sundials_test::rhs;
+using sundials_test::TablePtr;
+using sundials_test::to_arkode;
+using sundials_test::VectorPtr;
 
-struct TableDeleter {
-  void operator()(ARKodeButcherTable table) const noexcept { ARKodeButcherTable_Free(table); }
-};
-using TablePtr = std::unique_ptr<std::remove_pointer_t<ARKodeButcherTable>, TableDeleter>;
-struct VectorDeleter {
-  void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
-};
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
 struct ErkDeleter {
   void operator()(void* mem) const noexcept { ERKStepFree(&mem); }
 };
 using ErkPtr = std::unique_ptr<void, ErkDeleter>;
-
-/// ordo's tableau as an ARKODE table without embedding (p = 0), claiming order `claimed`.
-TablePtr to_arkode(const ButcherTableau& tableau, int claimed) {
-  const int s = tableau.stages();
-  std::vector<sunrealtype> A(static_cast<std::size_t>(s * s));  // row-major, as ARKODE wants
-  for (int i = 0; i < s; ++i)
-    for (int j = 0; j < s; ++j) A[static_cast<std::size_t>(i * s + j)] = tableau.A(i, j);
-  std::vector<sunrealtype> b(tableau.b.data(), tableau.b.data() + s);
-  std::vector<sunrealtype> c(tableau.c.data(), tableau.c.data() + s);
-  return TablePtr(ARKodeButcherTable_Create(s, claimed, 0, c.data(), A.data(), b.data(), nullptr));
-}
-
-int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
-  const auto* sys = static_cast<const OdeSystem*>(user_data);
-  const Index n = static_cast<Index>(N_VGetLength(y));
-  sys->rhs(t, Eigen::Map<const Vector>(N_VGetArrayPointer(y), n),
-           Eigen::Map<Vector>(N_VGetArrayPointer(ydot), n));
-  return 0;
-}
 
 /// One explicit Runge-Kutta step, by hand from the tableau:
 ///   k_i = f(t + c_i h, y + sum_j (h a_ij) k_j),  y_next = y + sum_i (h b_i) k_i,
@@ -116,7 +95,7 @@ BOOST_AUTO_TEST_SUITE(arkode_custom_tables)
 
 // ARKODE checks the order conditions independently of ordo's validate() (up to order 6): each
 // tableau must have exactly its declared order, and a claim one too high must be refuted.
-BOOST_AUTO_TEST_CASE(arkode_check_order_confirms_orders_1_2_4) {
+BOOST_AUTO_TEST_CASE(arkode_check_order_confirms_every_order) {
   for (const ButcherTableau* tableau : tableaux()) {
     BOOST_TEST_CONTEXT(tableau->name) {
       const TablePtr table = to_arkode(*tableau, tableau->order);
