@@ -3,6 +3,7 @@ ordo_add_test(FOLDER unit SOURCE test_butcher_tableau.cpp)
 ordo_add_test(FOLDER unit SOURCE test_steppers.cpp)
 ordo_add_test(FOLDER unit SOURCE test_integrators.cpp)
 ordo_add_test(FOLDER unit SOURCE test_registry.cpp)
+ordo_add_test(FOLDER unit SOURCE test_method_table.cpp)
 ordo_add_test(FOLDER unit SOURCE test_run.cpp)
 ordo_add_test(FOLDER unit SOURCE test_newton_system.cpp)
 if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sanitizers own

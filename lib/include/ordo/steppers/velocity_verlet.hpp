@@ -21,6 +21,9 @@ class VelocityVerlet final : public Stepper {
   int order() const override { return 2; }
   int stages() const override { return 2; }
   bool needs_second_order() const override { return true; }
+  /// True: with velocity-independent forces the end acceleration is the next step's first (each
+  /// step after the first costs one evaluation); with velocity-dependent ones every step costs 2.
+  bool fsal() const override { return true; }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
   StabilityModel stability_model() const override { return StabilityModel::oscillator; }
