@@ -5,6 +5,7 @@ ordo_add_test(FOLDER sundials SOURCE test_cvode_integrator.cpp)
 ordo_add_test(FOLDER sundials SOURCE test_arkode_integrator.cpp)
 ordo_add_test(FOLDER sundials SOURCE test_arkode_custom_tables.cpp
               LIBS SUNDIALS::arkode SUNDIALS::nvecserial)
+target_include_directories(sundials_test_arkode_custom_tables PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 ordo_add_test(FOLDER sundials SOURCE test_arkode_dirk.cpp
               LIBS SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                    SUNDIALS::sunlinsoldense)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// What the tests that call ARKODE directly with ordo's tableaux share: owners of ARKODE's tables
-// and vectors, ordo's tableau as an ARKODE table, and an ARKRhsFn over an ordo::OdeSystem.
+// What the tests that call ARKODE directly with ordo's tableaux share: an owner of ARKODE's
+// tables (vectors: the library's NVectorPtr), ordo's tableau as an ARKODE table, and an ARKRhsFn
+// over an ordo::OdeSystem.
 #pragma once
 
 #include <memory>
@@ -12,6 +13,7 @@
 
 #include "ordo/core/ode_system.hpp"
 #include "ordo/steppers/butcher_tableau.hpp"
+#include "sundials/detail/nvector_eigen.hpp"
 
 namespace ordo::sundials_test {
 
@@ -19,10 +21,7 @@ struct TableDeleter {
   void operator()(ARKodeButcherTable table) const noexcept { ARKodeButcherTable_Free(table); }
 };
 using TablePtr = std::unique_ptr<std::remove_pointer_t<ARKodeButcherTable>, TableDeleter>;
-struct VectorDeleter {
-  void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
-};
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using VectorPtr = sundials_detail::NVectorPtr;
 
 /// ordo's tableau as an ARKODE table without embedding (p = 0), claiming order `claimed`.
 inline TablePtr to_arkode(const ButcherTableau& tableau, int claimed) {

@@ -9,7 +9,7 @@
 namespace ordo {
 
 Dirk::Dirk(ButcherTableau tableau, std::string name, const IntegratorOptions& options)
-    : NewtonStepper(options), tableau_(std::move(tableau)), name_(std::move(name)) {
+    : TableauStepper(std::move(tableau), std::move(name), options) {
   if (!tableau_.diagonally_implicit)
     throw std::invalid_argument("Dirk: " + tableau_.name +
                                 " is not diagonally implicit (use ExplicitRk, explicit_rk.hpp)");
@@ -17,16 +17,14 @@ Dirk::Dirk(ButcherTableau tableau, std::string name, const IntegratorOptions& op
 
 void Dirk::init(const OdeSystem& sys) {
   NewtonStepper::init(sys);
-  k_.setZero(sys.size(), tableau_.stages());
+  size_stages(sys);
   base_.setZero(sys.size());
 }
 
 void Dirk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
   const int s = tableau_.stages();
   for (int i = 0; i < s; ++i) {
-    base_ = y;
-    for (int j = 0; j < i; ++j)
-      if (tableau_.A(i, j) != 0.0) base_ += (h * tableau_.A(i, j)) * k_.col(j);
+    stage_base(i, h, y, base_);
     const Real t_i = t + tableau_.c(i) * h;
     const Real gamma = h * tableau_.A(i, i);
     if (gamma == 0.0) {  // an explicit stage
@@ -37,13 +35,7 @@ void Dirk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRe
     solve_stage(sys, t, h, t_i, gamma, base_, 1);  // z = gamma f(t_i, base_i + z)
     k_.col(i) = z_ / gamma;
   }
-  y_next = y;
-  for (int i = 0; i < s; ++i)
-    if (tableau_.b(i) != 0.0) y_next += (h * tableau_.b(i)) * k_.col(i);
-}
-
-std::complex<Real> Dirk::stability_increment(std::complex<Real> z) const {
-  return butcher_stability_increment(tableau_, z);
+  combine(h, y, y_next);
 }
 
 }  // namespace ordo

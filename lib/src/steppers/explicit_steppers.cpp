@@ -69,19 +69,15 @@ std::complex<Real> Rk4::stability_increment(std::complex<Real> z) const {
   return z * (Real(1) + z * (Real(1) / 2 + z * (Real(1) / 6 + z / Real(24))));
 }
 
-std::complex<Real> ExplicitRk::stability_increment(std::complex<Real> z) const {
-  return butcher_stability_increment(tableau_, z);
-}
-
 ExplicitRk::ExplicitRk(ButcherTableau tableau, std::string name)
-    : tableau_(std::move(tableau)), name_(name.empty() ? tableau_.name : std::move(name)) {
+    : TableauStepper(std::move(tableau), std::move(name)) {
   if (tableau_.diagonally_implicit)
     throw std::invalid_argument("ExplicitRk: " + tableau_.name +
                                 " is diagonally implicit (use Dirk, dirk.hpp)");
 }
 
 void ExplicitRk::init(const OdeSystem& sys) {
-  k_.resize(sys.size(), tableau_.stages());
+  size_stages(sys);
   y_stage_.resize(sys.size());
   rhs_evals_ = 0;
 }
@@ -89,14 +85,10 @@ void ExplicitRk::init(const OdeSystem& sys) {
 void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
   const int s = tableau_.stages();
   for (int i = 0; i < s; ++i) {
-    y_stage_ = y;
-    for (int j = 0; j < i; ++j)
-      if (tableau_.A(i, j) != 0.0) y_stage_ += (h * tableau_.A(i, j)) * k_.col(j);
+    stage_base(i, h, y, y_stage_);
     sys.rhs(t + tableau_.c(i) * h, y_stage_, k_.col(i));
   }
-  y_next = y;
-  for (int i = 0; i < s; ++i)
-    if (tableau_.b(i) != 0.0) y_next += (h * tableau_.b(i)) * k_.col(i);
+  combine(h, y, y_next);
   rhs_evals_ += s;
 }
 

@@ -9,6 +9,7 @@
 
 #include "ordo/steppers/butcher_tableau.hpp"
 #include "ordo/steppers/implicit_steppers.hpp"
+#include "ordo/steppers/tableau_stepper.hpp"
 
 namespace ordo {
 
@@ -28,26 +29,16 @@ namespace ordo {
 /// R - 1 = z sum_i b_i g_i (butcher_stability_increment()); for a stiffly accurate, A-stable
 /// tableau R(-inf) = 0 (L-stable).
 /// Reference: Hairer, Wanner, Solving ODEs II, sec. IV.6 (DIRK methods) and IV.8 (Newton).
-class Dirk final : public NewtonStepper {
+class Dirk final : public TableauStepper<NewtonStepper> {
  public:
   /// @param[in] tableau a tableau with diagonally_implicit set (std::invalid_argument otherwise)
-  /// @param[in] name the registry id the stepper reports (name())
+  /// @param[in] name the registry id the stepper reports (name()); empty: the tableau's name
   /// @param[in] options linsol, ordering and newton, as for every NewtonStepper
   Dirk(ButcherTableau tableau, std::string name, const IntegratorOptions& options = {});
-  std::string_view name() const override { return name_; }
-  int order() const override { return tableau_.order; }
-  int stages() const override { return tableau_.stages(); }
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
-  StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
-  /// R(z) - 1 from the tableau (butcher_stability_increment()).
-  std::complex<Real> stability_increment(std::complex<Real> z) const override;
-  const ButcherTableau& tableau() const { return tableau_; }
 
  private:
-  ButcherTableau tableau_;
-  std::string name_;
-  Eigen::MatrixXd k_;  // n x s, column i = k_i
   Vector base_;
 };
 
