@@ -23,6 +23,8 @@ BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
                                                {"symplectic-euler", 1},
                                                {"const-accel", 1},
                                                {"midpoint", 2},
+                                               {"ralston", 2},
+                                               {"ssprk3", 3},
                                                {"rk4", 4},
                                                {"verlet", 2},
                                                {"euler-adaptive", 1},
@@ -35,7 +37,8 @@ BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
                                                {"arkode-imex", 4},
                                                {"implicit-euler", 1},
                                                {"implicit-euler-1", 1},
-                                               {"implicit-midpoint", 2}};
+                                               {"implicit-midpoint", 2},
+                                               {"trbdf2", 2}};
   BOOST_TEST(ordo::methods().size() >= expected.size());
   for (const auto& [name, order] : expected)
     BOOST_TEST(ordo::method_info(name).order == order, name);
