@@ -20,7 +20,8 @@ using ordo::Vector;
 namespace {
 
 // The formula of each method for one step on a second-order system written as y = [x; v],
-// spelled out with the system's acceleration a(t, x, v) and f(t, y) = [v; a].
+// spelled out with the system's acceleration a(t, x, v) and f(t, y) = [v; a]. An empty vector
+// for a method written out nowhere here.
 Vector formula_step(const std::string& method, const ordo::OdeSystem& sys, Real t, Real h,
                     const Vector& y) {
   const ordo::Index n = y.size() / 2;
@@ -61,6 +62,8 @@ Vector formula_step(const std::string& method, const ordo::OdeSystem& sys, Real 
   } else if (method == "verlet") {
     const Vector x1 = x + h * v + h * h / 2 * a;
     out << x1, v + h / 2 * (a + acc(t + h, x1, v + h * a));
+  } else {
+    return Vector();
   }
   return out;
 }
@@ -106,6 +109,13 @@ BOOST_DATA_TEST_CASE(one_step_matches_the_formula, bdata::make(ordo::stepper_nam
     auto stepper = ordo::make_stepper(method);
     const Vector got = one_step(*stepper, sys, 0.25, 0.1, y);
     const Vector want = formula_step(method, sys, 0.25, 0.1, y);
+    if (want.size() == 0) {
+      // A method run by the generic tableau stepper is its tableau (checked by validate(),
+      // ARKODE's order check and unit.method_table); a hand-written class needs its formula here.
+      BOOST_TEST(dynamic_cast<const ordo::ExplicitRk*>(stepper.get()) != nullptr,
+                 method << ": a hand-written stepper without its formula in formula_step()");
+      continue;
+    }
     BOOST_TEST((got - want).lpNorm<Eigen::Infinity>() < 1e-15, method << " gamma " << gamma);
     BOOST_TEST(stepper->rhs_evals() <= stepper->stages());
   }
