@@ -2,10 +2,10 @@
 // Default implementations of OdeSystem's optional capabilities: absent, so calling one throws.
 #include "ordo/core/ode_system.hpp"
 
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "core/format.hpp"
 #include "ordo/core/stats.hpp"
 
 namespace ordo {
@@ -50,20 +50,14 @@ void SecondOrderSystem::rhs(Real t, ConstVectorRef y, VectorRef ydot) const {
 }
 
 std::string IntegrationStats::brief_report() const {
-  char buf[320];
-  int n = std::snprintf(buf, sizeof buf,
-                        "steps %lld, failed %lld, rhs %lld, jac %lld, setups %lld, solves %lld",
-                        static_cast<long long>(steps), static_cast<long long>(failed_steps),
-                        static_cast<long long>(rhs_evals), static_cast<long long>(jac_evals),
-                        static_cast<long long>(lin_setups), static_cast<long long>(lin_solves));
-  if (factorizations > 0 || lin_iters > 0) {
-    n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n),
-                       ", factorizations %lld, lin iters %lld, fallbacks %lld",
-                       static_cast<long long>(factorizations), static_cast<long long>(lin_iters),
-                       static_cast<long long>(lin_fallbacks));
-  }
-  std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), ", %.3e s", wall_s);
-  return buf;
+  using std::to_string;
+  std::string s = "steps " + to_string(steps) + ", failed " + to_string(failed_steps) + ", rhs " +
+                  to_string(rhs_evals) + ", jac " + to_string(jac_evals) + ", setups " +
+                  to_string(lin_setups) + ", solves " + to_string(lin_solves);
+  if (factorizations > 0 || lin_iters > 0)
+    s += ", factorizations " + to_string(factorizations) + ", lin iters " + to_string(lin_iters) +
+         ", fallbacks " + to_string(lin_fallbacks);
+  return s + ", " + detail::format_scientific(wall_s, 3) + " s";
 }
 
 }  // namespace ordo

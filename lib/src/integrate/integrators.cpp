@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
-#include "core/setting_text.hpp"
+#include "core/format.hpp"
+#include "core/weighted_norm.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
@@ -116,14 +116,8 @@ void StepDoublingIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef 
 }
 
 Real StepDoublingIntegrator::wrms_difference(const Vector& a, const Vector& b) const {
-  const Index n = a.size();
-  Real sum = 0;
-  for (Index i = 0; i < n; ++i) {
-    const Real scale = options_.atol + options_.rtol * std::max(std::abs(y_[i]), std::abs(b[i]));
-    const Real e = (a[i] - b[i]) / scale;
-    sum += e * e;
-  }
-  return std::sqrt(sum / static_cast<Real>(std::max<Index>(n, 1)));
+  return detail::weighted_rms(a - b, y_.cwiseAbs().cwiseMax(b.cwiseAbs()), options_.rtol,
+                              options_.atol);
 }
 
 Real StepDoublingIntegrator::initial_step(Real t_stop) {
@@ -133,12 +127,7 @@ Real StepDoublingIntegrator::initial_step(Real t_stop) {
   Vector f0(n), f1(n);
   sys_->rhs(t_, y_, f0);
   auto norm = [&](const Vector& v) {
-    Real sum = 0;
-    for (Index i = 0; i < n; ++i) {
-      const Real e = v[i] / (options_.atol + options_.rtol * std::abs(y_[i]));
-      sum += e * e;
-    }
-    return std::sqrt(sum / static_cast<Real>(std::max<Index>(n, 1)));
+    return detail::weighted_rms(v, y_.cwiseAbs(), options_.rtol, options_.atol);
   };
   const Real d0 = norm(y_), d1 = norm(f0);
   Real h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
@@ -158,9 +147,8 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
   const int p = stepper_->order();
   for (;;) {
     if (steps_ + failed_ >= options_.max_steps) {
-      std::ostringstream msg;
-      msg << name_ << ": step budget of " << options_.max_steps << " steps exhausted at t = " << t_;
-      throw SolverError(msg.str());
+      throw SolverError(name_ + ": step budget of " + std::to_string(options_.max_steps) +
+                        " steps exhausted at t = " + detail::format_number(t_, 6));
     }
     const Real remaining = t_stop - t_;
     const bool clamped = h_ >= remaining * (1 - 1e-12);
@@ -186,9 +174,8 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     last_rejected_ = true;
     h_ = h * std::clamp(factor, shrink_min, 1.0);
     if (!(h_ > 1e-14 * std::max(std::abs(t_), Real(1)))) {
-      std::ostringstream msg;
-      msg << name_ << ": step size underflow (h = " << h_ << ") at t = " << t_;
-      throw SolverError(msg.str());
+      throw SolverError(name_ + ": step size underflow (h = " + detail::format_number(h_, 6) +
+                        ") at t = " + detail::format_number(t_, 6));
     }
   }
 }

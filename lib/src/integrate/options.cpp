@@ -7,7 +7,7 @@
 #include <cmath>
 #include <utility>
 
-#include "core/setting_text.hpp"
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace ordo {

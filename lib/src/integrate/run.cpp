@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
+
+#include "core/format.hpp"
 
 namespace ordo {
 namespace {
@@ -32,16 +34,16 @@ RunResult run_to(Integrator& integrator, Real t_end, Observer* observer,
     result.t = integrator.step(t_end);
     ++result.steps;
     if (const Index i = first_diverged(y, bound); i >= 0) {
-      std::ostringstream msg;
-      msg.precision(6);
-      msg << "diverged at t = " << result.t << ", step " << result.steps << ": ";
+      using detail::format_number;
+      const std::string component = "y[" + std::to_string(i) + "]";
+      std::string what = component + " is not finite";
       if (std::isfinite(y[i]))
-        msg << "|y[" << i << "]| = " << std::abs(y[i]) << " exceeds the bound " << bound << " ("
-            << options.divergence_factor << " x max(1, |y0|))";
-      else
-        msg << "y[" << i << "] is not finite";
+        what = "|" + component + "| = " + format_number(std::abs(y[i]), 6) + " exceeds the bound " +
+               format_number(bound, 6) + " (" + format_number(options.divergence_factor, 6) +
+               " x max(1, |y0|))";
+      result.message = "diverged at t = " + format_number(result.t, 6) + ", step " +
+                       std::to_string(result.steps) + ": " + what;
       result.diverged = true;
-      result.message = msg.str();
       return result;
     }
     if (observer && !observer->observe(result.steps, result.t, y)) {

@@ -39,8 +39,6 @@ std::string requirement(const ParamSpec& spec);
 bool accepts(const ParamSpec& spec, Real value);
 /// The number in text (surrounding blanks and a leading '+' allowed), or nothing.
 std::optional<Real> parse_number(std::string_view text);
-/// Shortest text that reads back as value ("1000", "0.01", "2.5").
-std::string format_number(Real value);
 
 using ResolvedParams = std::map<std::string, Real>;
 

@@ -178,13 +178,6 @@ std::optional<Real> parse_number(std::string_view text) {
   return value;
 }
 
-std::string format_number(Real value) {
-  char buf[64];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  if (ec != std::errc()) return "?";
-  return std::string(buf, ptr);
-}
-
 const ParamSpec* ProblemEntry::find_param(std::string_view key) const {
   for (const ParamSpec& spec : params) {
     if (spec.name == key) return &spec;

@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace ordo {
@@ -18,11 +18,9 @@ namespace {
 
 constexpr Real eps = std::numeric_limits<Real>::epsilon();
 
-std::string format_g(Real x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
+using detail::format_number;
+/// Significant digits of the numbers in Newton's messages and settings.
+constexpr int digits = 9;
 
 }  // namespace
 
@@ -78,11 +76,11 @@ std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const
     s.emplace_back("newton", "one linearised Newton step per step, Jacobian at (t, y_n)");
     return s;
   }
-  s.emplace_back("newton_tol", format_g(newton_options_.tol));
+  s.emplace_back("newton_tol", format_number(newton_options_.tol, digits));
   s.emplace_back("newton_max_iterations", std::to_string(newton_options_.max_iterations));
   s.emplace_back("newton_iterations_per_setup",
                  std::to_string(newton_options_.iterations_per_setup));
-  s.emplace_back("newton_max_contraction", format_g(newton_options_.max_contraction));
+  s.emplace_back("newton_max_contraction", format_number(newton_options_.max_contraction, digits));
   s.emplace_back("newton", "simplified Newton from z = 0, Jacobian at the start of the step");
   return s;
 }
@@ -103,7 +101,8 @@ void NewtonStepper::linear_stats(IntegrationStats& stats) const {
 void NewtonStepper::setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h) {
   if (!newton_->setup(t_jac, y_jac, gamma))
     throw SolverError(std::string(name()) + ": the Newton matrix I - gamma J is singular at t = " +
-                      format_g(t) + " (h = " + format_g(h) + ", gamma = " + format_g(gamma) + ")");
+                      format_number(t, digits) + " (h = " + format_number(h, digits) +
+                      ", gamma = " + format_number(gamma, digits) + ")");
 }
 
 void NewtonStepper::linear_solve(Real gamma, Real y_norm) {
@@ -136,7 +135,7 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
     y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
     if (!std::isfinite(correction) || !std::isfinite(y_norm))
       throw SolverError(std::string(name()) + ": Newton iterate is not finite at t = " +
-                        format_g(t) + " (h = " + format_g(h) + ")");
+                        format_number(t, digits) + " (h = " + format_number(h, digits) + ")");
     const Real size = 1 + y_norm;
     if (correction <= newton_options_.tol * size) return;
     const Real theta = previous > 0 ? correction / previous : 0;
@@ -150,10 +149,11 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
     }
     previous = correction;
   }
-  throw SolverError(std::string(name()) + ": Newton did not converge at t = " + format_g(t) +
-                    ", |dy| = " + format_g(correction) + " after " +
-                    std::to_string(newton_options_.max_iterations) + " iterations (h = " +
-                    format_g(h) + ", newton.tol = " + format_g(newton_options_.tol) + ")");
+  throw SolverError(std::string(name()) + ": Newton did not converge at t = " +
+                    format_number(t, digits) + ", |dy| = " + format_number(correction, digits) +
+                    " after " + std::to_string(newton_options_.max_iterations) +
+                    " iterations (h = " + format_number(h, digits) +
+                    ", newton.tol = " + format_number(newton_options_.tol, digits) + ")");
 }
 
 // ------------------------------------------------------------------------------- the methods

@@ -5,18 +5,12 @@
 #include "ordo/studies/crossover.hpp"
 
 #include <cmath>
-#include <cstdio>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace ordo {
 namespace {
-
-std::string g(Real x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 CrossoverChoice choice(const WorkPrecisionResult& study, const PointRef& ref) {
   CrossoverChoice c;
@@ -51,7 +45,8 @@ bool CrossoverOptions::is_valid(std::string* why) const {
   if (target_errors.empty()) return fail("--sweep-errors: at least one target error is required");
   for (Real e : target_errors)
     if (!(e > 0) || !std::isfinite(e))
-      return fail("--sweep-errors: every target error must be > 0 (got " + g(e) + ")");
+      return fail("--sweep-errors: every target error must be > 0 (got " +
+                  detail::format_number(e, 3) + ")");
   if (study.reference.kind == ReferenceKind::file)
     return fail("--reference: a file holds the reference of one problem; not with --sweep");
   return study.is_valid(why);

@@ -2,10 +2,9 @@
 // Error measures of convergence studies: max, WRMS and particle-position norms.
 #include "ordo/studies/error_norms.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <string>
 
+#include "core/weighted_norm.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace ordo {
@@ -50,14 +49,7 @@ Real max_norm_error(ConstVectorRef y, ConstVectorRef y_ref) {
 }
 
 Real wrms_error(ConstVectorRef y, ConstVectorRef y_ref, Real rtol, Real atol) {
-  const Index n = y.size();
-  if (n == 0) return 0;
-  Real sum = 0;
-  for (Index i = 0; i < n; ++i) {
-    const Real e = (y[i] - y_ref[i]) / (atol + rtol * std::abs(y_ref[i]));
-    sum += e * e;
-  }
-  return std::sqrt(sum / static_cast<Real>(n));
+  return detail::weighted_rms(y - y_ref, y_ref.cwiseAbs(), rtol, atol);
 }
 
 ErrorMeasures final_errors(const Problem& problem, ConstVectorRef y, ConstVectorRef y_ref) {

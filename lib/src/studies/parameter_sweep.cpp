@@ -4,26 +4,24 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 
 namespace ordo {
 namespace {
 
-/// Shortest "%.*g" text that reads back as the same double.
+/// Shortest "%.*g" text that reads back as the same double; whole numbers below 1e15 in full
+/// ("100000", not "1e+05": "%.17g" writes them without exponent or fraction).
 std::string shortest(Real value) {
-  char buf[40];
-  if (value == std::round(value) && std::abs(value) < 1e15) {  // whole numbers as integers
-    std::snprintf(buf, sizeof buf, "%.0f", value);
-    return buf;
-  }
+  if (value == std::round(value) && std::abs(value) < 1e15) return detail::format_number(value, 17);
+  std::string text;
   for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
+    text = detail::format_number(value, precision);
+    if (std::strtod(text.c_str(), nullptr) == value) break;
   }
-  return buf;
+  return text;
 }
 
 bool parse_number(const std::string& text, Real& out) {
@@ -38,9 +36,7 @@ bool parse_number(const std::string& text, Real& out) {
 Real snap(Real x) {
   const Real r = std::round(x);
   if (r != 0 && std::abs(x - r) <= 1e-9 * std::abs(x)) return r;
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  const Real y = std::strtod(buf, nullptr);
+  const Real y = std::strtod(detail::format_number(x, 6).c_str(), nullptr);
   return std::abs(x - y) <= 1e-12 * std::abs(x) ? y : x;
 }
 

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 
@@ -171,21 +171,14 @@ std::vector<Vector> run_reference(const Problem& problem, const std::string& met
     for (Real t : times) {
       integrator->advance_to(t);
       if (!integrator->state().allFinite())
-        throw SolverError("the state became non-finite at t = " + std::to_string(t));
+        throw SolverError("the state became non-finite at t = " + detail::format_number(t, 6));
       states.push_back(integrator->state());
     }
   } catch (const SolverError& e) {
-    std::ostringstream msg;
-    msg << "reference run (" << method << ", rtol " << options.rtol << ") failed: " << e.what();
-    throw SolverError(msg.str());
+    throw SolverError("reference run (" + method + ", rtol " +
+                      detail::format_number(options.rtol, 6) + ") failed: " + e.what());
   }
   return states;
-}
-
-std::string format_number(Real x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
 }
 
 }  // namespace
@@ -239,9 +232,10 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
     accuracy.max_times =
         std::max(accuracy.max_times, measure_error(problem, loose_states[i], tight_states[i]));
 
-  std::string description = options.method + " rtol " + format_number(tight.rtol) + " atol " +
-                            format_number(tight.atol) + " (checked against rtol " +
-                            format_number(loose.rtol) + " from a perturbed y0)";
+  using detail::format_number;
+  std::string description = options.method + " rtol " + format_number(tight.rtol, 6) + " atol " +
+                            format_number(tight.atol, 6) + " (checked against rtol " +
+                            format_number(loose.rtol, 6) + " from a perturbed y0)";
   ReferenceSolution r = ReferenceSolution::from_states(
       ReferenceKind::sundials, std::move(description), std::move(times), std::move(tight_states));
   r.set_accuracy(accuracy);

@@ -5,12 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
@@ -75,11 +75,10 @@ class CriterionObserver final : public Observer {
     if (step == 0) return true;
     const Real value = c_.kind == StabilityCriterion::Kind::energy ? sys_.energy(t, y) : y.norm();
     if (value <= c_.bound()) return true;  // NaN fails too
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%s %.6g exceeds the bound %.6g at t = %.6g, step %lld",
-                  c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|", value, c_.bound(),
-                  t, static_cast<long long>(step));
-    message_ = buf;
+    using detail::format_number;
+    message_ = std::string(c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|") + " " +
+               format_number(value, 6) + " exceeds the bound " + format_number(c_.bound(), 6) +
+               " at t = " + format_number(t, 6) + ", step " + std::to_string(step);
     t_ = t;
     return false;
   }

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Private: the weighted root-mean-square norm of SUNDIALS (CVODE user guide, "error weights"),
+// the one the step-doubling controller, its initial-step estimate and the studies' wrms error
+// measure all use.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "ordo/core/types.hpp"
+
+namespace ordo::detail {
+
+/// @brief sqrt(mean_i (v_i / (atol + rtol size_i))^2): v weighted by the tolerances on the
+/// component sizes (0 for an empty v).
+/// @param[in] v the vector to measure (an error, a difference, a derivative)
+/// @param[in] size the component sizes the weights scale with (|y|, or max(|y|, |y_new|))
+template <class V, class S>
+Real weighted_rms(const Eigen::MatrixBase<V>& v, const Eigen::MatrixBase<S>& size, Real rtol,
+                  Real atol) {
+  const Index n = v.size();
+  Real sum = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Real e = v.coeff(i) / (atol + rtol * size.coeff(i));
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<Real>(std::max<Index>(n, 1)));
+}
+
+}  // namespace ordo::detail
