@@ -205,85 +205,98 @@ RitzEstimate arnoldi(const std::function<void(const Vector&, Vector&)>& apply, I
   return est;
 }
 
+namespace {
+
+/// Second-order structure: the modes from K and C when they are diagonal or proportional with a
+/// real stiffness spectrum; s.estimator stays empty when neither holds.
+void estimate_modes(const SparseMatrix& J, const SpectrumOptions& options, Spectrum& s) {
+  SparseMatrix K, C;
+  if (!split_second_order(J, K, C)) return;
+  if (is_diagonal(K) && is_diagonal(C)) {
+    s.estimator = "diagonal-modes";
+    const Vector kd = K.diagonal(), cd = C.diagonal();
+    for (Index i = 0; i < K.rows(); ++i) s.modes.push_back({kd[i], cd[i]});
+  } else if (Real alpha = 0, beta = 0; fit_proportional(K, C, alpha, beta)) {
+    const RitzEstimate r =
+        arnoldi([&K](const Vector& x, Vector& out) { out = K * x; }, K.rows(), options);
+    Real max_im = 0, max_abs = 0;
+    for (const auto& v : r.values) {
+      max_im = std::max(max_im, std::abs(v.imag()));
+      max_abs = std::max(max_abs, std::abs(v));
+    }
+    if (max_im <= 1e-8 * max_abs) {  // a real stiffness spectrum: the mode map is exact
+      s.estimator = "stiffness-arnoldi";
+      s.alpha = alpha;
+      s.beta = beta;
+      s.krylov_dim = r.dim;
+      s.cycles = r.cycles;
+      s.residual = largest_residual(r);
+      for (const auto& v : converged_values(r))
+        s.modes.push_back({v.real(), alpha * v.real() + beta});
+    }
+  }
+  for (const auto& mode : s.modes)
+    for (const auto& l : mode_eigenvalues(mode)) s.eigenvalues.push_back(l);
+}
+
+/// Arnoldi on the Jacobian (analytic, or J x by a difference quotient of f); for a second-order
+/// system the modes read off the eigenvalues.
+void estimate_jacobian_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
+                                const SparseMatrix* J, const SpectrumOptions& options,
+                                Spectrum& s) {
+  const Index n = sys.size();
+  s.estimator = "jacobian-arnoldi";
+  std::function<void(const Vector&, Vector&)> apply;
+  Vector f0(n), f1(n), yp(n);
+  if (J) {
+    apply = [J](const Vector& x, Vector& out) { out = *J * x; };
+  } else {
+    sys.rhs(t, y, f0);
+    const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) *
+                   std::max<Real>(1, y.size() ? y.norm() : 0);
+    apply = [&, e](const Vector& x, Vector& out) {  // e by value: it dies with this block
+      const Real xn = x.norm();
+      if (xn == 0) {
+        out.setZero(n);
+        return;
+      }
+      yp = y + (e / xn) * x;
+      sys.rhs(t, yp, f1);
+      out = (f1 - f0) * (xn / e);
+    };
+  }
+  const RitzEstimate r = arnoldi(apply, n, options);
+  s.krylov_dim = r.dim;
+  s.cycles = r.cycles;
+  s.residual = largest_residual(r);
+  s.eigenvalues = converged_values(r);
+  snap(s.eigenvalues);
+  if (sys.is_second_order())
+    for (const auto& l : s.eigenvalues) {
+      if (l.imag() < 0) continue;  // the conjugate partner gives the same mode
+      const Real a = std::abs(l);
+      if (l.imag() > 0)
+        s.modes.push_back({-a * a, 2 * l.real()});
+      else if (l.real() < 0)
+        s.modes.push_back({-a * a, -2 * a});  // critically damped at w = |lambda|
+    }
+}
+
+}  // namespace
+
 Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
                            const SpectrumOptions& options) {
   Spectrum s;
-  const Index n = sys.size();
-  s.size = n;
+  s.size = sys.size();
   SparseMatrix J;
   const bool analytic = sys.has_jacobian();
   if (analytic) {
     sys.jacobian_pattern(J);
     sys.jacobian(t, y, J);
   }
-
-  // Second-order structure: work on the modes.
-  SparseMatrix K, C;
-  if (analytic && sys.is_second_order() && split_second_order(J, K, C)) {
-    if (is_diagonal(K) && is_diagonal(C)) {
-      s.estimator = "diagonal-modes";
-      const Vector kd = K.diagonal(), cd = C.diagonal();
-      for (Index i = 0; i < K.rows(); ++i) s.modes.push_back({kd[i], cd[i]});
-    } else if (Real alpha = 0, beta = 0; fit_proportional(K, C, alpha, beta)) {
-      const RitzEstimate r =
-          arnoldi([&K](const Vector& x, Vector& out) { out = K * x; }, K.rows(), options);
-      Real max_im = 0, max_abs = 0;
-      for (const auto& v : r.values) {
-        max_im = std::max(max_im, std::abs(v.imag()));
-        max_abs = std::max(max_abs, std::abs(v));
-      }
-      if (max_im <= 1e-8 * max_abs) {  // a real stiffness spectrum: the mode map is exact
-        s.estimator = "stiffness-arnoldi";
-        s.alpha = alpha;
-        s.beta = beta;
-        s.krylov_dim = r.dim;
-        s.cycles = r.cycles;
-        s.residual = largest_residual(r);
-        for (const auto& v : converged_values(r))
-          s.modes.push_back({v.real(), alpha * v.real() + beta});
-      }
-    }
-    for (const auto& mode : s.modes)
-      for (const auto& l : mode_eigenvalues(mode)) s.eigenvalues.push_back(l);
-  }
-
-  if (s.estimator.empty()) {
-    s.estimator = "jacobian-arnoldi";
-    std::function<void(const Vector&, Vector&)> apply;
-    Vector f0(n), f1(n), yp(n);
-    if (analytic) {
-      apply = [&J](const Vector& x, Vector& out) { out = J * x; };
-    } else {
-      sys.rhs(t, y, f0);
-      const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) *
-                     std::max<Real>(1, y.size() ? y.norm() : 0);
-      apply = [&, e](const Vector& x, Vector& out) {  // e by value: it dies with this block
-        const Real xn = x.norm();
-        if (xn == 0) {
-          out.setZero(n);
-          return;
-        }
-        yp = y + (e / xn) * x;
-        sys.rhs(t, yp, f1);
-        out = (f1 - f0) * (xn / e);
-      };
-    }
-    const RitzEstimate r = arnoldi(apply, n, options);
-    s.krylov_dim = r.dim;
-    s.cycles = r.cycles;
-    s.residual = largest_residual(r);
-    s.eigenvalues = converged_values(r);
-    snap(s.eigenvalues);
-    if (sys.is_second_order())
-      for (const auto& l : s.eigenvalues) {
-        if (l.imag() < 0) continue;  // the conjugate partner gives the same mode
-        const Real a = std::abs(l);
-        if (l.imag() > 0)
-          s.modes.push_back({-a * a, 2 * l.real()});
-        else if (l.real() < 0)
-          s.modes.push_back({-a * a, -2 * a});  // critically damped at w = |lambda|
-      }
-  }
+  if (analytic && sys.is_second_order()) estimate_modes(J, options, s);  // work on the modes
+  if (s.estimator.empty())
+    estimate_jacobian_spectrum(sys, t, y, analytic ? &J : nullptr, options, s);
   finish(s);
   return s;
 }
