@@ -47,7 +47,7 @@ int run_guarded(const std::string& command, const std::function<int()>& body) {
   try {
     return body();
   } catch (const OptionError& e) {  // the library names its field; the tool names the flag
-    return report(command, flag_of_field(e.field()) + ": " + e.message(), exit_usage);
+    return report(command, flag_of_field(e.field(), command) + ": " + e.message(), exit_usage);
   } catch (const InputError& e) {
     return report(command, e.what(), exit_usage);
   } catch (const SolverError& e) {

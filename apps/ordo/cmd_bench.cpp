@@ -187,8 +187,7 @@ BenchRequest read_request(const po::variables_map& vm) {
     if (s.reference.kind == ReferenceKind::file)
       throw InputError("--reference: a file holds the reference of one problem; not with --sweep");
   }
-  std::string why;
-  if (!s.is_valid(&why)) throw InputError(why);
+  s.validate();  // OptionError naming the field: run_guarded names the flag
   return r;
 }
 

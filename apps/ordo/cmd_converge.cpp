@@ -216,8 +216,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
     r.save_reference = *v;
   }
   read_method_options(vm, s.method_options);
-  std::string why;
-  if (!s.is_valid(&why)) throw InputError(why);
+  s.validate();  // OptionError naming the field: run_guarded names the flag
   return r;
 }
 

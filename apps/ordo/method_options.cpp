@@ -100,9 +100,22 @@ nlohmann::json method_options_json(const IntegratorOptions& o) {
             {"max_contraction", json_number(o.newton.max_contraction)}}}};
 }
 
-std::string flag_of_field(std::string_view field) {
+std::string flag_of_field(std::string_view field, std::string_view command) {
   if (field == "h") return "--dt";
   if (field == "newton") return "--newton-*";
+  // Study fields without a flag of their own name: the sweeps' steps and tolerances are given
+  // as --dt0 (with --levels, --refine, or as --dts) and --rtol0 (with --levels, --tol-refine) by
+  // converge, as --dts and --tols by bench.
+  struct Alias {
+    std::string_view command, field, flag;
+  };
+  static constexpr Alias aliases[] = {
+      {"converge", "steps", "--dt0"},    {"converge", "tolerances", "--rtol0"},
+      {"bench", "steps", "--dts"},       {"bench", "tolerances", "--tols"},
+      {"bench", "budget_s", "--budget"}, {"bench", "target_errors", "--sweep-errors"},
+      {"", "sweeps", "--sweep"}};
+  for (const Alias& a : aliases)
+    if (a.field == field && (a.command.empty() || a.command == command)) return std::string(a.flag);
   std::string flag = "--";
   for (char c : field) flag += (c == '.' || c == '_') ? '-' : c;
   return flag;

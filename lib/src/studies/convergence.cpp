@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Convergence-order studies: the sweep of runs (on worker threads), the error measures against
-// the reference, Richardson self-convergence, and the fit over the asymptotic range.
+// Convergence-order studies: the checks and the plan of runs, the sweep (on worker threads), the
+// error measures against the reference, Richardson self-convergence, and the verdict on the fit
+// over the asymptotic range (the fit itself: order_fit.cpp; the setup shared with the
+// work-precision study: study_setup.cpp).
 #include "ordo/studies/convergence.hpp"
 
 #include <algorithm>
@@ -13,10 +15,13 @@
 #include <sstream>
 #include <thread>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "studies/order_fit.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 namespace {
@@ -37,23 +42,7 @@ constexpr Real ill_conditioning_amplification = 1e4;
 /// An adaptive SUNDIALS method meets its tolerance when error <= this * (rtol scale + atol).
 constexpr Real tolerance_factor = 10;
 
-std::string num(Real x, int digits = 3) {
-  if (!std::isfinite(x)) return "n/a";
-  std::ostringstream s;
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
-
-/// How far a local slope may stray from the steady one and still count as asymptotic.
-constexpr Real slope_deviation = 0.2;
-/// Errors below this multiple of the floor may show round-off in their local slopes.
-constexpr Real near_floor_factor = 10;
-
-Real slope(Real h0, Real e0, Real h1, Real e1) {
-  if (!(e0 > 0) || !(e1 > 0) || !std::isfinite(e0) || !std::isfinite(e1) || h0 == h1) return nan;
-  return std::log(e0 / e1) / std::log(h0 / h1);
-}
+std::string num(Real x, int digits = 3) { return detail::format_measured(x, digits); }
 
 bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -61,27 +50,19 @@ bool starts_with(const std::string& s, const char* prefix) { return s.rfind(pref
 
 std::string_view to_string(ErrorKind kind) { return kind == ErrorKind::local ? "local" : "global"; }
 
+void ConvergenceOptions::validate() const {
+  detail::validate_sweep_fields(detail::sweep_fields(*this));
+  if (!(std::isfinite(order_tol) && order_tol > 0)) throw OptionError("order_tol", "must be > 0");
+  if (output_times < 1) throw OptionError("output_times", "must be >= 1");
+  if (jobs < 1) throw OptionError("jobs", "must be >= 1");
+  if (reference.kind == ReferenceKind::richardson && norm == ErrorNorm::max_times)
+    throw OptionError("norm",
+                      "max-times is not possible with a richardson reference (it extrapolates "
+                      "t_end only)");
+}
+
 bool ConvergenceOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& what) {
-    if (why) *why = what;
-    return false;
-  };
-  if (methods.empty()) return fail("--methods: no method given");
-  for (std::size_t i = 0; i < methods.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (methods[i] == methods[j]) return fail("--methods: '" + methods[i] + "' given twice");
-  for (Real h : steps)
-    if (!(std::isfinite(h) && h > 0)) return fail("--dts: every step must be > 0");
-  for (Real r : tolerances)
-    if (!(std::isfinite(r) && r > 0)) return fail("--rtol0: every tolerance must be > 0");
-  if (!(std::isfinite(atol_ratio) && atol_ratio >= 0)) return fail("--atol-ratio: must be >= 0");
-  if (!(std::isfinite(order_tol) && order_tol > 0)) return fail("--order-tol: must be > 0");
-  if (output_times < 1) return fail("output_times: must be >= 1");
-  if (jobs < 1) return fail("--jobs: must be >= 1");
-  if (t_end && !std::isfinite(*t_end)) return fail("--t-end: must be finite");
-  std::string ref_why;
-  if (!reference.is_valid(&ref_why)) return fail(ref_why);
-  return true;
+  return detail::valid_by_validate(*this, why);
 }
 
 std::vector<std::string> fixed_step_method_names() {
@@ -103,111 +84,6 @@ std::string ConvergenceResult::brief_report() const {
   for (const auto& m : methods) s += m.brief_report() + "\n";
   for (const auto& w : warnings) s += "warning: " + w + "\n";
   return s;
-}
-
-// ------------------------------------------------------------------------------------ the fit
-
-OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
-                   std::vector<std::string> pre_excluded, Real machine_floor, Real reference_floor,
-                   Real scale, bool detect_pre_asymptotic) {
-  const std::size_t n = h.size();
-  if (error.size() != n) throw std::invalid_argument("fit_order: h and error differ in length");
-  OrderFit fit;
-  fit.excluded = std::move(pre_excluded);
-  fit.excluded.resize(n);
-  fit.local_slopes.assign(n, nan);
-  for (std::size_t i = 1; i < n; ++i)
-    fit.local_slopes[i] = slope(h[i - 1], error[i - 1], h[i], error[i]);
-
-  std::size_t measured = 0, at_floor = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!fit.excluded[i].empty()) continue;
-    const Real e = error[i];
-    std::string& why = fit.excluded[i];
-    if (!std::isfinite(e)) {
-      why = "no finite error";
-      continue;
-    }
-    ++measured;
-    if (e <= machine_floor) {
-      ++at_floor;
-      why = e == 0 ? "error is exactly 0: at the round-off floor"
-                   : "at the round-off floor (error <= " + num(machine_floor) + ")";
-    } else if (e <= reference_floor) {
-      why =
-          "at the reference's accuracy (error <= its estimated error " + num(reference_floor) + ")";
-    } else if (e >= scale) {
-      why = "no correct digit: error >= the solution's size " + num(scale) +
-            " (unstable or unresolved step)";
-    }
-  }
-  fit.all_at_floor = measured > 0 && at_floor == measured;
-
-  std::vector<std::size_t> cand;
-  for (std::size_t i = 0; i < n; ++i)
-    if (fit.excluded[i].empty()) cand.push_back(i);
-  auto seg = [&](std::size_t a, std::size_t b) { return slope(h[a], error[a], h[b], error[b]); };
-
-  // The fine end: a local slope that falls while the error nears the floor is round-off.
-  const Real near_floor = near_floor_factor * std::max(machine_floor, reference_floor);
-  while (cand.size() >= 3) {
-    const std::size_t a = cand[cand.size() - 3], b = cand[cand.size() - 2], c = cand.back();
-    const Real s_prev = seg(a, b), s_last = seg(b, c);
-    if (!(std::isfinite(s_prev) && std::isfinite(s_last))) break;
-    if (!(s_last < s_prev - slope_deviation && error[c] <= near_floor)) break;
-    fit.excluded[c] = "approaching the round-off floor: the local slope falls from " + num(s_prev) +
-                      " to " + num(s_last);
-    cand.pop_back();
-  }
-
-  // The coarse end: walking from the finest pair, stop where the local slope leaves the steady one.
-  if (detect_pre_asymptotic && cand.size() >= 3) {
-    std::vector<Real> steady;
-    const Real s0 = seg(cand[cand.size() - 2], cand.back());
-    if (std::isfinite(s0)) steady.push_back(s0);
-    for (std::size_t j = cand.size() - 2; j-- > 0;) {
-      const Real s = seg(cand[j], cand[j + 1]);
-      if (!std::isfinite(s)) continue;
-      if (steady.empty()) {
-        steady.push_back(s);
-        continue;
-      }
-      const Real ref =
-          std::accumulate(steady.begin(), steady.end(), 0.0) / static_cast<Real>(steady.size());
-      if (std::abs(s - ref) <= slope_deviation) {
-        steady.push_back(s);
-        continue;
-      }
-      for (std::size_t k = 0; k <= j; ++k)
-        fit.excluded[cand[k]] =
-            "pre-asymptotic: the local slope " + num(s) + " is far from the steady " + num(ref);
-      fit.pre_asymptotic = true;
-      cand.erase(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(j + 1));
-      break;
-    }
-  }
-
-  fit.used = static_cast<int>(cand.size());
-  if (cand.size() >= 2) {
-    Real mx = 0, my = 0;
-    for (std::size_t i : cand) {
-      mx += std::log(h[i]);
-      my += std::log(error[i]);
-    }
-    mx /= static_cast<Real>(cand.size());
-    my /= static_cast<Real>(cand.size());
-    Real sxx = 0, sxy = 0;
-    for (std::size_t i : cand) {
-      const Real dx = std::log(h[i]) - mx;
-      sxx += dx * dx;
-      sxy += dx * (std::log(error[i]) - my);
-    }
-    if (sxx > 0) {
-      fit.order = sxy / sxx;
-      fit.constant = std::exp(my - fit.order * mx);
-    }
-  }
-  return fit;
 }
 
 // ---------------------------------------------------------------------------------- the study
@@ -300,6 +176,7 @@ class Study {
 
  private:
   void check_inputs();
+  void check_sweep() const;
   void plan_runs();
   std::vector<Real> reference_times() const;
   void make_reference();
@@ -309,7 +186,12 @@ class Study {
   Vector local_start_state(const Run& run) const;
   void run_all();
   void richardson(MethodConvergence& m, const std::vector<std::size_t>& runs);
-  void assess(MethodConvergence& m);
+  void describe_result();
+  MethodConvergence collect(std::size_t method);
+  void check_reference_trust();
+  OrderFit fit_points(MethodConvergence& m, bool detect_pre_asymptotic) const;
+  void assess(MethodConvergence& m) const;
+  ReferenceSolution compared_reference() const;
 
   Problem problem_;
   const ConvergenceOptions& options_;
@@ -326,64 +208,52 @@ class Study {
 };
 
 void Study::check_inputs() {
-  std::string why;
-  if (!options_.is_valid(&why)) throw InputError(why);
-  if (options_.t_end) {
-    if (!(*options_.t_end > problem_.t0))
-      throw InputError("--t-end: must be > t0 = " + num(problem_.t0, 6) + " (got " +
-                       num(*options_.t_end, 6) + ")");
-    problem_.t_end = *options_.t_end;
-  }
-  norm_ = options_.norm.value_or(default_norm(problem_));
-  if (norm_ == ErrorNorm::position && problem_.measure != ErrorMeasure::particle_position)
-    throw InputError("--norm position: only for particle scenes; " + problem_.name + " is not one");
-  const ReferenceKind kind = options_.reference.kind;
-  if (kind == ReferenceKind::analytic && !problem_.exact)
-    throw InputError("--reference analytic: problem '" + problem_.name +
-                     "' has no exact solution (use sundials or richardson)");
-  if (kind == ReferenceKind::file && !file_reference_)
-    throw InputError("--reference: no reference file given");
-  if (kind == ReferenceKind::richardson && norm_ == ErrorNorm::max_times)
-    throw InputError(
-        "--norm max-times: not with --reference richardson (it extrapolates t_end only)");
-
-  bool any_fixed = false, any_adaptive = false;
-  for (const MethodInfo* info :
-       study_methods(options_.methods, *problem_.system, options_.method_options)) {
-    const std::string& name = info->name;
-    (info->adaptive ? any_adaptive : any_fixed) = true;
+  options_.validate();
+  detail::StudySetup setup =
+      detail::setup_study(problem_, detail::sweep_fields(options_), file_reference_, true);
+  problem_ = std::move(setup.problem);
+  norm_ = setup.norm;
+  infos_ = std::move(setup.methods);
+  for (const MethodInfo* info : infos_) {
     if (info->adaptive && options_.error == ErrorKind::local)
-      throw InputError("--error local: " + name +
-                       " is adaptive; local errors are measured for fixed-step methods");
-    if (info->adaptive && kind == ReferenceKind::richardson)
-      throw InputError("--reference richardson: " + name +
-                       " is adaptive; self-convergence needs fixed-step methods");
-    infos_.push_back(info);
+      throw OptionError("error", "local errors are measured for fixed-step methods; " + info->name +
+                                     " is adaptive");
+    if (info->adaptive && options_.reference.kind == ReferenceKind::richardson)
+      throw OptionError("reference", "richardson (self-convergence) needs fixed-step methods; " +
+                                         info->name + " is adaptive");
   }
   steps_ = options_.steps;
   std::sort(steps_.begin(), steps_.end(), std::greater<>());
   tolerances_ = options_.tolerances;
   std::sort(tolerances_.begin(), tolerances_.end(), std::greater<>());
-  if (any_fixed && steps_.size() < 2)
-    throw InputError("--levels: a fixed-step sweep needs at least 2 steps");
-  if (any_adaptive && tolerances_.size() < 2)
-    throw InputError("--levels: a tolerance sweep needs at least 2 tolerances");
-  if (kind == ReferenceKind::richardson && steps_.size() < 3)
-    throw InputError("--reference richardson: needs at least 3 levels (h, h/r, h/r^2)");
-  const Real span = problem_.t_end - problem_.t0;
-  for (Real h : steps_)
-    if (h > span)
-      throw InputError("--dt0: the step " + num(h) + " exceeds the time span " + num(span));
-  local_start_ = options_.local_start.value_or(problem_.t0 + span / 3);
-  if (options_.error == ErrorKind::local &&
-      !(local_start_ >= problem_.t0 && local_start_ + steps_.front() <= problem_.t_end))
-    throw InputError("local_start: the local steps must lie within [t0, t_end]");
+  local_start_ = options_.local_start.value_or(problem_.t0 + (problem_.t_end - problem_.t0) / 3);
+  check_sweep();
   if (!options_.trace_method.empty()) {
     bool found = false;
     for (const auto& name : options_.methods) found = found || name == options_.trace_method;
     if (!found)
-      throw InputError("--trace-method: '" + options_.trace_method + "' is not in --methods");
+      throw OptionError("trace_method",
+                        "'" + options_.trace_method + "' is not one of the study's methods");
   }
+}
+
+/// The steps and tolerances against the methods and the interval.
+void Study::check_sweep() const {
+  bool any_fixed = false, any_adaptive = false;
+  for (const MethodInfo* info : infos_) (info->adaptive ? any_adaptive : any_fixed) = true;
+  if (any_fixed && steps_.size() < 2)
+    throw OptionError("steps", "a fixed-step sweep needs at least 2 steps");
+  if (any_adaptive && tolerances_.size() < 2)
+    throw OptionError("tolerances", "a tolerance sweep needs at least 2 tolerances");
+  if (options_.reference.kind == ReferenceKind::richardson && steps_.size() < 3)
+    throw OptionError("reference", "richardson needs at least 3 steps (h, h/r, h/r^2)");
+  const Real span = problem_.t_end - problem_.t0;
+  for (Real h : steps_)
+    if (h > span)
+      throw OptionError("steps", "the step " + num(h) + " exceeds the time span " + num(span));
+  if (options_.error == ErrorKind::local &&
+      !(local_start_ >= problem_.t0 && local_start_ + steps_.front() <= problem_.t_end))
+    throw OptionError("local_start", "the local steps must lie within [t0, t_end]");
 }
 
 void Study::plan_runs() {
@@ -394,7 +264,7 @@ void Study::plan_runs() {
     const std::size_t traced_level =
         options_.trace_level < 0 ? levels - 1 : static_cast<std::size_t>(options_.trace_level);
     if (traced_method && traced_level >= levels)
-      throw InputError("--trace-level: must be < " + std::to_string(levels) + " for " + info.name);
+      throw OptionError("trace_level", "must be < " + std::to_string(levels) + " for " + info.name);
     for (std::size_t k = 0; k < levels; ++k) {
       Run r;
       r.method = m;
@@ -443,43 +313,17 @@ std::vector<Real> Study::reference_times() const {
 }
 
 void Study::make_reference() {
-  switch (options_.reference.kind) {
-    case ReferenceKind::analytic:
-      reference_ = ReferenceSolution::analytic(problem_);
-      break;
-    case ReferenceKind::sundials:
-      reference_ =
-          sundials_reference(problem_, options_.reference, reference_times(), options_.jobs > 1);
-      break;
-    case ReferenceKind::file: {
-      reference_ = *file_reference_;
-      if (!reference_.has(problem_.t_end))
-        throw InputError("--reference: the file has no state at t_end = " +
-                         num(problem_.t_end, 17));
-      Vector y(problem_.system->size());
-      if (!reference_.states().empty() && reference_.states().front().size() != y.size())
-        throw InputError("--reference: the file's states have " +
-                         std::to_string(reference_.states().front().size()) +
-                         " components; the problem has " + std::to_string(y.size()));
-      if (options_.error == ErrorKind::local)
-        for (Real t : reference_times())
-          if (!reference_.has(t))
-            throw InputError("--reference: the file has no state at t = " + num(t, 17) +
-                             ", which the local errors need (use sundials)");
-      break;
-    }
-    case ReferenceKind::richardson:
-      break;
-  }
+  reference_ = detail::make_reference(problem_, options_.reference, file_reference_,
+                                      reference_times(), options_.jobs > 1);
+  if (options_.reference.kind == ReferenceKind::file && options_.error == ErrorKind::local)
+    for (Real t : reference_times())
+      if (!reference_.has(t))
+        throw OptionError("reference", "the file has no state at t = " + num(t, 17) +
+                                           ", which the local errors need (use sundials)");
   // The solution's size, for the floors.
   Vector y_end = problem_.y0;
   if (options_.reference.kind != ReferenceKind::richardson) reference_.state(problem_.t_end, y_end);
-  // positions only for the particle-position measure (y = [x; v])
-  const Index n_size = norm_ == ErrorNorm::position ? y_end.size() / 2 : y_end.size();
-  Real size = std::max(problem_.y0.head(n_size).cwiseAbs().maxCoeff(),
-                       y_end.head(n_size).cwiseAbs().maxCoeff());
-  if (norm_ == ErrorNorm::wrms) size = 1;  // its weights make it relative
-  scale_ = size > 0 && std::isfinite(size) ? size : 1;
+  scale_ = detail::solution_scale(problem_, norm_, y_end);
   machine_floor_ =
       (options_.error == ErrorKind::local ? floor_ulps_local : floor_ulps_global) * eps * scale_;
   const Real acc = reference_.accuracy().get(norm_);
@@ -682,132 +526,99 @@ void Study::richardson(MethodConvergence& m, const std::vector<std::size_t>& run
     outputs_[i].point.errors = final_errors(problem_, outputs_[i].y_end, m.extrapolated);
 }
 
-void Study::assess(MethodConvergence& m) {
-  std::vector<Real> h, e;
-  std::vector<std::string> pre;
-  for (const auto& p : m.points) {
-    h.push_back(p.h);
-    e.push_back(p.error);
-    pre.push_back(p.excluded);
-  }
-  const MethodInfo& info = method_info(m.method);
-  // SUNDIALS' own controllers vary the order: their mean-step slope is reported, not judged.
-  const bool sundials_adaptive = m.adaptive && info.provider != Provider::ordo;
-  const OrderFit fit =
-      fit_order(h, e, pre, machine_floor_, reference_floor_, scale_, !sundials_adaptive);
-  for (std::size_t i = 0; i < m.points.size(); ++i) {
-    m.points[i].excluded = fit.excluded[i];
-    m.points[i].local_slope = fit.local_slopes[i];
-  }
-  m.fitted_points = fit.used;
-  if (result_.ill_conditioned) {
-    for (auto& p : m.points)
-      if (p.excluded.empty()) p.excluded = "ill-conditioned problem: the reference is not trusted";
-    m.fitted_points = 0;
-    m.verdict = "ill-conditioned";
-    m.note =
-        "the problem amplifies perturbations at this setting (the two references disagree); "
-        "no order is fitted";
-    return;
-  }
-  m.observed_order = fit.order;
-  m.constant = fit.constant;
+// ------------------------------------------------------------------------------ the verdict
 
-  if (m.adaptive) {
-    // tolerance proportionality: slope of log error over log rtol on the fitted points
-    std::vector<Real> lt, le;
-    Real worst = 0;
-    bool any = false;
-    for (const auto& p : m.points) {
-      if (p.diverged || !std::isfinite(p.error)) continue;
-      if (p.excluded.empty()) {
-        lt.push_back(std::log(p.tolerance));
-        le.push_back(std::log(p.error));
-      }
-      if (std::isfinite(p.tolerance_ratio)) {
-        worst = std::max(worst, p.tolerance_ratio);
-        any = true;
-      }
+/// The verdict without an order: observed order and constant NaN.
+void no_order(MethodConvergence& m, const char* verdict, std::string note) {
+  m.verdict = verdict;
+  m.note = std::move(note);
+  m.observed_order = nan;
+  m.constant = nan;
+}
+
+void judge_ill_conditioned(MethodConvergence& m) {
+  for (auto& p : m.points)
+    if (p.excluded.empty()) p.excluded = "ill-conditioned problem: the reference is not trusted";
+  m.fitted_points = 0;
+  m.verdict = "ill-conditioned";
+  m.note =
+      "the problem amplifies perturbations at this setting (the two references disagree); "
+      "no order is fitted";
+}
+
+/// Adaptive methods: the slope of log error over log rtol on the fitted points.
+Real tolerance_slope(const MethodConvergence& m) {
+  std::vector<Real> log_rtol, log_error;
+  for (const auto& p : m.points)
+    if (!p.diverged && std::isfinite(p.error) && p.excluded.empty()) {
+      log_rtol.push_back(std::log(p.tolerance));
+      log_error.push_back(std::log(p.error));
     }
-    if (lt.size() >= 2) {
-      const Real mx = std::accumulate(lt.begin(), lt.end(), 0.0) / static_cast<Real>(lt.size());
-      const Real my = std::accumulate(le.begin(), le.end(), 0.0) / static_cast<Real>(le.size());
-      Real sxx = 0, sxy = 0;
-      for (std::size_t i = 0; i < lt.size(); ++i) {
-        sxx += (lt[i] - mx) * (lt[i] - mx);
-        sxy += (lt[i] - mx) * (le[i] - my);
-      }
-      if (sxx > 0) m.tolerance_slope = sxy / sxx;
+  return detail::least_squares(log_rtol, log_error).slope;
+}
+
+/// SUNDIALS' adaptive methods vary their order: judged by meeting the tolerance, their slopes
+/// reported, not judged.
+void judge_by_tolerance(MethodConvergence& m) {
+  Real worst = 0;
+  bool any = false;
+  for (const auto& p : m.points)
+    if (!p.diverged && std::isfinite(p.error) && std::isfinite(p.tolerance_ratio)) {
+      worst = std::max(worst, p.tolerance_ratio);
+      any = true;
     }
-    if (sundials_adaptive) {
-      // variable order / SUNDIALS' own control: judged by meeting the tolerance
-      if (!any) {
-        m.verdict = "no-fit";
-        m.note = "no run gave a finite error";
-      } else if (worst <= tolerance_factor) {
-        m.verdict = "pass";
-        m.note = "meets its tolerance: error <= " + num(worst) +
-                 " (rtol scale + atol) at every tolerance";
-      } else {
-        m.verdict = "fail";
-        m.note = "misses its tolerance: error up to " + num(worst) + " (rtol scale + atol)";
-      }
-      m.note += "; slope of log error over log rtol " + num(m.tolerance_slope) +
-                ", over log mean step " + num(m.observed_order) +
-                " (variable order: informative, not judged)";
-      return;
-    }
-  }
-  if (fit.all_at_floor) {
-    m.verdict = "exact";
-    m.observed_order = nan;
-    m.constant = nan;
-    m.note =
-        "exact to round-off: every error is at the round-off floor (the method integrates "
-        "this problem exactly)";
-    return;
-  }
-  if (fit.used < 2 || !std::isfinite(fit.order)) {
+  if (!any) {
     m.verdict = "no-fit";
-    m.observed_order = nan;
-    m.constant = nan;
-    std::size_t unstable = 0, pre_asym = 0, floor = 0;
-    for (const auto& p : m.points) {
-      unstable += p.diverged || starts_with(p.excluded, "no correct digit");
-      pre_asym += starts_with(p.excluded, "pre-asymptotic");
-      floor += starts_with(p.excluded, "at the round-off") ||
-               starts_with(p.excluded, "at the reference") ||
-               starts_with(p.excluded, "approaching");
-    }
-    std::ostringstream s;
-    s << "fewer than two points in the asymptotic range (" << unstable << " unstable or "
-      << "unresolved, " << pre_asym << " pre-asymptotic, " << floor
-      << " at the error floor): refine the sweep";
-    m.note = s.str();
-    return;
+    m.note = "no run gave a finite error";
+  } else if (worst <= tolerance_factor) {
+    m.verdict = "pass";
+    m.note =
+        "meets its tolerance: error <= " + num(worst) + " (rtol scale + atol) at every tolerance";
+  } else {
+    m.verdict = "fail";
+    m.note = "misses its tolerance: error up to " + num(worst) + " (rtol scale + atol)";
   }
-  // Two points give one slope, which cannot show that it is steady: if the coarser points were
-  // unstable or pre-asymptotic, the finest pair may be too.
+  m.note += "; slope of log error over log rtol " + num(m.tolerance_slope) +
+            ", over log mean step " + num(m.observed_order) +
+            " (variable order: informative, not judged)";
+}
+
+/// Fewer than two points in the asymptotic range: why the others were left out.
+void judge_no_fit(MethodConvergence& m) {
+  std::size_t unstable = 0, pre_asym = 0, floor = 0;
+  for (const auto& p : m.points) {
+    unstable += p.diverged || starts_with(p.excluded, "no correct digit");
+    pre_asym += starts_with(p.excluded, "pre-asymptotic");
+    floor += starts_with(p.excluded, "at the round-off") ||
+             starts_with(p.excluded, "at the reference") || starts_with(p.excluded, "approaching");
+  }
+  std::ostringstream s;
+  s << "fewer than two points in the asymptotic range (" << unstable << " unstable or "
+    << "unresolved, " << pre_asym << " pre-asymptotic, " << floor
+    << " at the error floor): refine the sweep";
+  no_order(m, "no-fit", s.str());
+}
+
+/// Two points give one slope, which cannot show that it is steady: if the coarser points were
+/// unstable or pre-asymptotic, the finest pair may be too.
+bool unsteady_finest_pair(const MethodConvergence& m, const OrderFit& fit) {
+  if (fit.used != 2) return false;
   bool coarse_cut = fit.pre_asymptotic;
   for (const auto& p : m.points) {
     if (p.excluded.empty()) break;
     coarse_cut = true;
   }
-  if (fit.used == 2 && coarse_cut) {
-    m.verdict = "pre-asymptotic";
-    m.note = "only the finest pair is usable and its slope " + num(fit.order) +
-             " cannot be shown to be steady (the coarser points are unstable or "
-             "pre-asymptotic): no order yet; refine the sweep (smaller --dt0 or more --levels)";
-    m.observed_order = nan;
-    m.constant = nan;
-    return;
-  }
+  return coarse_cut;
+}
+
+/// The observed order against the expected one.
+void judge_order(MethodConvergence& m, const OrderFit& fit, Real order_tol) {
   const Real diff = std::abs(fit.order - m.expected_order);
-  m.verdict = diff <= options_.order_tol ? "pass" : "fail";
+  m.verdict = diff <= order_tol ? "pass" : "fail";
   std::ostringstream s;
   s << "observed " << num(fit.order) << " over " << fit.used << " points, expected "
     << m.expected_order << " (|difference| " << num(diff, 2)
-    << (m.verdict == "pass" ? " <= " : " > ") << num(options_.order_tol, 2) << ")";
+    << (m.verdict == "pass" ? " <= " : " > ") << num(order_tol, 2) << ")";
   if (fit.used == 2) s << "; from 2 points only";
   if (std::isfinite(m.self_convergence_order))
     s << "; self-convergence order from the finest three " << num(m.self_convergence_order);
@@ -817,12 +628,51 @@ void Study::assess(MethodConvergence& m) {
   m.note = s.str();
 }
 
-ConvergenceResult Study::run() {
-  check_inputs();
-  plan_runs();
-  make_reference();
-  run_all();
+/// The fit of a method's points, its exclusions and local slopes written into them.
+OrderFit Study::fit_points(MethodConvergence& m, bool detect_pre_asymptotic) const {
+  std::vector<Real> h, e;
+  std::vector<std::string> pre;
+  for (const auto& p : m.points) {
+    h.push_back(p.h);
+    e.push_back(p.error);
+    pre.push_back(p.excluded);
+  }
+  const OrderFit fit =
+      fit_order(h, e, pre, machine_floor_, reference_floor_, scale_, detect_pre_asymptotic);
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    m.points[i].excluded = fit.excluded[i];
+    m.points[i].local_slope = fit.local_slopes[i];
+  }
+  m.fitted_points = fit.used;
+  return fit;
+}
 
+void Study::assess(MethodConvergence& m) const {
+  // SUNDIALS' own controllers vary the order: their mean-step slope is reported, not judged.
+  const bool sundials_adaptive = m.adaptive && method_info(m.method).provider != Provider::ordo;
+  const OrderFit fit = fit_points(m, !sundials_adaptive);
+  if (result_.ill_conditioned) return judge_ill_conditioned(m);
+  m.observed_order = fit.order;
+  m.constant = fit.constant;
+  if (m.adaptive) m.tolerance_slope = tolerance_slope(m);
+  if (sundials_adaptive) return judge_by_tolerance(m);
+  if (fit.all_at_floor)
+    return no_order(m, "exact",
+                    "exact to round-off: every error is at the round-off floor (the method "
+                    "integrates this problem exactly)");
+  if (fit.used < 2 || !std::isfinite(fit.order)) return judge_no_fit(m);
+  if (unsteady_finest_pair(m, fit))
+    return no_order(m, "pre-asymptotic",
+                    "only the finest pair is usable and its slope " + num(fit.order) +
+                        " cannot be shown to be steady (the coarser points are unstable or "
+                        "pre-asymptotic): no order yet; refine the sweep (smaller --dt0 or more "
+                        "--levels)");
+  judge_order(m, fit, options_.order_tol);
+}
+
+// ---------------------------------------------------------------------------------- the run
+
+void Study::describe_result() {
   result_.problem = problem_.name;
   result_.reference = options_.reference.kind;
   result_.reference_description =
@@ -837,79 +687,91 @@ ConvergenceResult Study::run() {
   result_.t_end = problem_.t_end;
   result_.error_floor = machine_floor_;
   result_.reference_accuracy = reference_.accuracy();
+}
 
-  for (std::size_t mi = 0; mi < infos_.size(); ++mi) {
-    MethodConvergence m;
-    m.method = infos_[mi]->name;
-    m.adaptive = infos_[mi]->adaptive;
-    m.expected_order = infos_[mi]->order + (options_.error == ErrorKind::local ? 1 : 0);
-    std::vector<std::size_t> runs;
-    for (std::size_t i = 0; i < runs_.size(); ++i)
-      if (runs_[i].method == mi) runs.push_back(i);
-    if (options_.reference.kind == ReferenceKind::richardson) richardson(m, runs);
-    if (m.adaptive)  // coarse to fine by the achieved mean step
-      std::stable_sort(runs.begin(), runs.end(), [&](std::size_t a, std::size_t b) {
-        return outputs_[a].point.h > outputs_[b].point.h;
-      });
-    for (std::size_t i : runs) {
-      ConvergencePoint p = outputs_[i].point;
-      p.error = p.errors.get(norm_);
-      if (m.adaptive && std::isfinite(p.error) && std::isfinite(p.tolerance))
-        p.tolerance_ratio = p.error / (p.tolerance * scale_ + options_.atol_ratio * p.tolerance);
-      m.points.push_back(std::move(p));
-      if (runs_[i].traced) result_.trace = outputs_[i].trace;
-    }
-    result_.methods.push_back(std::move(m));
+/// The points of one method, coarse to fine, with their fitted measure.
+MethodConvergence Study::collect(std::size_t mi) {
+  MethodConvergence m;
+  m.method = infos_[mi]->name;
+  m.adaptive = infos_[mi]->adaptive;
+  m.expected_order = infos_[mi]->order + (options_.error == ErrorKind::local ? 1 : 0);
+  std::vector<std::size_t> runs;
+  for (std::size_t i = 0; i < runs_.size(); ++i)
+    if (runs_[i].method == mi) runs.push_back(i);
+  if (options_.reference.kind == ReferenceKind::richardson) richardson(m, runs);
+  if (m.adaptive)  // coarse to fine by the achieved mean step
+    std::stable_sort(runs.begin(), runs.end(), [&](std::size_t a, std::size_t b) {
+      return outputs_[a].point.h > outputs_[b].point.h;
+    });
+  for (std::size_t i : runs) {
+    ConvergencePoint p = outputs_[i].point;
+    p.error = p.errors.get(norm_);
+    if (m.adaptive && std::isfinite(p.error) && std::isfinite(p.tolerance))
+      p.tolerance_ratio = p.error / (p.tolerance * scale_ + options_.atol_ratio * p.tolerance);
+    m.points.push_back(std::move(p));
+    if (runs_[i].traced) result_.trace = outputs_[i].trace;
   }
+  return m;
+}
 
-  // Trust in the reference: compare its two runs with the smallest error measured.
-  if (options_.reference.kind == ReferenceKind::sundials ||
-      options_.reference.kind == ReferenceKind::file) {
-    const Real acc = reference_.accuracy().get(norm_);
-    Real e_min = std::numeric_limits<Real>::infinity();
-    std::string where;
-    for (const auto& m : result_.methods)
-      for (const auto& p : m.points)
-        if (std::isfinite(p.error) && p.error > machine_floor_ && p.error < e_min) {
-          e_min = p.error;
-          where = m.method + " at h = " + num(p.h);
-        }
-    if (std::isfinite(acc) && std::isfinite(e_min) && acc * reference_margin > e_min) {
-      result_.warnings.push_back("the reference's estimated error " + num(acc) +
-                                 " is not 100x below the smallest error " + num(e_min) + " (" +
-                                 where + "); points at or below it are not fitted");
-      const Real tol_scale = 10 * options_.reference.rtol * scale_;
-      if (options_.reference.kind == ReferenceKind::sundials &&
-          acc > ill_conditioning_amplification * tol_scale) {
-        result_.ill_conditioned = true;
-        result_.warnings.push_back(
-            "ill-conditioned: the references at rtol " + num(options_.reference.rtol) +
-            " and 10x that disagree by " + num(acc) + ", " + num(acc / tol_scale, 2) +
-            " times their tolerance; the problem amplifies round-off at this setting, so no "
-            "method can be measured against any reference (see docs/problems.md); shorten "
-            "--t-end or choose a smaller or better conditioned problem");
+/// Trust in the reference: compare its two runs with the smallest error measured.
+void Study::check_reference_trust() {
+  if (options_.reference.kind != ReferenceKind::sundials &&
+      options_.reference.kind != ReferenceKind::file)
+    return;
+  const Real acc = reference_.accuracy().get(norm_);
+  Real e_min = std::numeric_limits<Real>::infinity();
+  std::string where;
+  for (const auto& m : result_.methods)
+    for (const auto& p : m.points)
+      if (std::isfinite(p.error) && p.error > machine_floor_ && p.error < e_min) {
+        e_min = p.error;
+        where = m.method + " at h = " + num(p.h);
       }
-    }
+  if (!(std::isfinite(acc) && std::isfinite(e_min) && acc * reference_margin > e_min)) return;
+  result_.warnings.push_back("the reference's estimated error " + num(acc) +
+                             " is not 100x below the smallest error " + num(e_min) + " (" + where +
+                             "); points at or below it are not fitted");
+  const Real tol_scale = 10 * options_.reference.rtol * scale_;
+  if (options_.reference.kind == ReferenceKind::sundials &&
+      acc > ill_conditioning_amplification * tol_scale) {
+    result_.ill_conditioned = true;
+    result_.warnings.push_back(
+        "ill-conditioned: the references at rtol " + num(options_.reference.rtol) +
+        " and 10x that disagree by " + num(acc) + ", " + num(acc / tol_scale, 2) +
+        " times their tolerance; the problem amplifies round-off at this setting, so no "
+        "method can be measured against any reference (see docs/problems.md); shorten "
+        "--t-end or choose a smaller or better conditioned problem");
   }
-  for (auto& m : result_.methods) assess(m);
+}
 
-  // What was compared with, for --save-reference.
+/// What was compared with, for --save-reference.
+ReferenceSolution Study::compared_reference() const {
   if (options_.reference.kind == ReferenceKind::richardson) {
     for (const auto& m : result_.methods)
-      if (m.extrapolated.size()) {
-        result_.reference_solution = ReferenceSolution::from_states(
-            ReferenceKind::richardson, "richardson extrapolation of " + m.method, {problem_.t_end},
-            {m.extrapolated});
-        break;
-      }
-  } else {
-    std::vector<Real> times = reference_times();
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    result_.reference_solution = reference_.is_exact()
-                                     ? reference_.materialized(times, problem_.system->size())
-                                     : reference_;
+      if (m.extrapolated.size())
+        return ReferenceSolution::from_states(ReferenceKind::richardson,
+                                              "richardson extrapolation of " + m.method,
+                                              {problem_.t_end}, {m.extrapolated});
+    return {};
   }
+  std::vector<Real> times = reference_times();
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return reference_.is_exact() ? reference_.materialized(times, problem_.system->size())
+                               : reference_;
+}
+
+ConvergenceResult Study::run() {
+  check_inputs();
+  plan_runs();
+  make_reference();
+  run_all();
+  describe_result();
+  for (std::size_t mi = 0; mi < infos_.size(); ++mi) result_.methods.push_back(collect(mi));
+  check_reference_trust();
+  for (auto& m : result_.methods) assess(m);
+  result_.reference_solution = compared_reference();
   return std::move(result_);
 }
 

@@ -12,6 +12,7 @@
 #include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 
@@ -29,23 +30,22 @@ std::string_view to_string(ReferenceKind kind) {
   return "unknown";
 }
 
-bool ReferenceOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& what) {
-    if (why) *why = what;
-    return false;
-  };
+void ReferenceOptions::validate() const {
   if (kind == ReferenceKind::sundials) {
-    const MethodInfo* info = nullptr;
-    for (const auto& m : methods())
-      if (m.name == method) info = &m;
-    if (!info) return fail("--reference-method: unknown method '" + method + "'");
+    const auto& all = methods();
+    const auto info =
+        std::find_if(all.begin(), all.end(), [&](const MethodInfo& m) { return m.name == method; });
+    if (info == all.end()) throw OptionError("reference.method", "unknown method '" + method + "'");
     if (!info->adaptive)
-      return fail("--reference-method: " + method +
-                  " is a fixed-step method; give an adaptive one");
+      throw OptionError("reference.method",
+                        method + " is a fixed-step method; give an adaptive one");
   }
-  if (!(std::isfinite(rtol) && rtol > 0)) return fail("--reference-rtol: must be > 0");
-  if (!(std::isfinite(atol) && atol >= 0)) return fail("--reference-atol: must be >= 0");
-  return true;
+  if (!(std::isfinite(rtol) && rtol > 0)) throw OptionError("reference.rtol", "must be > 0");
+  if (!(std::isfinite(atol) && atol >= 0)) throw OptionError("reference.atol", "must be >= 0");
+}
+
+bool ReferenceOptions::is_valid(std::string* why) const {
+  return detail::valid_by_validate(*this, why);
 }
 
 Real ReferenceOptions::scaled_atol(ConstVectorRef y0) const {
@@ -56,8 +56,8 @@ Real ReferenceOptions::scaled_atol(ConstVectorRef y0) const {
 
 ReferenceSolution ReferenceSolution::analytic(const Problem& problem) {
   if (!problem.exact)
-    throw InputError("--reference analytic: problem '" + problem.name +
-                     "' has no exact solution (use sundials or richardson)");
+    throw OptionError("reference",
+                      "analytic needs an exact solution; problem '" + problem.name + "' has none");
   ReferenceSolution r;
   r.kind_ = ReferenceKind::analytic;
   r.description_ = "exact solution";
@@ -185,14 +185,13 @@ std::vector<Vector> run_reference(const Problem& problem, const std::string& met
 
 ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
                                      std::vector<Real> times, bool parallel) {
-  std::string why;
   ReferenceOptions checked = options;
   checked.kind = ReferenceKind::sundials;
-  if (!checked.is_valid(&why)) throw InputError(why);
+  checked.validate();
   const MethodInfo& info = method_info(options.method);
   if (info.needs_split && !problem.system->has_split())
-    throw InputError("--reference-method: " + info.name + " needs a split of f; " + problem.name +
-                     " has none");
+    throw OptionError("reference.method",
+                      info.name + " needs a split of f; " + problem.name + " has none");
   times = clean_times(std::move(times), problem.t0, problem.t_end);
 
   IntegratorOptions tight;

@@ -15,6 +15,7 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/scenes/mass_spring.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 namespace {
@@ -279,8 +280,7 @@ ProblemStability study_stability(const Problem& problem, const std::vector<std::
       study_methods(methods, *problem.system, options.method_options);
   ProblemStability out;
   out.params = problem.params;
-  out.t_end = options.t_end.value_or(problem.t_end);
-  if (!(out.t_end > problem.t0)) throw InputError("t_end must be > t0");
+  out.t_end = detail::study_t_end(problem, options.t_end);
   out.h_min = (out.t_end - problem.t0) /
               static_cast<Real>(std::max<std::int64_t>(1, options.measure.max_steps));
   out.criterion = make_criterion(problem, options.growth, out.t_end);

@@ -1,39 +1,31 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The work-precision study: checks, the reference (once, untimed), one measurement per
-// (method, setting) -- in a forked child by default, so that its peak memory is its own --, the
-// omission rules, the Pareto front and the cheapest points. See docs/bench.md.
+// The work-precision study: the plan of settings, the reference (once, untimed), one measurement
+// per (method, setting) -- in a forked child by default (isolated_run.hpp), so that its peak
+// memory is its own --, the omission rules, the Pareto front and the cheapest points. The checks
+// and the reference are the convergence study's (study_setup.hpp). See docs/bench.md.
 #include "ordo/studies/work_precision.hpp"
-
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
-#include "ordo/sundials/arkode_integrator.hpp"
-#include "ordo/sundials/cvode_integrator.hpp"
+#include "studies/isolated_run.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 namespace {
 
+using detail::format_number;
+
 constexpr Real nan = ErrorMeasures::none;
 constexpr Real divergence_factor = 1e8;  // as RunOptions::divergence_factor
-
-std::string g(Real x, int digits = 3) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+/// Significant digits of the numbers in messages; settings and parameters take 6.
+constexpr int digits = 3;
 
 /// What one setting's measurement gives.
 struct Measurement {
@@ -45,32 +37,6 @@ struct Measurement {
   ErrorMeasures errors;
   long peak_rss_kb = -1;
 };
-
-/// The wire format of a Measurement from a child (times follow as doubles).
-struct Wire {
-  int ok = 1;  ///< 1 ok, 0 failed, 2 failed by exhausting the step budget
-  int n_times = 0;
-  long peak_rss_kb = -1;
-  std::int64_t counters[6] = {};
-  double errors[3] = {};
-  char reason[1024] = {};
-};
-
-long status_kb(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::size_t n = std::strlen(key);
-  while (std::getline(in, line))
-    if (line.compare(0, n, key) == 0) return std::strtol(line.c_str() + n, nullptr, 10);
-  return -1;
-}
-
-/// Resets the process's peak resident set (VmHWM) to its current one (Linux >= 4.0).
-bool reset_peak_rss() {
-  std::ofstream f("/proc/self/clear_refs");
-  f << "5" << std::flush;
-  return static_cast<bool>(f);
-}
 
 struct Setting {
   std::string method;
@@ -132,96 +98,50 @@ Measurement measure(const Context& c, const Setting& s) {
   return m;
 }
 
-bool write_all(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, p, size);
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
+/// A Measurement as the fields of an isolated run's message (every field the parent reads).
+void write(detail::MessageWriter& out, const Measurement& m) {
+  out.put(static_cast<std::int64_t>(m.ok));
+  out.put(static_cast<std::int64_t>(m.over_budget));
+  out.put(m.reason);
+  out.put(m.times);
+  const IntegrationStats& st = m.stats;
+  for (std::int64_t c :
+       {st.steps, st.failed_steps, st.rhs_evals, st.jac_evals, st.lin_setups, st.lin_solves})
+    out.put(c);
+  for (double e : {m.errors.max, m.errors.wrms, m.errors.max_times, m.errors.position}) out.put(e);
 }
 
-bool read_all(int fd, void* data, std::size_t size) {
-  char* p = static_cast<char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::read(fd, p, size);
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-/// The measurement in a forked child: its VmHWM, reset at the start, is the setting's own peak
-/// on top of the resident baseline inherited at the fork. Falls back to ru_maxrss.
-Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw SolverError("bench: pipe() failed");
-  const pid_t pid = ::fork();
-  if (pid < 0) throw SolverError("bench: fork() failed");
-  if (pid == 0) {  // the child: measure, send, _exit (no atexit handlers, no stdio flush)
-    ::close(fds[0]);
-    const bool reset = reset_peak_rss();
-    const Measurement m = measure(c, s);
-    Wire w;
-    w.ok = m.ok ? 1 : m.over_budget ? 2 : 0;
-    w.n_times = static_cast<int>(m.times.size());
-    w.peak_rss_kb = reset ? status_kb("VmHWM:") : -1;
-    if (w.peak_rss_kb < 0) {
-      rusage u{};
-      ::getrusage(RUSAGE_SELF, &u);
-      w.peak_rss_kb = u.ru_maxrss;
-    }
-    const IntegrationStats& st = m.stats;
-    const std::int64_t counters[6] = {st.steps,     st.failed_steps, st.rhs_evals,
-                                      st.jac_evals, st.lin_setups,   st.lin_solves};
-    std::copy(counters, counters + 6, w.counters);
-    w.errors[0] = m.errors.max;
-    w.errors[1] = m.errors.wrms;
-    w.errors[2] = m.errors.position;
-    std::snprintf(w.reason, sizeof w.reason, "%s%s", reset ? "" : "\x01", m.reason.c_str());
-    const bool sent = write_all(fds[1], &w, sizeof w) &&
-                      write_all(fds[1], m.times.data(), m.times.size() * sizeof(double));
-    ::close(fds[1]);
-    ::_exit(sent ? 0 : 1);
-  }
-  ::close(fds[1]);
-  Wire w;
+/// The Measurement write() sent, read back in its order.
+Measurement read_measurement(detail::MessageReader& in) {
   Measurement m;
-  bool got = read_all(fds[0], &w, sizeof w);
-  if (got && w.n_times >= 0 && w.n_times <= c.repeat) {
-    m.times.resize(static_cast<std::size_t>(w.n_times));
-    got = read_all(fds[0], m.times.data(), m.times.size() * sizeof(double));
-  }
-  ::close(fds[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  m.ok = in.get_int() != 0;
+  m.over_budget = in.get_int() != 0;
+  m.reason = in.get_string();
+  m.times = in.get_doubles();
+  IntegrationStats& st = m.stats;
+  for (std::int64_t* c :
+       {&st.steps, &st.failed_steps, &st.rhs_evals, &st.jac_evals, &st.lin_setups, &st.lin_solves})
+    *c = in.get_int();
+  for (Real* e : {&m.errors.max, &m.errors.wrms, &m.errors.max_times, &m.errors.position})
+    *e = in.get_double();
+  return m;
+}
+
+/// The measurement in a forked child: its peak memory is the setting's own on top of the
+/// resident baseline inherited at the fork (ru_maxrss when VmHWM cannot be reset: *hwm_reset
+/// false). A child that dies gives a failed measurement with the reason.
+Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset) {
+  detail::IsolatedRun run =
+      detail::run_isolated([&](detail::MessageWriter& out) { write(out, measure(c, s)); });
+  if (!run.reported) {
+    Measurement m;
     m.ok = false;
-    m.reason = WIFSIGNALED(status)
-                   ? "the measuring process died (signal " + std::to_string(WTERMSIG(status)) + ")"
-                   : "the measuring process failed to report";
+    m.reason = run.failure;
     return m;
   }
-  w.reason[sizeof w.reason - 1] = 0;
-  const char* reason = w.reason;
-  *hwm_reset = reason[0] != '\x01';
-  if (!*hwm_reset) ++reason;
-  m.ok = w.ok == 1;
-  m.over_budget = w.ok == 2;
-  m.reason = reason;
-  m.peak_rss_kb = w.peak_rss_kb;
-  m.stats.steps = w.counters[0];
-  m.stats.failed_steps = w.counters[1];
-  m.stats.rhs_evals = w.counters[2];
-  m.stats.jac_evals = w.counters[3];
-  m.stats.lin_setups = w.counters[4];
-  m.stats.lin_solves = w.counters[5];
-  m.errors.max = w.errors[0];
-  m.errors.wrms = w.errors[1];
-  m.errors.position = w.errors[2];
+  Measurement m = read_measurement(run.result);
+  m.peak_rss_kb = static_cast<long>(run.peak_rss_kb);
+  *hwm_reset = run.peak_reset;
   return m;
 }
 
@@ -238,7 +158,7 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
   if (!info.adaptive) {
     s.emplace_back("step", "fixed: h = span / round(span / h_requested)");
   } else {
-    s.emplace_back("atol", "atol_ratio * rtol, atol_ratio = " + g(wp.atol_ratio, 6));
+    s.emplace_back("atol", "atol_ratio * rtol, atol_ratio = " + format_number(wp.atol_ratio, 6));
   }
   for (auto& [key, value] : integrator.settings()) {
     // the swept quantities are given per point
@@ -250,58 +170,263 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
   return s;
 }
 
-/// The solution's size under the measure, as the convergence study computes it.
-Real solution_scale(const Problem& p, ErrorNorm norm, const Vector& y_end) {
-  if (norm == ErrorNorm::wrms) return 1;
-  const Index n = norm == ErrorNorm::position ? y_end.size() / 2 : y_end.size();
-  const Real size =
-      std::max(p.y0.head(n).cwiseAbs().maxCoeff(), y_end.head(n).cwiseAbs().maxCoeff());
-  return size > 0 && std::isfinite(size) ? size : 1;
+// ------------------------------------------------------------------------------ 1. the plan
+
+/// The settings of one method, loosest first: its tolerances (adaptive) or steps (fixed step,
+/// each rounded to a whole number of steps over the span).
+std::vector<Setting> method_settings(const MethodInfo& info, const Problem& problem,
+                                     const WorkPrecisionOptions& options) {
+  IntegratorOptions base = options_for(info, options.method_options);
+  base.max_steps = options.max_steps;
+  std::vector<Setting> settings;
+  if (info.adaptive) {
+    std::vector<Real> tols = options.tolerances.empty() ? default_tolerances() : options.tolerances;
+    std::sort(tols.begin(), tols.end(), std::greater<>());
+    for (Real rtol : tols) {
+      Setting s{info.name, base};
+      s.options.rtol = rtol;
+      s.options.atol = options.atol_ratio * rtol;
+      settings.push_back(s);
+    }
+    return settings;
+  }
+  const Real span = problem.t_end - problem.t0;
+  std::vector<Real> steps =
+      options.steps.empty() ? default_steps(problem, info.name) : options.steps;
+  std::sort(steps.begin(), steps.end(), std::greater<>());
+  for (Real h : steps) {
+    if (h > span)
+      throw OptionError("steps", "the step " + format_number(h, digits) +
+                                     " exceeds the time span " + format_number(span, digits));
+    Setting s{info.name, base};
+    s.fixed_steps = std::max<std::int64_t>(1, std::llround(span / h));
+    s.options.h = span / static_cast<Real>(s.fixed_steps);
+    settings.push_back(s);
+  }
+  return settings;
+}
+
+/// The method's entry of the result with its settings as used, read from an integrator made with
+/// its first setting (which also checks the linear solver before any run).
+MethodWorkPrecision method_entry(const MethodInfo& info, const Setting& first,
+                                 const Problem& problem, const WorkPrecisionOptions& options) {
+  MethodWorkPrecision m;
+  m.method = info.name;
+  m.adaptive = info.adaptive;
+  try {
+    const auto probe = make_integrator(info.name, first.options);
+    probe->init(*problem.system, problem.t0, problem.y0);
+    m.settings = describe(info, *probe, options);
+  } catch (const OptionError&) {
+    throw;  // names its field already
+  } catch (const InputError& e) {
+    throw OptionError("methods", e.what());
+  }
+  return m;
+}
+
+/// The result's description of the study, before any run.
+WorkPrecisionResult empty_result(const detail::StudySetup& setup,
+                                 const WorkPrecisionOptions& options) {
+  WorkPrecisionResult result;
+  result.problem = setup.problem.name;
+  result.t0 = setup.problem.t0;
+  result.t_end = setup.problem.t_end;
+  result.norm = setup.norm;
+  result.repeat = options.repeat;
+  result.warmup = options.warmup;
+  result.isolated = options.isolate;
+  return result;
+}
+
+// ------------------------------------------------------------------------- 2. the reference
+
+/// The reference at t_end, once, outside every timed region; sets the result's reference and
+/// the solution's scale.
+Vector reference_at_end(const Problem& problem, const WorkPrecisionOptions& options,
+                        const ReferenceSolution* file_reference, WorkPrecisionResult& result) {
+  const ReferenceSolution reference =
+      detail::make_reference(problem, options.reference, file_reference, {problem.t_end}, false);
+  result.reference = options.reference.kind;
+  result.reference_description = reference.description();
+  result.reference_accuracy = reference.accuracy();
+  Vector y_ref(problem.system->size());
+  reference.state(problem.t_end, y_ref);
+  result.scale = detail::solution_scale(problem, result.norm, y_ref);
+  return y_ref;
+}
+
+// ---------------------------------------------------------------------- 3. the measurements
+
+/// Why a setting is not run ("" runs it): its step budget is known to be too small before any
+/// run. A fixed-step setting knows its steps; an adaptive one after a looser tolerance ran out of
+/// steps would need more still.
+std::string skip_reason(const Setting& s, bool budget_exhausted) {
+  const std::string budget = std::to_string(s.options.max_steps);
+  if (s.fixed_steps > s.options.max_steps)
+    return "not run: needs " + std::to_string(s.fixed_steps) + " steps, over the step budget of " +
+           budget;
+  if (budget_exhausted)
+    return "not run: a looser tolerance exhausted the step budget of " + budget +
+           " (a tighter one needs more steps)";
+  return {};
+}
+
+/// The point of a setting, its measurement not yet in.
+WorkPrecisionPoint setting_point(const Setting& s, bool adaptive) {
+  WorkPrecisionPoint p;
+  if (adaptive) {
+    p.rtol = s.options.rtol;
+    p.atol = s.options.atol;
+  } else {
+    p.h = s.options.h;
+  }
+  return p;
+}
+
+/// The measurement into its point: errors, the selected one, times and counters.
+void record(const Measurement& meas, ErrorNorm norm, WorkPrecisionPoint& p) {
+  p.errors = meas.errors;
+  p.error = p.errors.get(norm);
+  p.times_s = meas.times;
+  p.median_s = median(meas.times);
+  p.min_s = *std::min_element(meas.times.begin(), meas.times.end());
+  p.max_s = *std::max_element(meas.times.begin(), meas.times.end());
+  p.steps = meas.stats.steps;
+  p.failed_steps = meas.stats.failed_steps;
+  p.rhs_evals = meas.stats.rhs_evals;
+  p.jac_evals = meas.stats.jac_evals;
+  p.lin_setups = meas.stats.lin_setups;
+  p.lin_solves = meas.stats.lin_solves;
+  p.peak_rss_kb = meas.peak_rss_kb;
+}
+
+/// Why a measured point is not kept ("" keeps it): no finite error, no correct digit (fixed
+/// step), or an error far above its tolerance (adaptive).
+std::string rejection(const WorkPrecisionPoint& p, bool adaptive, Real scale, Real margin) {
+  if (!std::isfinite(p.error)) return "the error is not finite";
+  if (!adaptive && p.error >= scale)
+    return "error " + format_number(p.error, digits) + " >= the solution's size " +
+           format_number(scale, digits) + ": no correct digit";
+  if (adaptive && p.error > margin * p.rtol * scale)
+    return "error " + format_number(p.error, digits) + " > " + format_number(margin, digits) +
+           " x rtol x scale = " + format_number(margin * p.rtol * scale, digits) +
+           ": misses its tolerance by a wide margin";
+  return {};
+}
+
+/// Every setting of the plan, each method loosest first, kept as a point or omitted with the
+/// reason. Returns whether every isolated run could reset its peak resident set.
+bool measure_all(const Context& context, const std::vector<std::vector<Setting>>& plan,
+                 const WorkPrecisionOptions& options, WorkPrecisionResult& result) {
+  std::size_t total = 0, done = 0;
+  for (const auto& settings : plan) total += settings.size();
+  const auto finished = [&] {
+    if (options.progress) options.progress(++done, total);
+  };
+  bool hwm_reset = true;
+  for (std::size_t mi = 0; mi < plan.size(); ++mi) {
+    MethodWorkPrecision& m = result.methods[mi];
+    bool budget_exhausted = false;  // by a looser tolerance of this method
+    for (const Setting& s : plan[mi]) {
+      WorkPrecisionPoint p = setting_point(s, m.adaptive);
+      if (const std::string skip = skip_reason(s, budget_exhausted); !skip.empty()) {
+        result.omitted.push_back({m.method, p.setting(), skip, true});
+        finished();
+        continue;
+      }
+      bool reset = false;
+      const Measurement meas =
+          options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
+      hwm_reset = hwm_reset && reset;
+      finished();
+      if (!meas.ok) {
+        result.omitted.push_back({m.method, p.setting(), meas.reason, meas.over_budget});
+        budget_exhausted = budget_exhausted || (m.adaptive && meas.over_budget);
+        continue;
+      }
+      record(meas, result.norm, p);
+      if (const std::string why = rejection(p, m.adaptive, result.scale, options.tolerance_margin);
+          !why.empty())
+        result.omitted.push_back({m.method, p.setting(), why});
+      else
+        m.points.push_back(std::move(p));
+    }
+  }
+  return hwm_reset;
+}
+
+/// How peak_rss_kb was measured.
+std::string peak_rss_method(bool isolated, bool hwm_reset) {
+  if (!isolated) return "not measured (runs not isolated)";
+  return hwm_reset ? "VmHWM of a forked child per setting, reset (clear_refs 5) when it starts: "
+                     "the resident baseline inherited at the fork plus the setting's own peak"
+                   : "ru_maxrss of a forked child per setting (VmHWM could not be reset): "
+                     "includes the parent's resident set at the fork";
+}
+
+// ---------------------------------------------------------------------------- 4. the report
+
+/// The Pareto front, the cheapest points at the target error, and the warnings.
+void report(const WorkPrecisionOptions& options, WorkPrecisionResult& result) {
+  std::vector<PointRef> refs;
+  const std::vector<Cost> costs = point_costs(result, &refs);
+  for (std::size_t i : pareto_front(costs)) result.pareto.push_back(refs[i]);
+  result.target_error = options.target_error.value_or(default_target_error(costs));
+  result.cheapest = cheapest_at(result, result.target_error);
+  for (const auto& m : result.methods)
+    if (m.points.size() < 2)
+      result.warnings.push_back(m.method + ": only " + std::to_string(m.points.size()) +
+                                " point(s) kept (see omitted)");
+  const Real acc = result.reference_accuracy.get(result.norm);
+  for (const auto& m : result.methods)
+    for (const auto& p : m.points)
+      if (std::isfinite(acc) && p.error < 10 * acc) {
+        result.warnings.push_back(
+            m.method + " at " + p.setting() + ": error " + format_number(p.error, digits) +
+            " is within 10x the reference's estimated error " + format_number(acc, digits));
+        break;
+      }
 }
 
 }  // namespace
 
-bool WorkPrecisionOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& what) {
-    if (why) *why = what;
-    return false;
-  };
-  if (methods.empty()) return fail("--methods: at least one method is required");
-  for (Real h : steps)
-    if (!(h > 0) || !std::isfinite(h)) return fail("--dts: every step must be > 0");
-  for (Real r : tolerances)
-    if (!(r > 0) || !(r < 1)) return fail("--tols: every tolerance must be in (0, 1)");
-  if (!(atol_ratio >= 0)) return fail("--atol-ratio: must be >= 0");
-  if (repeat < 1 || repeat > 1000) return fail("--repeat: must be an integer in [1, 1000]");
-  if (warmup < 0 || warmup > 1000) return fail("--warmup: must be an integer in [0, 1000]");
-  if (target_error && !(*target_error > 0)) return fail("--target-error: must be > 0");
-  if (!(budget_s > 0)) return fail("--budget: must be > 0");
-  if (!(tolerance_margin > 1)) return fail("tolerance_margin: must be > 1");
-  if (max_steps < 1) return fail("--max-steps: must be >= 1");
+void WorkPrecisionOptions::validate() const {
+  detail::validate_sweep_fields(detail::sweep_fields(*this), 1);
+  if (repeat < 1 || repeat > 1000) throw OptionError("repeat", "must be an integer in [1, 1000]");
+  if (warmup < 0 || warmup > 1000) throw OptionError("warmup", "must be an integer in [0, 1000]");
+  if (target_error && !(*target_error > 0)) throw OptionError("target_error", "must be > 0");
+  if (!(budget_s > 0)) throw OptionError("budget_s", "must be > 0");
+  if (!(tolerance_margin > 1)) throw OptionError("tolerance_margin", "must be > 1");
+  if (max_steps < 1) throw OptionError("max_steps", "must be >= 1");
   if (norm && *norm == ErrorNorm::max_times)
-    return fail(
-        "--norm max-times: not in a benchmark (it needs the reference inside the timed region)");
+    throw OptionError("norm",
+                      "max-times is not possible in a benchmark (it needs the reference inside "
+                      "the timed region)");
   if (reference.kind == ReferenceKind::richardson)
-    return fail("--reference richardson: not in a benchmark (use sundials)");
-  return reference.is_valid(why);
+    throw OptionError("reference", "richardson is not possible in a benchmark (use sundials)");
+}
+
+bool WorkPrecisionOptions::is_valid(std::string* why) const {
+  return detail::valid_by_validate(*this, why);
 }
 
 std::string WorkPrecisionPoint::setting() const {
-  return std::isfinite(rtol) ? "rtol=" + g(rtol, 6) : "dt=" + g(h, 6);
+  return std::isfinite(rtol) ? "rtol=" + format_number(rtol, 6) : "dt=" + format_number(h, 6);
 }
 
 std::string WorkPrecisionResult::cheapest_sentence() const {
-  std::string s = "to reach error " + g(target_error) + " on " + problem + ", ";
+  std::string s = "to reach error " + format_number(target_error, digits) + " on " + problem + ", ";
   if (cheapest.empty()) return s + "no method reaches it with the settings tried";
   for (std::size_t i = 0; i < cheapest.size(); ++i) {
     const auto& m = methods[cheapest[i].method];
     const auto& p = at(cheapest[i]);
     if (i == 0)
       s += "the cheapest method is " + m.method + " at " + p.setting() + ", taking " +
-           g(p.median_s) + " s";
+           format_number(p.median_s, digits) + " s";
     else
       s += (i == 1 ? "; the next is " : ", then ") + m.method + " at " + p.setting() + " (" +
-           g(p.median_s) + " s)";
+           format_number(p.median_s, digits) + " s)";
   }
   return s;
 }
@@ -400,98 +525,20 @@ std::vector<Real> default_tolerances() { return {1e-3, 1e-4, 1e-5, 1e-6, 1e-7}; 
 WorkPrecisionResult run_work_precision(const Problem& problem_in,
                                        const WorkPrecisionOptions& options,
                                        const ReferenceSolution* file_reference) {
-  // 1. Checks, before any run.
-  std::string why;
-  if (!options.is_valid(&why)) throw InputError(why);
-  Problem problem = problem_in;
-  if (options.t_end) {
-    if (!(*options.t_end > problem.t0))
-      throw InputError("--t-end: must be > t0 = " + g(problem.t0, 6) + " (got " +
-                       g(*options.t_end, 6) + ")");
-    problem.t_end = *options.t_end;
-  }
-  const Real span = problem.t_end - problem.t0;
-  WorkPrecisionResult result;
-  result.problem = problem.name;
-  result.t0 = problem.t0;
-  result.t_end = problem.t_end;
-  result.norm = options.norm.value_or(default_norm(problem));
-  result.repeat = options.repeat;
-  result.warmup = options.warmup;
-  result.isolated = options.isolate;
-  if (result.norm == ErrorNorm::position && problem.measure != ErrorMeasure::particle_position)
-    throw InputError("--norm position: only for particle scenes; " + problem.name + " is not one");
-  const ReferenceKind kind = options.reference.kind;
-  if (kind == ReferenceKind::analytic && !problem.exact)
-    throw InputError("--reference analytic: problem '" + problem.name +
-                     "' has no exact solution (use sundials)");
-  if (kind == ReferenceKind::file && !file_reference)
-    throw InputError("--reference: no reference file given");
-
+  // 1. Checks and the plan, before any run.
+  options.validate();
+  const detail::StudySetup setup =
+      detail::setup_study(problem_in, detail::sweep_fields(options), file_reference, false);
+  const Problem& problem = setup.problem;
+  WorkPrecisionResult result = empty_result(setup, options);
   std::vector<std::vector<Setting>> plan;
-  for (const MethodInfo* info :
-       study_methods(options.methods, *problem.system, options.method_options)) {
-    const std::string& name = info->name;
-    IntegratorOptions base = options_for(*info, options.method_options);
-    base.max_steps = options.max_steps;
-    std::vector<Setting> settings;
-    if (info->adaptive) {
-      std::vector<Real> tols =
-          options.tolerances.empty() ? default_tolerances() : options.tolerances;
-      std::sort(tols.begin(), tols.end(), std::greater<>());
-      for (Real rtol : tols) {
-        Setting s{name, base};
-        s.options.rtol = rtol;
-        s.options.atol = options.atol_ratio * rtol;
-        settings.push_back(s);
-      }
-    } else {
-      std::vector<Real> steps =
-          options.steps.empty() ? default_steps(problem, name) : options.steps;
-      std::sort(steps.begin(), steps.end(), std::greater<>());
-      for (Real h : steps) {
-        if (h > span)
-          throw InputError("--dts: the step " + g(h) + " exceeds the time span " + g(span));
-        Setting s{name, base};
-        s.fixed_steps = std::max<std::int64_t>(1, std::llround(span / h));
-        s.options.h = span / static_cast<Real>(s.fixed_steps);
-        settings.push_back(s);
-      }
-    }
-    // The settings as used, read from an integrator (also checks the linear solver early).
-    MethodWorkPrecision m;
-    m.method = name;
-    m.adaptive = info->adaptive;
-    try {
-      const auto probe = make_integrator(name, settings.front().options);
-      probe->init(*problem.system, problem.t0, problem.y0);
-      m.settings = describe(*info, *probe, options);
-    } catch (const OptionError&) {
-      throw;  // names its field already
-    } catch (const InputError& e) {
-      throw OptionError("methods", e.what());
-    }
-    result.methods.push_back(std::move(m));
-    plan.push_back(std::move(settings));
+  for (const MethodInfo* info : setup.methods) {
+    plan.push_back(method_settings(*info, problem, options));
+    result.methods.push_back(method_entry(*info, plan.back().front(), problem, options));
   }
 
   // 2. The reference, once, outside every timed region.
-  ReferenceSolution reference;
-  if (kind == ReferenceKind::analytic)
-    reference = ReferenceSolution::analytic(problem);
-  else if (kind == ReferenceKind::sundials)
-    reference = sundials_reference(problem, options.reference, {problem.t_end});
-  else {
-    reference = *file_reference;
-    if (!reference.has(problem.t_end))
-      throw InputError("--reference: the file has no state at t_end = " + g(problem.t_end, 17));
-  }
-  result.reference = kind;
-  result.reference_description = reference.description();
-  result.reference_accuracy = reference.accuracy();
-  Vector y_ref(problem.system->size());
-  reference.state(problem.t_end, y_ref);
-  result.scale = solution_scale(problem, result.norm, y_ref);
+  const Vector y_ref = reference_at_end(problem, options, file_reference, result);
 
   // 3. The measurements.
   const std::function<double()> clock = options.clock ? options.clock : [] {
@@ -499,100 +546,11 @@ WorkPrecisionResult run_work_precision(const Problem& problem_in,
         .count();
   };
   const Context context{problem, &y_ref, options.warmup, options.repeat, options.budget_s, clock};
-  std::size_t total = 0, done = 0;
-  for (const auto& settings : plan) total += settings.size();
-  bool hwm_reset = true;
-  for (std::size_t mi = 0; mi < plan.size(); ++mi) {
-    MethodWorkPrecision& m = result.methods[mi];
-    bool budget_exhausted = false;  // by a looser tolerance of this method
-    for (const Setting& s : plan[mi]) {
-      WorkPrecisionPoint p;
-      if (m.adaptive) {
-        p.rtol = s.options.rtol;
-        p.atol = s.options.atol;
-      } else {
-        p.h = s.options.h;
-      }
-      // The step budget, before any run: a fixed-step setting knows its steps; an adaptive one
-      // after a looser tolerance ran out of steps would need more still.
-      const std::string budget = std::to_string(s.options.max_steps);
-      std::string skip;
-      if (s.fixed_steps > s.options.max_steps)
-        skip = "not run: needs " + std::to_string(s.fixed_steps) +
-               " steps, over the step budget of " + budget;
-      else if (budget_exhausted)
-        skip = "not run: a looser tolerance exhausted the step budget of " + budget +
-               " (a tighter one needs more steps)";
-      if (!skip.empty()) {
-        result.omitted.push_back({m.method, p.setting(), skip, true});
-        if (options.progress) options.progress(++done, total);
-        continue;
-      }
-      bool reset = false;
-      const Measurement meas =
-          options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
-      hwm_reset = hwm_reset && reset;
-      if (options.progress) options.progress(++done, total);
-      if (!meas.ok) {
-        result.omitted.push_back({m.method, p.setting(), meas.reason, meas.over_budget});
-        budget_exhausted = budget_exhausted || (m.adaptive && meas.over_budget);
-        continue;
-      }
-      p.errors = meas.errors;
-      p.error = p.errors.get(result.norm);
-      p.times_s = meas.times;
-      p.median_s = median(meas.times);
-      p.min_s = *std::min_element(meas.times.begin(), meas.times.end());
-      p.max_s = *std::max_element(meas.times.begin(), meas.times.end());
-      p.steps = meas.stats.steps;
-      p.failed_steps = meas.stats.failed_steps;
-      p.rhs_evals = meas.stats.rhs_evals;
-      p.jac_evals = meas.stats.jac_evals;
-      p.lin_setups = meas.stats.lin_setups;
-      p.lin_solves = meas.stats.lin_solves;
-      p.peak_rss_kb = meas.peak_rss_kb;
-      std::string reason;
-      if (!std::isfinite(p.error))
-        reason = "the error is not finite";
-      else if (!m.adaptive && p.error >= result.scale)
-        reason = "error " + g(p.error) + " >= the solution's size " + g(result.scale) +
-                 ": no correct digit";
-      else if (m.adaptive && p.error > options.tolerance_margin * p.rtol * result.scale)
-        reason = "error " + g(p.error) + " > " + g(options.tolerance_margin) +
-                 " x rtol x scale = " + g(options.tolerance_margin * p.rtol * result.scale) +
-                 ": misses its tolerance by a wide margin";
-      if (!reason.empty())
-        result.omitted.push_back({m.method, p.setting(), reason});
-      else
-        m.points.push_back(std::move(p));
-    }
-  }
-  result.peak_rss_method =
-      !options.isolate ? "not measured (runs not isolated)"
-      : hwm_reset
-          ? "VmHWM of a forked child per setting, reset (clear_refs 5) when it starts: the "
-            "resident baseline inherited at the fork plus the setting's own peak"
-          : "ru_maxrss of a forked child per setting (VmHWM could not be reset): includes the "
-            "parent's resident set at the fork";
+  const bool hwm_reset = measure_all(context, plan, options, result);
+  result.peak_rss_method = peak_rss_method(options.isolate, hwm_reset);
 
-  // 4. Pareto front and the cheapest points.
-  std::vector<PointRef> refs;
-  const std::vector<Cost> costs = point_costs(result, &refs);
-  for (std::size_t i : pareto_front(costs)) result.pareto.push_back(refs[i]);
-  result.target_error = options.target_error.value_or(default_target_error(costs));
-  result.cheapest = cheapest_at(result, result.target_error);
-  for (const auto& m : result.methods)
-    if (m.points.size() < 2)
-      result.warnings.push_back(m.method + ": only " + std::to_string(m.points.size()) +
-                                " point(s) kept (see omitted)");
-  const Real acc = result.reference_accuracy.get(result.norm);
-  for (const auto& m : result.methods)
-    for (const auto& p : m.points)
-      if (std::isfinite(acc) && p.error < 10 * acc) {
-        result.warnings.push_back(m.method + " at " + p.setting() + ": error " + g(p.error) +
-                                  " is within 10x the reference's estimated error " + g(acc));
-        break;
-      }
+  // 4. Pareto front, the cheapest points and the warnings.
+  report(options, result);
   return result;
 }
 

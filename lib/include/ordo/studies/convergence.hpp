@@ -56,7 +56,13 @@ struct ConvergenceOptions {
   std::string trace_method;  ///< record every step of one run of this method ("" = none)
   int trace_level = -1;      ///< index of the traced run in the sweep (-1: the finest)
 
-  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  /// @brief Checks the values on their own (not against a problem).
+  /// @throws OptionError naming the first bad field: "methods" (none, or one given twice),
+  ///         "steps", "tolerances" (each finite and > 0), "atol_ratio", "t_end", "order_tol",
+  ///         "output_times", "jobs", "norm" (max_times with a richardson reference),
+  ///         "reference.*".
+  void validate() const;
+  /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
 };
 
@@ -150,8 +156,9 @@ OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
 /// - the reference is computed (or checked) once, before any run, at every time a run needs;
 /// - runs are independent and their results do not depend on options.jobs (timings aside);
 /// - bad options, methods that the system cannot take and references that lack a needed time
-///   throw InputError before any run; a failing reference run throws SolverError; a failing
-///   or diverging study run is recorded as an excluded point with the reason.
+///   throw OptionError (an InputError) naming the field before any run; a failing reference
+///   run throws SolverError; a failing or diverging study run is recorded as an excluded point
+///   with the reason.
 ConvergenceResult run_convergence_study(const Problem& problem, const ConvergenceOptions& options,
                                         const ReferenceSolution* file_reference = nullptr);
 

@@ -34,7 +34,11 @@ struct ReferenceOptions {
   Real atol = 0;  ///< absolute tolerance; 0: 1e-2 rtol max(1, |y0|_inf) (scaled_atol())
   LinearSolver linsol = LinearSolver::automatic;  ///< linear solver of an implicit method
 
-  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  /// @brief Checks the values (the method only for a sundials reference).
+  /// @throws OptionError on "reference.method" (unknown, or not adaptive), "reference.rtol" (not
+  ///         > 0) or "reference.atol" (not >= 0).
+  void validate() const;
+  /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
   /// The absolute tolerance used for initial state y0.
   Real scaled_atol(ConstVectorRef y0) const;
@@ -51,7 +55,7 @@ struct ReferenceOptions {
 class ReferenceSolution {
  public:
   ReferenceSolution() = default;
-  /// The exact solution of problem (which must have one: InputError otherwise).
+  /// The exact solution of problem (which must have one: OptionError on "reference" otherwise).
   static ReferenceSolution analytic(const Problem& problem);
   /// States at the given times (sorted on construction; times and states of the same length).
   /// @throws std::invalid_argument on mismatched lengths or sizes.
@@ -95,8 +99,9 @@ class ReferenceSolution {
 /// times), a conservative estimate of the reference's error (tolerance proportionality makes the
 /// tight run about 10x better than that).
 /// @param[in] times the times needed, each in (t0, t_end]; t_end is always added
-/// @throws InputError for a method that is not adaptive or unsuitable options; SolverError when
-///         a run fails (the message says it was the reference run)
+/// @throws OptionError on "reference.*" for a method that is not adaptive, needs a split the
+///         problem lacks, or bad tolerances; SolverError when a run fails (the message says it
+///         was the reference run)
 ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
                                      std::vector<Real> times, bool parallel = false);
 

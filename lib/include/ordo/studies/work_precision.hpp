@@ -48,7 +48,13 @@ struct WorkPrecisionOptions {
   /// Called after each finished setting with (done, total).
   std::function<void(std::size_t, std::size_t)> progress;
 
-  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  /// @brief Checks the values on their own (not against a problem).
+  /// @throws OptionError naming the first bad field: "methods", "steps", "tolerances" (each in
+  ///         (0, 1)), "atol_ratio", "t_end", "reference.*", "repeat", "warmup", "target_error",
+  ///         "budget_s", "tolerance_margin", "max_steps", "norm" (not max_times), "reference"
+  ///         (not richardson).
+  void validate() const;
+  /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
 };
 
@@ -157,7 +163,8 @@ std::vector<Real> default_tolerances();
 /// @brief Runs a work-precision study.
 /// @param[in] file_reference the reference for ReferenceKind::file (ignored otherwise)
 /// Contract:
-/// - bad options and methods the problem cannot take throw InputError before any run;
+/// - bad options and methods the problem cannot take throw OptionError (an InputError) naming
+///   the field before any run;
 /// - the reference is computed once, before and outside every timed region;
 /// - the timed region of one run is make_integrator(), init() and advance_to(t_end): no
 ///   observer, no output, no error computation; the error, the divergence check and the counters
