@@ -97,8 +97,10 @@ BOOST_AUTO_TEST_CASE(the_grid_is_row_major_with_every_problem_built) {
                     ordo::InputError);  // a value make_problem rejects
   try {
     ordo::sweep_grid("harmonic", {}, {ordo::parse_sweep("c=1:2:2")});
-  } catch (const ordo::InputError& e) {
-    BOOST_TEST(std::string(e.what()).rfind("--sweep: 'c' is not a parameter of harmonic", 0) == 0);
+    BOOST_FAIL("no error");
+  } catch (const ordo::OptionError& e) {
+    BOOST_TEST(e.field() == "sweeps");
+    BOOST_TEST(e.message().rfind("'c' is not a parameter of harmonic", 0) == 0);
   }
 }
 
@@ -222,11 +224,11 @@ BOOST_AUTO_TEST_CASE(bad_options_are_rejected_before_any_run) {
   std::string why;
   o.sweeps.clear();
   BOOST_TEST(!o.is_valid(&why));
-  BOOST_TEST(why.rfind("--sweep:", 0) == 0);
+  BOOST_TEST(why.rfind("sweeps:", 0) == 0);
   o = oscillator_options();
   o.target_errors = {1e-4, -1};
   BOOST_TEST(!o.is_valid(&why));
-  BOOST_TEST(why.rfind("--sweep-errors:", 0) == 0);
+  BOOST_TEST(why.rfind("target_errors:", 0) == 0);
   o = oscillator_options();
   o.study.reference.kind = ordo::ReferenceKind::file;
   BOOST_CHECK_THROW(ordo::run_crossover("harmonic", {}, o), ordo::InputError);

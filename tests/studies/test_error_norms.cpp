@@ -44,14 +44,15 @@ BOOST_AUTO_TEST_CASE(final_errors_include_position_only_for_scenes) {
   BOOST_TEST(s.get(ordo::ErrorNorm::position) == s.position);
 }
 
-BOOST_AUTO_TEST_CASE(norm_names_round_trip_and_bad_names_name_the_flag) {
+BOOST_AUTO_TEST_CASE(norm_names_round_trip_and_bad_names_name_the_field) {
   for (auto n : {ordo::ErrorNorm::max, ordo::ErrorNorm::wrms, ordo::ErrorNorm::max_times,
                  ordo::ErrorNorm::position})
     BOOST_TEST((ordo::parse_error_norm(ordo::to_string(n)) == n));
   try {
     ordo::parse_error_norm("l2");
     BOOST_FAIL("no error");
-  } catch (const ordo::InputError& e) {
-    BOOST_TEST(std::string(e.what()).rfind("--norm: ", 0) == 0u);
+  } catch (const ordo::OptionError& e) {
+    BOOST_TEST(e.field() == "norm");
+    BOOST_TEST(e.message() == "must be max, wrms, max-times or position (got l2)");
   }
 }

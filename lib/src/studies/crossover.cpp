@@ -8,6 +8,7 @@
 
 #include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 namespace {
@@ -36,20 +37,21 @@ WorkPrecisionOptions CrossoverOptions::default_study() {
   return o;
 }
 
-bool CrossoverOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& what) {
-    if (why) *why = what;
-    return false;
-  };
-  if (sweeps.empty()) return fail("--sweep: at least one sweep is required");
-  if (target_errors.empty()) return fail("--sweep-errors: at least one target error is required");
+void CrossoverOptions::validate() const {
+  if (sweeps.empty()) throw OptionError("sweeps", "at least one sweep is required");
+  if (target_errors.empty())
+    throw OptionError("target_errors", "at least one target error is required");
   for (Real e : target_errors)
     if (!(e > 0) || !std::isfinite(e))
-      return fail("--sweep-errors: every target error must be > 0 (got " +
-                  detail::format_number(e, 3) + ")");
+      throw OptionError("target_errors",
+                        "every target error must be > 0 (got " + detail::format_number(e, 3) + ")");
   if (study.reference.kind == ReferenceKind::file)
-    return fail("--reference: a file holds the reference of one problem; not with --sweep");
-  return study.is_valid(why);
+    throw OptionError("reference", "a file holds the reference of one problem; not with a sweep");
+  study.validate();
+}
+
+bool CrossoverOptions::is_valid(std::string* why) const {
+  return detail::valid_by_validate(*this, why);
 }
 
 CrossoverAnswer crossover_answer(const WorkPrecisionResult& study, Real target_error) {
@@ -115,8 +117,7 @@ std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result) {
 
 CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
                               const CrossoverOptions& options) {
-  std::string why;
-  if (!options.is_valid(&why)) throw InputError(why);
+  options.validate();
   std::vector<SweepPoint> grid = sweep_grid(problem, base, options.sweeps);
   CrossoverResult result;
   result.problem = grid.front().problem.name;
@@ -133,10 +134,12 @@ CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
       point.study = run_work_precision(grid[i].problem, study);
     } catch (const InputError& e) {
       if (i == 0) throw;  // nothing has run yet: the error is the options'
-      std::string at;
+      std::string at = "at ";
       for (std::size_t s = 0; s < options.sweeps.size(); ++s)
         at += (s ? ", " : "") + options.sweeps[s].key + "=" + format_param_value(point.values[s]);
-      throw InputError("--sweep: at " + at + ": " + e.what());
+      if (const auto* option = dynamic_cast<const OptionError*>(&e))
+        throw OptionError(option->field(), at + ": " + option->message());
+      throw OptionError("sweeps", at + ": " + e.what());
     }
     for (const auto& o : point.study.omitted) point.over_budget += o.over_budget ? 1 : 0;
     for (Real target : options.target_errors)

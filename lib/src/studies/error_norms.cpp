@@ -26,8 +26,9 @@ std::string_view to_string(ErrorNorm norm) {
 ErrorNorm parse_error_norm(std::string_view text) {
   for (ErrorNorm n : {ErrorNorm::max, ErrorNorm::wrms, ErrorNorm::max_times, ErrorNorm::position})
     if (text == to_string(n)) return n;
-  throw InputError("--norm: must be max, wrms, max-times or position (got " +
-                   (text.empty() ? std::string("an empty value") : std::string(text)) + ")");
+  throw OptionError("norm", "must be max, wrms, max-times or position (got " +
+                                (text.empty() ? std::string("an empty value") : std::string(text)) +
+                                ")");
 }
 
 Real ErrorMeasures::get(ErrorNorm norm) const {

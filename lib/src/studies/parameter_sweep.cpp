@@ -55,27 +55,26 @@ std::vector<Real> ParameterSweep::values() const {
 ParameterSweep parse_sweep(const std::string& text) {
   const std::string form = "expected KEY=LO:HI:N, e.g. k=1e2:1e6:9 (got '" + text + "')";
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--sweep: " + form);
+  if (eq == std::string::npos || eq == 0) throw OptionError("sweeps", form);
   ParameterSweep s;
   s.key = text.substr(0, eq);
   const std::string rest = text.substr(eq + 1);
   const auto c1 = rest.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : rest.find(':', c1 + 1);
   if (c2 == std::string::npos || rest.find(':', c2 + 1) != std::string::npos)
-    throw InputError("--sweep: " + form);
+    throw OptionError("sweeps", form);
   const std::string lo = rest.substr(0, c1), hi = rest.substr(c1 + 1, c2 - c1 - 1),
                     n = rest.substr(c2 + 1);
   if (!parse_number(lo, s.lo) || !parse_number(hi, s.hi))
-    throw InputError("--sweep: LO and HI must be finite numbers (got '" + lo + "' and '" + hi +
-                     "')");
+    throw OptionError("sweeps",
+                      "LO and HI must be finite numbers (got '" + lo + "' and '" + hi + "')");
   if (s.lo == 0 || s.hi == 0 || (s.lo < 0) != (s.hi < 0))
-    throw InputError(
-        "--sweep: LO and HI must be non-zero and of one sign for a log-spaced sweep "
-        "(got '" +
-        lo + "' and '" + hi + "')");
+    throw OptionError(
+        "sweeps", "LO and HI must be non-zero and of one sign for a log-spaced sweep (got '" + lo +
+                      "' and '" + hi + "')");
   Real count = 0;
   if (!parse_number(n, count) || count != std::floor(count) || count < 1 || count > 1000)
-    throw InputError("--sweep: N must be an integer in [1, 1000] (got '" + n + "')");
+    throw OptionError("sweeps", "N must be an integer in [1, 1000] (got '" + n + "')");
   s.count = static_cast<int>(count);
   return s;
 }
@@ -90,11 +89,11 @@ std::vector<SweepPoint> sweep_grid(const std::string& problem, const ParamMap& b
     if (!base_problem.params.count(key)) {
       std::string known;
       for (const auto& [k, v] : base_problem.params) known += (known.empty() ? "" : ", ") + k;
-      throw InputError("--sweep: '" + key + "' is not a parameter of " + base_problem.name +
-                       " (known: " + known + ")");
+      throw OptionError("sweeps", "'" + key + "' is not a parameter of " + base_problem.name +
+                                      " (known: " + known + ")");
     }
     for (std::size_t j = 0; j < i; ++j)
-      if (sweeps[j].key == key) throw InputError("--sweep: '" + key + "' is swept twice");
+      if (sweeps[j].key == key) throw OptionError("sweeps", "'" + key + "' is swept twice");
   }
   std::vector<std::vector<Real>> values;
   std::size_t total = 1;
@@ -120,7 +119,7 @@ std::vector<SweepPoint> sweep_grid(const std::string& problem, const ParamMap& b
     try {
       p.problem = make_problem(problem, p.params);
     } catch (const InputError& e) {
-      throw InputError("--sweep: " + assigned + ": " + e.what());
+      throw OptionError("sweeps", assigned + ": " + e.what());
     }
     grid.push_back(std::move(p));
   }

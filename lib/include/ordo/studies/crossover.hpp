@@ -34,7 +34,11 @@ struct CrossoverOptions {
 
   /// WorkPrecisionOptions with max_steps = default_max_steps.
   static WorkPrecisionOptions default_study();
-  /// @return true when usable; otherwise false with the reason (naming the flag) in *why.
+  /// @brief Checks the values on their own.
+  /// @throws OptionError on "sweeps" (none), "target_errors" (none, or one not > 0),
+  ///         "reference" (a file), or as study.validate().
+  void validate() const;
+  /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
 };
 
@@ -99,10 +103,11 @@ std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result);
 /// @brief Runs a crossover study on a built-in problem.
 /// @param[in] problem a built-in problem name; base its parameters (the swept ones are set)
 /// Contract:
-/// - bad options, sweeps or parameters throw InputError before any run (sweep_grid());
+/// - bad options, sweeps or parameters throw InputError (OptionError naming the field) before
+///   any run (sweep_grid());
 /// - each grid point runs run_work_precision() with options.study, its own reference and its
 ///   own default steps (the stability limit moves with the parameters); an InputError at a later
-///   point names the point;
+///   point names the point in its message;
 /// - the answers reuse the study's cheapest-at-target logic: per target error, the cheapest
 ///   point of the fastest method and of the runner-up, null when no point reaches it.
 CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,

@@ -24,7 +24,8 @@ enum class ErrorNorm {
 std::string_view to_string(ErrorNorm norm);
 
 /// @brief The norm named by text ("max", "wrms", "max-times", "position").
-/// @throws InputError "--norm: must be ... (got text)" for any other text.
+/// @throws OptionError on "norm" ("must be max, wrms, max-times or position (got text)") for
+///         any other text.
 ErrorNorm parse_error_norm(std::string_view text);
 
 /// @brief All error measures of one run; a measure that does not apply is NaN.

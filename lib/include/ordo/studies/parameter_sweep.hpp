@@ -27,7 +27,7 @@ struct ParameterSweep {
 };
 
 /// @brief Parses "key=lo:hi:n" (lo, hi non-zero, of one sign; 1 <= n <= 1000).
-/// @throws InputError "--sweep: ..." naming the defect.
+/// @throws OptionError on "sweeps" naming the defect.
 ParameterSweep parse_sweep(const std::string& text);
 
 /// @brief A parameter value as make_problem reads it back exactly ("%.17g", shortest form).
@@ -44,9 +44,9 @@ struct SweepPoint {
 /// @param[in] base parameters of every point; a swept key given here too is overridden
 /// @return the points in row-major order: the first sweep outermost, the last one fastest
 ///         (for k=1e3:1e7:5 and c=0.01:10:4: (1e3, 0.01), (1e3, 0.1), ..., (1e7, 10))
-/// @throws InputError "--sweep: 'key' is not a parameter of <problem> (known: ...)", "--sweep:
-///         'key' is swept twice", or "--sweep: key=value: <why make_problem rejects it>"; the
-///         errors of the base parameters as make_problem words them
+/// @throws OptionError on "sweeps": "'key' is not a parameter of <problem> (known: ...)",
+///         "'key' is swept twice", or "key=value: <why make_problem rejects it>"; the errors of
+///         the base parameters as make_problem words them
 std::vector<SweepPoint> sweep_grid(const std::string& problem, const ParamMap& base,
                                    const std::vector<ParameterSweep>& sweeps);
 
