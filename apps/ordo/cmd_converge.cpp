@@ -232,8 +232,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   }
   read_outputs(vm, levels, r);
   read_method_options(vm, s.method_options);
-  std::string why;
-  if (!s.is_valid(&why)) throw InputError(why);
+  s.validate();  // OptionError naming the field: run_guarded names the flag
   return r;
 }
 

@@ -5,16 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
 
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/scenes/mass_spring.hpp"
+#include "studies/study_setup.hpp"
 
 namespace ordo {
 namespace {
@@ -75,11 +76,10 @@ class CriterionObserver final : public Observer {
     if (step == 0) return true;
     const Real value = c_.kind == StabilityCriterion::Kind::energy ? sys_.energy(t, y) : y.norm();
     if (value <= c_.bound()) return true;  // NaN fails too
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%s %.6g exceeds the bound %.6g at t = %.6g, step %lld",
-                  c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|", value, c_.bound(),
-                  t, static_cast<long long>(step));
-    message_ = buf;
+    using detail::format_number;
+    message_ = std::string(c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|") + " " +
+               format_number(value, 6) + " exceeds the bound " + format_number(c_.bound(), 6) +
+               " at t = " + format_number(t, 6) + ", step " + std::to_string(step);
     t_ = t;
     return false;
   }
@@ -280,8 +280,7 @@ ProblemStability study_stability(const Problem& problem, const std::vector<std::
       study_methods(methods, *problem.system, options.method_options);
   ProblemStability out;
   out.params = problem.params;
-  out.t_end = options.t_end.value_or(problem.t_end);
-  if (!(out.t_end > problem.t0)) throw InputError("t_end must be > t0");
+  out.t_end = detail::study_t_end(problem, options.t_end);
   out.h_min = (out.t_end - problem.t0) /
               static_cast<Real>(std::max<std::int64_t>(1, options.measure.max_steps));
   out.criterion = make_criterion(problem, options.growth, out.t_end);
