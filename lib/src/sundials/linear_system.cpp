@@ -33,6 +33,8 @@ int klu_ordering_code(KluOrdering ordering) { return ordering == KluOrdering::am
 /// SPGMR's Krylov dimension: SUNDIALS 6.4's default, set explicitly.
 constexpr int gmres_krylov_dimension = 5;
 
+sunindextype sunindex(Index n) { return static_cast<sunindextype>(n); }
+
 }  // namespace
 
 bool is_iterative(LinearSolver kind) { return kind == LinearSolver::gmres || is_reduced(kind); }
@@ -84,95 +86,110 @@ void LinearSystem::create(LinearSolver kind, const OdeSystem& sys, JacobianOf wh
   sys_ = &sys;
   which_ = which;
   ordering_ = ordering;
-  const auto n = static_cast<sunindextype>(sys.size());
-  if (kind == LinearSolver::reduced_klu || kind == LinearSolver::reduced_cg) {
-    analytic_ = false;  // ordo evaluates K and C itself, in reduced_setup()
-    jac_ = SparseMatrix();
-    nnz_ = 0;
-    newton_ = std::make_unique<NewtonSystem>(
-        sys, kind, which == JacobianOf::f ? JacobianPart::full : JacobianPart::implicit_part,
-        ordering);
-    scale_for_gamma_ = scale_for_gamma && kind == LinearSolver::reduced_klu;
-    last_iterations_ = 0;
-    weights_.resize(sys.size());
-    solver_ = make_shell_linear_solver(ctx, &last_iterations_);
+  if (is_reduced(kind)) {
+    create_reduced(ctx, scale_for_gamma);
     return;
   }
-  const bool has_jac = sys.has_jacobian();
-  analytic_ = has_jac && kind != LinearSolver::gmres;
-
-  jac_ = SparseMatrix();
-  nnz_ = 0;
-  colptr_.clear();
-  rowind_.clear();
-  slot_.clear();
-  if (has_jac && kind != LinearSolver::gmres) {
-    sys.jacobian_pattern(jac_);
-    jac_.makeCompressed();  // a no-op for a pattern that follows the contract
-    if (jac_.rows() != sys.size() || jac_.cols() != sys.size()) {
-      throw InputError("system " + std::string(sys.name()) + ": jacobian_pattern() is " +
-                       std::to_string(jac_.rows()) + " x " + std::to_string(jac_.cols()) +
-                       ", expected " + std::to_string(n) + " x " + std::to_string(n));
-    }
-    nnz_ = jac_.nonZeros();
-  }
-
+  analytic_ = sys.has_jacobian() && kind != LinearSolver::gmres;
+  read_pattern();
   switch (kind) {
     case LinearSolver::dense:
-      matrix_.reset(SUNDenseMatrix(n, n, ctx));
+      matrix_.reset(SUNDenseMatrix(sunindex(sys.size()), sunindex(sys.size()), ctx));
       check_created(matrix_.get(), "SUNDenseMatrix", method);
       solver_.reset(SUNLinSol_Dense(y, matrix_.get(), ctx));
       check_created(solver_.get(), "SUNLinSol_Dense", method);
       break;
-    case LinearSolver::band: {
-      sunindextype mu = n > 0 ? n - 1 : 0;
-      sunindextype ml = mu;
-      if (has_jac) {  // bandwidths of the pattern
-        mu = 0;
-        ml = 0;
-        const auto* outer = jac_.outerIndexPtr();
-        const auto* inner = jac_.innerIndexPtr();
-        for (sunindextype j = 0; j < n; ++j) {
-          for (auto k = outer[j]; k < outer[j + 1]; ++k) {
-            mu = std::max(mu, j - inner[k]);
-            ml = std::max(ml, inner[k] - j);
-          }
-        }
-      }
-      matrix_.reset(SUNBandMatrix(n, mu, ml, ctx));
-      check_created(matrix_.get(), "SUNBandMatrix", method);
-      solver_.reset(SUNLinSol_Band(y, matrix_.get(), ctx));
-      check_created(solver_.get(), "SUNLinSol_Band", method);
+    case LinearSolver::band:
+      create_band(y, ctx, method);
       break;
-    }
-    case LinearSolver::klu: {
-      build_klu_pattern();
-      matrix_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(colptr_.back(), 1), CSC_MAT, ctx));
-      check_created(matrix_.get(), "SUNSparseMatrix", method);
-      solver_.reset(SUNLinSol_KLU(y, matrix_.get(), ctx));
-      check_created(solver_.get(), "SUNLinSol_KLU", method);
-      Diagnostics no_messages;  // SUNLinSol functions report through their flag only
-      check(SUNLinSol_KLUSetOrdering(solver_.get(), klu_ordering_code(ordering)),
-            "SUNLinSol_KLUSetOrdering", method, plain_flag_name, no_messages);
+    case LinearSolver::klu:
+      create_klu(y, ctx, method);
       break;
-    }
-    case LinearSolver::gmres: {
-      // SUNDIALS 6.4's defaults, set explicitly: Krylov dimension 5, modified Gram-Schmidt, no
-      // restarts, no preconditioner.
-      solver_.reset(SUNLinSol_SPGMR(y, SUN_PREC_NONE, gmres_krylov_dimension, ctx));
-      check_created(solver_.get(), "SUNLinSol_SPGMR", method);
-      Diagnostics no_messages;  // SUNLinSol functions report through their flag only
-      check(SUNLinSol_SPGMRSetGSType(solver_.get(), SUN_MODIFIED_GS), "SUNLinSol_SPGMRSetGSType",
-            method, plain_flag_name, no_messages);
-      check(SUNLinSol_SPGMRSetMaxRestarts(solver_.get(), 0), "SUNLinSol_SPGMRSetMaxRestarts",
-            method, plain_flag_name, no_messages);
+    case LinearSolver::gmres:
+      create_gmres(y, ctx, method);
       break;
-    }
     case LinearSolver::automatic:  // resolved before create()
     case LinearSolver::reduced_klu:
     case LinearSolver::reduced_cg:
       break;  // built above
   }
+}
+
+void LinearSystem::create_reduced(SUNContext ctx, bool scale_for_gamma) {
+  analytic_ = false;  // ordo evaluates K and C itself, in reduced_setup()
+  jac_ = SparseMatrix();
+  nnz_ = 0;
+  newton_ = std::make_unique<NewtonSystem>(
+      *sys_, kind_, which_ == JacobianOf::f ? JacobianPart::full : JacobianPart::implicit_part,
+      ordering_);
+  scale_for_gamma_ = scale_for_gamma && kind_ == LinearSolver::reduced_klu;
+  last_iterations_ = 0;
+  weights_.resize(sys_->size());
+  solver_ = make_shell_linear_solver(ctx, &last_iterations_);
+}
+
+void LinearSystem::read_pattern() {
+  jac_ = SparseMatrix();
+  nnz_ = 0;
+  colptr_.clear();
+  rowind_.clear();
+  slot_.clear();
+  if (!analytic_) return;
+  const Index n = sys_->size();
+  sys_->jacobian_pattern(jac_);
+  jac_.makeCompressed();  // a no-op for a pattern that follows the contract
+  if (jac_.rows() != n || jac_.cols() != n) {
+    throw InputError("system " + std::string(sys_->name()) + ": jacobian_pattern() is " +
+                     std::to_string(jac_.rows()) + " x " + std::to_string(jac_.cols()) +
+                     ", expected " + std::to_string(n) + " x " + std::to_string(n));
+  }
+  nnz_ = jac_.nonZeros();
+}
+
+void LinearSystem::create_band(N_Vector y, SUNContext ctx, std::string_view method) {
+  const sunindextype n = sunindex(sys_->size());
+  sunindextype mu = n > 0 ? n - 1 : 0;  // full bandwidth without a Jacobian
+  sunindextype ml = mu;
+  if (analytic_) {  // bandwidths of the pattern
+    mu = 0;
+    ml = 0;
+    const auto* outer = jac_.outerIndexPtr();
+    const auto* inner = jac_.innerIndexPtr();
+    for (sunindextype j = 0; j < n; ++j) {
+      for (auto k = outer[j]; k < outer[j + 1]; ++k) {
+        mu = std::max(mu, j - inner[k]);
+        ml = std::max(ml, inner[k] - j);
+      }
+    }
+  }
+  matrix_.reset(SUNBandMatrix(n, mu, ml, ctx));
+  check_created(matrix_.get(), "SUNBandMatrix", method);
+  solver_.reset(SUNLinSol_Band(y, matrix_.get(), ctx));
+  check_created(solver_.get(), "SUNLinSol_Band", method);
+}
+
+void LinearSystem::create_klu(N_Vector y, SUNContext ctx, std::string_view method) {
+  const sunindextype n = sunindex(sys_->size());
+  build_klu_pattern();
+  matrix_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(colptr_.back(), 1), CSC_MAT, ctx));
+  check_created(matrix_.get(), "SUNSparseMatrix", method);
+  solver_.reset(SUNLinSol_KLU(y, matrix_.get(), ctx));
+  check_created(solver_.get(), "SUNLinSol_KLU", method);
+  Diagnostics no_messages;  // SUNLinSol functions report through their flag only
+  check(SUNLinSol_KLUSetOrdering(solver_.get(), klu_ordering_code(ordering_)),
+        "SUNLinSol_KLUSetOrdering", method, plain_flag_name, no_messages);
+}
+
+void LinearSystem::create_gmres(N_Vector y, SUNContext ctx, std::string_view method) {
+  // SUNDIALS 6.4's defaults, set explicitly: Krylov dimension 5, modified Gram-Schmidt, no
+  // restarts, no preconditioner.
+  solver_.reset(SUNLinSol_SPGMR(y, SUN_PREC_NONE, gmres_krylov_dimension, ctx));
+  check_created(solver_.get(), "SUNLinSol_SPGMR", method);
+  Diagnostics no_messages;  // SUNLinSol functions report through their flag only
+  check(SUNLinSol_SPGMRSetGSType(solver_.get(), SUN_MODIFIED_GS), "SUNLinSol_SPGMRSetGSType",
+        method, plain_flag_name, no_messages);
+  check(SUNLinSol_SPGMRSetMaxRestarts(solver_.get(), 0), "SUNLinSol_SPGMRSetMaxRestarts", method,
+        plain_flag_name, no_messages);
 }
 
 int LinearSystem::reduced_setup(Real t, N_Vector y, bool jok, bool& jcur, Real gamma) {

@@ -89,6 +89,12 @@ class LinearSystem {
   void fill(Real t, N_Vector y, SUNMatrix A);
 
  private:
+  void create_reduced(SUNContext ctx, bool scale_for_gamma);
+  /// jac_ and nnz_ from the system's jacobian_pattern() when analytic_ (empty otherwise).
+  void read_pattern();
+  void create_band(N_Vector y, SUNContext ctx, std::string_view method);
+  void create_klu(N_Vector y, SUNContext ctx, std::string_view method);
+  void create_gmres(N_Vector y, SUNContext ctx, std::string_view method);
   void build_klu_pattern();
 
   LinearSolver kind_ = LinearSolver::dense;
