@@ -20,14 +20,13 @@
 #include "ordo/core/stats.hpp"
 #include "ordo/linear/newton_system.hpp"
 #include "sundials/detail/nvector_eigen.hpp"
+#include "sundials/detail/settings_table.hpp"
 
 namespace ordo::sundials_detail {
 
 /// True for the solvers SUNDIALS sees as iterative (gmres and the reduced solvers' shell).
 bool is_iterative(LinearSolver kind);
 
-/// A report's settings: (key, value) text.
-using Settings = std::vector<std::pair<std::string, std::string>>;
 /// @brief Appends the linear solver as requested, before init() resolved it: "linsol" (its
 /// name, or "automatic") and "klu_ordering" where a KLU may be used.
 void append_requested_linear_solver_settings(Settings& s, LinearSolver linsol,

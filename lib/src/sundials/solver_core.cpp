@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// SolverCore: the part of the CVODE and ARKODE adapters that is the same for both, driven
+// through a solver's table of calls.
+#include "sundials/detail/solver_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <sundials/sundials_version.h>
+
+#include "ordo/core/errors.hpp"
+
+namespace ordo::sundials_detail {
+
+bool solution_scaling(LinearSolver kind, bool method_scales) {
+  return method_scales && (kind == LinearSolver::dense || kind == LinearSolver::band ||
+                           kind == LinearSolver::klu || kind == LinearSolver::reduced_klu);
+}
+
+Settings identity_settings(std::string_view method) {
+  char version[32] = "";
+  SUNDIALSGetVersion(version, sizeof version);
+  return {{"method", std::string(method)}, {"sundials_version", version}};
+}
+
+void SolverCore::check(int flag, const char* function) {
+  sundials_detail::check(flag, function, name, calls->flag_name, bridge.diag);
+}
+
+void SolverCore::check_ls(int flag, const char* function) {
+  sundials_detail::check(flag, function, name, calls->ls_flag_name, bridge.diag);
+}
+
+long SolverCore::counter(const Call<CounterFn>& get, bool linear_solver) {
+  long value = 0;
+  const int flag = get.fn(mem.get(), &value);
+  if (linear_solver) {
+    check_ls(flag, get.name);
+  } else {
+    check(flag, get.name);
+  }
+  return value;
+}
+
+void SolverCore::check_size(const OdeSystem& sys, ConstVectorRef y0) const {
+  if (y0.size() == sys.size()) return;
+  throw InputError(std::string(name) + ": initial state has size " + std::to_string(y0.size()) +
+                   ", system " + std::string(sys.name()) + " has size " +
+                   std::to_string(sys.size()));
+}
+
+void SolverCore::restart(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
+  mem.reset();
+  bridge.linear.reset();
+  y_nv.reset();
+  bridge.diag.clear();
+  bridge.sys = &sys;
+  y = y0;
+  t = t0;
+  y_nv = make_nvector(y, context);
+}
+
+void SolverCore::own(void* created, const char* function) {
+  mem = SolverMemoryPtr(created, SolverMemoryDeleter{calls->free});
+  check_created(mem.get(), function, name);
+  call(calls->set_error_handler, Diagnostics::error_handler, static_cast<void*>(&bridge.diag));
+}
+
+void SolverCore::attach_linear_solver(LinearSolver kind, JacobianOf which, KluOrdering ordering,
+                                      bool scale_for_gamma) {
+  LinearSystem& linear = bridge.linear;
+  linear.create(kind, *bridge.sys, which, y_nv.get(), context, name, ordering, scale_for_gamma);
+  call_ls(calls->set_linear_solver, linear.solver(), linear.matrix());
+  if (linear.analytic()) call_ls(calls->set_jac_fn, &SystemBridge::jacobian);
+  if (linear.reduced()) {
+    call_ls(calls->set_preconditioner, &SystemBridge::reduced_setup, &SystemBridge::reduced_solve);
+  }
+}
+
+void SolverCore::finish_linear_solver(bool method_scales) {
+  const LinearSolver kind = bridge.linear.kind();
+  if (is_iterative(kind)) {  // sqrt(N), as SUNDIALS computes it (the sum of N ones)
+    call_ls(calls->set_ls_norm_factor, std::sqrt(static_cast<Real>(bridge.sys->size())));
+  }
+  if (bridge.linear.matrix() != nullptr && method_scales) {
+    call_ls(calls->set_linear_solution_scaling,
+            solution_scaling(kind, method_scales) ? SUNTRUE : SUNFALSE);
+  }
+}
+
+bool SolverCore::begin_step(Real t_stop, std::int64_t max_steps) {
+  if (!mem) throw SolverError(std::string(name) + ": step() before init()");
+  check_stop_time(t_stop, t, name);
+  if (t_stop == t) return false;
+  check_budget(steps() + attempts_failed(), max_steps, t, name);
+  return true;
+}
+
+Real SolverCore::evolve_to(Real t_stop) {
+  // 6.4.1 clears the stop time once reached, so it is set before every step.
+  call(calls->set_stop_time, t_stop);
+  sunrealtype t_reached = t;
+  call(calls->evolve, t_stop, y_nv.get(), &t_reached, calls->one_step);
+  t = t_reached;
+  return t;
+}
+
+std::int64_t SolverCore::steps() { return counter(calls->get_num_steps); }
+
+std::int64_t SolverCore::attempts_failed() {
+  std::int64_t failed = counter(calls->get_num_err_test_fails);
+  if (calls->implicit()) failed += counter(calls->get_num_step_solve_fails);
+  return failed;
+}
+
+IntegrationStats SolverCore::stats(long rhs_evals) {
+  IntegrationStats s;
+  s.steps = steps();
+  s.failed_steps = attempts_failed();
+  s.rhs_evals = rhs_evals;
+  if (!calls->implicit()) return s;  // explicit: no Jacobian, no linear algebra
+  s.rhs_evals += counter(calls->get_num_lin_rhs_evals, true);
+  s.jac_evals = counter(calls->get_num_jac_evals, true);
+  s.lin_setups = counter(calls->get_num_lin_solv_setups);
+  s.lin_solves = counter(calls->get_num_nonlin_solv_iters);
+  s.lin_iters = counter(calls->get_num_lin_iters, true);
+  bridge.linear.add_stats(s, static_cast<long>(s.lin_setups));
+  return s;
+}
+
+void SolverCore::append_linear_settings(Settings& s, const IntegratorOptions& options,
+                                        bool method_scales) const {
+  if (!mem) {
+    append_requested_linear_solver_settings(s, options.linsol, options.klu_ordering());
+    return;
+  }
+  bridge.linear.append_settings(s, solution_scaling(bridge.linear.kind(), method_scales));
+}
+
+}  // namespace ordo::sundials_detail
