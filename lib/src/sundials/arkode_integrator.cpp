@@ -4,42 +4,28 @@
 #include "ordo/sundials/arkode_integrator.hpp"
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <cstdint>
 #include <iterator>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
-#include <arkode/arkode_arkstep.h>
-#include <arkode/arkode_erkstep.h>
-#include <sundials/sundials_version.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
-#include <sundials/sundials_context.hpp>
+#include <arkode/arkode.h>
+#include <arkode/arkode_butcher.h>
 
-#include "core/setting_text.hpp"
 #include "ordo/core/errors.hpp"
-#include "sundials/detail/check.hpp"
+#include "sundials/detail/arkode_calls.hpp"
 #include "sundials/detail/compat.hpp"
-#include "sundials/detail/linear_system.hpp"
-#include "sundials/detail/nvector_eigen.hpp"
+#include "sundials/detail/settings_table.hpp"
+#include "sundials/detail/solver_core.hpp"
 #include "sundials/detail/system_bridge.hpp"
 
 namespace ordo {
 namespace sd = sundials_detail;
-using detail::setting_text;
 
 namespace {
-
-/// Frees ERKStep or ARKStep memory (the two have separate free functions).
-struct ArkodeMemDeleter {
-  void (*free_memory)(void**) = nullptr;
-  void operator()(void* mem) const noexcept { free_memory(&mem); }
-};
-using ArkodeMemPtr = std::unique_ptr<void, ArkodeMemDeleter>;
 
 struct ButcherTableDeleter {
   void operator()(ARKodeButcherTable table) const noexcept { ARKodeButcherTable_Free(table); }
@@ -54,74 +40,35 @@ constexpr ARKODE_DIRKTableID imex_implicit_table = ARKODE_ARK436L2SA_DIRK_6_3_4;
 constexpr std::string_view imex_tables =
     "ARKODE_ARK436L2SA_ERK_6_3_4 + ARKODE_ARK436L2SA_DIRK_6_3_4";
 
+/// *SetInterpolantType's interpolation modules.
+enum class Interpolant { hermite = ARK_INTERP_HERMITE, lagrange = ARK_INTERP_LAGRANGE };
+std::string value_text(Interpolant i) { return i == Interpolant::hermite ? "hermite" : "lagrange"; }
+/// *SetAdaptivityMethod's controllers that ordo uses.
+enum class Controller { pid = ARK_ADAPT_PID, pi = ARK_ADAPT_PI };
+std::string value_text(Controller c) { return c == Controller::pid ? "pid" : "pi"; }
+/// *SetAdaptivityMethod's pq: the order the controller assumes, the embedding's or the method's.
+enum class AdaptivityOrder { embedding = 0, method = 1 };
+std::string value_text(AdaptivityOrder o) {
+  return o == AdaptivityOrder::embedding ? "embedding" : "method";
+}
+
 /// A time-step controller of ARKODE 6.4 with its parameters.
 struct ArkodeController {
-  int method;             ///< ARK_ADAPT_PID, ARK_ADAPT_PI
-  std::string_view name;  ///< "pid", "pi"
+  Controller method;
   Real k1, k2, k3;        ///< the controller's parameters (k3: PID only)
+  AdaptivityOrder order;  ///< *SetAdaptivityMethod's pq
   Real safety_factor;     ///< *SetSafetyFactor
   Real error_bias;        ///< *SetErrorBias
   Real max_growth;        ///< *SetMaxGrowth
 };
-
-/// @brief Every ARKStep and ERKStep option that shapes the step sequence, at SUNDIALS 6.4.1's
-/// default value.
-///
-/// init() sets each one explicitly, so that a run does not depend on the defaults of whichever
-/// SUNDIALS it is linked with, and settings() reports them (docs/methods.md, "SUNDIALS solver
-/// settings"). The sections are those of the ARKODE User Guide of SUNDIALS v6.4, "ARKStep
-/// User-callable functions" and "ERKStep User-callable functions", section "Optional input
-/// functions"; each value was also checked against the installed 6.4.1 library (ARKStep and
-/// ERKStep memory with these options set is identical, field for field, to memory left at its
-/// defaults, and *WriteParameters prints the same). The members are named like the keys of
-/// settings(), which follow the option names of SUNDIALS' own key-value interface
-/// (ARKodeSetOptions, newer releases).
-struct ArkodeSettings {
-  // "Optional inputs for ARKStep" / "Optional inputs for ERKStep"
-  Real min_step = 0;           ///< *SetMinStep: 0, no lower bound
-  long max_num_steps = 500;    ///< *SetMaxNumSteps: 500 per *Evolve() call, i.e. per step here
-  int max_hnil_warns = 10;     ///< *SetMaxHnilWarns: 10 "t + h == t" warnings (not printed)
-  int max_err_test_fails = 7;  ///< *SetMaxErrTestFails: 7 per step
-  /// *SetInterpolantType Hermite and *SetInterpolantDegree 5 (ARK_INTERP_MAX_DEGREE; ARKODE
-  /// lowers it to the method's order - 1). Used for the output at the stop time (which the last
-  /// step lands on, so it returns that step's solution) and by predictor methods other than 0.
-  int interpolant_type = ARK_INTERP_HERMITE;
-  int interpolant_degree = ARK_INTERP_MAX_DEGREE;
-  // "Optional inputs for time step adaptivity"
-  /// *SetAdaptivityMethod: ARKStep's default, the PID controller k1 = 0.58, k2 = 0.21, k3 = 0.1
-  /// with safety 0.96, bias 1.5, growth 20 ...
-  ArkodeController arkstep_controller{ARK_ADAPT_PID, "pid", 0.58, 0.21, 0.1, 0.96, 1.5, 20};
-  /// ... and ERKStep's (ERKStepSetDefaults), the PI controller k1 = 0.8, k2 = 0.31 with safety
-  /// 0.99, bias 1.2, growth 25 (k3 = 0.1 is kept but unused).
-  ArkodeController erkstep_controller{ARK_ADAPT_PI, "pi", 0.8, 0.31, 0.1, 0.99, 1.2, 25};
-  int adaptivity_pq = 0;         ///< the pq flag of *SetAdaptivityMethod: 0, the embedding order
-  Real min_reduction = 0.1;      ///< *SetMinReduction: eta >= 0.1 after an error-test failure
-  Real fixed_step_lower = 1.0;   ///< *SetFixedStepBounds: h kept for 1 <= eta <= 1.5
-  Real fixed_step_upper = 1.5;   ///< (the upper bound of the same call)
-  Real max_first_growth = 1e4;   ///< *SetMaxFirstGrowth: eta <= 10^4 on the first step
-  Real max_efail_growth = 0.3;   ///< *SetMaxEFailGrowth: eta <= 0.3 ...
-  int small_num_efails = 2;      ///< *SetSmallNumEFails: ... from 2 error-test failures on
-  Real cfl_fraction = 0.5;       ///< *SetCFLFraction: 0.5 (no stability function is given)
-  Real max_cfail_growth = 0.25;  ///< ARKStepSetMaxCFailGrowth: eta <= 0.25 after a conv. failure
-  // "Optional inputs for implicit stage solves" (ARKStep; ARKStepSetNonlinear: f_I is nonlinear)
-  int predictor_method = 0;          ///< ARKStepSetPredictorMethod: 0, the trivial predictor
-  int max_nonlin_iters = 3;          ///< ARKStepSetMaxNonlinIters: 3 Newton iterations per stage
-  Real nonlin_conv_coef = 0.1;       ///< ARKStepSetNonlinConvCoef: 0.1
-  Real nonlin_crdown = 0.3;          ///< ARKStepSetNonlinCRDown: 0.3
-  Real nonlin_rdiv = 2.3;            ///< ARKStepSetNonlinRDiv: divergence when the ratio > 2.3
-  Real delta_gamma_max = 0.2;        ///< ARKStepSetDeltaGammaMax: a setup when gamma changed > 20 %
-  int lsetup_frequency = 20;         ///< ARKStepSetLSetupFrequency: a setup at least every 20 steps
-  int max_conv_fails = 10;           ///< ARKStepSetMaxConvFails: 10 per step
-  bool deduce_implicit_rhs = false;  ///< ARKStepSetDeduceImplicitRhs: off, f_I is evaluated
-  // "Linear solver interface optional input functions" (ARKStep)
-  long jac_eval_frequency = 51;  ///< ARKStepSetJacEvalFrequency: a Jacobian at least every 51 steps
-  Real eps_lin = 0.05;  ///< ARKStepSetEpsLin: linear tolerance 0.05 x nonlinear (iterative)
-  /// ARKStepSetLinearSolutionScaling: on, with a matrix-based solver (the only case that accepts
-  /// it). ordo's reduced-klu scales likewise.
-  bool linear_solution_scaling = true;
-  // ARKStepSetLSNormFactor (iterative solvers only): sqrt(N), set as that number.
-};
-constexpr ArkodeSettings arkode_settings{};
+/// ARKStep's default: the PID controller k1 = 0.58, k2 = 0.21, k3 = 0.1 with safety 0.96, bias
+/// 1.5, growth 20 ...
+constexpr ArkodeController arkstep_controller{
+    Controller::pid, 0.58, 0.21, 0.1, AdaptivityOrder::embedding, 0.96, 1.5, 20};
+/// ... and ERKStep's (ERKStepSetDefaults): the PI controller k1 = 0.8, k2 = 0.31 with safety 0.99,
+/// bias 1.2, growth 25 (k3 = 0.1 is kept but unused).
+constexpr ArkodeController erkstep_controller{
+    Controller::pi, 0.8, 0.31, 0.1, AdaptivityOrder::embedding, 0.99, 1.2, 25};
 
 ButcherTablePtr load(ARKODE_ERKTableID id) {
   return ButcherTablePtr(ARKodeButcherTable_LoadERK(id));
@@ -159,382 +106,305 @@ auto find_table(const Entries& entries, std::string_view name, std::string_view 
                                  "' for " + std::string(method) + " (valid: " + valid + ")");
 }
 
-}  // namespace
+/// What ARKODE's settings depend on: the method, its options and the tables they choose.
+struct ArkodeConfig {
+  ArkodeConfig(ArkodeMethod m, const IntegratorOptions& o) : method(m), options(o) {}
 
-struct ArkodeIntegrator::Impl {
-  ::sundials::Context context;  // declared first: destroyed last, after everything using it
   ArkodeMethod method;
   IntegratorOptions options;
-  std::string_view name;
   std::string table;  // the table name(s), for reports
   ARKODE_ERKTableID erk_id = ARKODE_ERK_NONE;
   ARKODE_DIRKTableID dirk_id = ARKODE_DIRK_NONE;
   bool reset_before_each_step = false;  // works around ERKStep's FSAL bug, see compat.hpp
-  Vector y;  // the state; y_nv is a view of its memory, ARKODE writes its solution here
-  sd::NVectorPtr y_nv;
-  sd::SystemBridge bridge;  // user_data of every callback; owns matrix and linear solver
-  ArkodeMemPtr mem;         // declared last: freed first (it uses the linear solver)
-  Real t = 0;
-
-  Impl(ArkodeMethod m, const IntegratorOptions& o) : method(m), options(o) {
-    switch (m) {
-      case ArkodeMethod::erk:
-        name = "arkode-erk";
-        break;
-      case ArkodeMethod::dirk:
-        name = "arkode-dirk";
-        break;
-      case ArkodeMethod::imex:
-        name = "arkode-imex";
-        break;
-    }
-  }
 
   bool is_erk() const { return method == ArkodeMethod::erk; }
-
-  void check(int flag, const char* function, sd::FlagNameFn flag_name = sd::arkode_flag_name) {
-    sd::check(flag, function, name, flag_name, bridge.diag);
-  }
-  void check_ls(int flag, const char* function) { check(flag, function, sd::arkode_ls_flag_name); }
-
-  long counter(int (*get)(void*, long*), const char* function, bool linear_solver = false) {
-    long value = 0;
-    const int flag = get(mem.get(), &value);
-    if (linear_solver) {
-      check_ls(flag, function);
-    } else {
-      check(flag, function);
-    }
-    return value;
-  }
-  std::int64_t steps() {
-    return is_erk() ? counter(ERKStepGetNumSteps, "ERKStepGetNumSteps")
-                    : counter(ARKStepGetNumSteps, "ARKStepGetNumSteps");
-  }
-  std::int64_t attempts_failed() {
-    if (is_erk()) return counter(ERKStepGetNumErrTestFails, "ERKStepGetNumErrTestFails");
-    return counter(ARKStepGetNumErrTestFails, "ARKStepGetNumErrTestFails") +
-           counter(ARKStepGetNumStepSolveFails, "ARKStepGetNumStepSolveFails");
-  }
-
+  std::string_view name() const;
+  /// ERKStep's calls for arkode-erk, ARKStep's for the others.
+  const sd::ArkodeCalls& calls() const { return is_erk() ? sd::erkstep_calls : sd::arkstep_calls; }
   const ArkodeController& controller() const {
-    return is_erk() ? arkode_settings.erkstep_controller : arkode_settings.arkstep_controller;
+    return is_erk() ? erkstep_controller : arkstep_controller;
   }
-  /// ARKStepSetLinearSolutionScaling applies (and is on) with a matrix-based solver; ordo's
-  /// reduced-klu scales likewise.
-  static bool solution_scaling(LinearSolver kind) {
-    return arkode_settings.linear_solution_scaling &&
-           (kind == LinearSolver::dense || kind == LinearSolver::band ||
-            kind == LinearSolver::klu || kind == LinearSolver::reduced_klu);
-  }
+  /// *Create's fe and fi: f explicitly (ERK), implicitly (DIRK), or the split (IMEX).
+  ARKRhsFn explicit_rhs() const;
+  ARKRhsFn implicit_rhs() const;
 };
 
-ArkodeIntegrator::ArkodeIntegrator(ArkodeMethod method, const IntegratorOptions& options)
-    : impl_(std::make_unique<Impl>(method, options)) {
-  Impl& m = *impl_;
+std::string_view ArkodeConfig::name() const {
+  switch (method) {
+    case ArkodeMethod::erk:
+      return "arkode-erk";
+    case ArkodeMethod::dirk:
+      return "arkode-dirk";
+    case ArkodeMethod::imex:
+      break;
+  }
+  return "arkode-imex";
+}
+
+ARKRhsFn ArkodeConfig::explicit_rhs() const {
+  if (method == ArkodeMethod::imex) return sd::SystemBridge::rhs_explicit;
+  return is_erk() ? sd::SystemBridge::rhs : nullptr;
+}
+
+ARKRhsFn ArkodeConfig::implicit_rhs() const {
+  if (method == ArkodeMethod::imex) return sd::SystemBridge::rhs_implicit;
+  return is_erk() ? nullptr : sd::SystemBridge::rhs;
+}
+
+/// The configuration of a method: its table(s), checked against the options.
+/// @throws OptionError for a table or linear solver the method does not take.
+ArkodeConfig make_config(ArkodeMethod method, const IntegratorOptions& options) {
+  ArkodeConfig c(method, options);
   switch (method) {
     case ArkodeMethod::erk:
       if (options.linsol != LinearSolver::automatic)
         throw OptionError("linsol", "arkode-erk is explicit and takes no linear solver");
-      m.table = options.table.empty() ? std::string(default_erk_table) : options.table;
-      m.erk_id = find_table(sd::erk_tables, m.table, "explicit", m.name);
-      m.reset_before_each_step = sd::hit_by_erkstep_fsal_bug(load(m.erk_id).get());
+      c.table = options.table.empty() ? std::string(default_erk_table) : options.table;
+      c.erk_id = find_table(sd::erk_tables, c.table, "explicit", c.name());
+      c.reset_before_each_step = sd::hit_by_erkstep_fsal_bug(load(c.erk_id).get());
       break;
     case ArkodeMethod::dirk:
-      m.table = options.table.empty() ? std::string(default_dirk_table) : options.table;
-      m.dirk_id = find_table(sd::dirk_tables, m.table, "diagonally implicit", m.name);
+      c.table = options.table.empty() ? std::string(default_dirk_table) : options.table;
+      c.dirk_id = find_table(sd::dirk_tables, c.table, "diagonally implicit", c.name());
       break;
     case ArkodeMethod::imex:
       if (!options.table.empty()) {
         throw OptionError("table", "arkode-imex uses the ARK4(3)6L pair and takes no table");
       }
-      m.table = imex_tables;
-      m.erk_id = imex_explicit_table;
-      m.dirk_id = imex_implicit_table;
+      c.table = imex_tables;
+      c.erk_id = imex_explicit_table;
+      c.dirk_id = imex_implicit_table;
       break;
   }
+  return c;
 }
+
+std::string_view time_stepper(const ArkodeConfig& c) { return c.is_erk() ? "ERKStep" : "ARKStep"; }
+bool is_arkstep(const ArkodeConfig& c) { return !c.is_erk(); }
+bool is_pid(const ArkodeConfig& c) { return c.controller().method == Controller::pid; }
+/// A parameter of the method's controller.
+template <auto Field>
+auto controller(const ArkodeConfig& c) {
+  return c.controller().*Field;
+}
+
+using ArkodeSetting = sd::Setting<ArkodeConfig>;
+/// The stepper's call Member (ERKStep's or ARKStep's) sets the setting to Values.
+template <auto Member, auto... Values>
+constexpr ArkodeSetting arkode(std::string_view key, std::string_view note = {},
+                               sd::Interface interface = sd::Interface::integrator,
+                               bool (*applies)(const ArkodeConfig&) = nullptr) {
+  return sd::setting<ArkodeConfig, sd::MemberCall<Member>, Values...>(key, note, interface,
+                                                                      applies);
+}
+/// ... ARKStep's only (arkode-dirk, arkode-imex).
+template <auto Member, auto... Values>
+constexpr ArkodeSetting arkstep(std::string_view key, std::string_view note = {},
+                                sd::Interface interface = sd::Interface::integrator) {
+  return arkode<Member, Values...>(key, note, interface, &is_arkstep);
+}
+/// Reported only: set by the call Member in another entry.
+template <auto Member, auto... Values>
+constexpr ArkodeSetting set_by(std::string_view key, std::string_view note = {},
+                               bool (*applies)(const ArkodeConfig&) = nullptr) {
+  return sd::reported<ArkodeConfig, sd::MemberCall<Member>, Values...>(key, note, applies);
+}
+
+using sd::ArkodeCalls;
+using Ctl = ArkodeController;
+
+/// @brief Every ARKStep and ERKStep option that shapes the step sequence: from the options, or at
+/// SUNDIALS 6.4.1's default value.
+///
+/// init() sets each one explicitly, so that a run does not depend on the defaults of whichever
+/// SUNDIALS it is linked with, and settings() reports them in this order (docs/methods.md,
+/// "SUNDIALS solver settings", is made from this table). The sections are those of the ARKODE
+/// User Guide of SUNDIALS v6.4, "ARKStep User-callable functions" and "ERKStep User-callable
+/// functions", section "Optional input functions"; each value was also checked against the
+/// installed 6.4.1 library (ARKStep and ERKStep memory with these options set is identical, field
+/// for field, to memory left at its defaults, and *WriteParameters prints the same). The keys
+/// follow the option names of SUNDIALS' own key-value interface (ARKodeSetOptions, newer
+/// releases). ARKStepSetLSNormFactor (iterative solvers: sqrt(N)) and
+/// ARKStepSetLinearSolutionScaling follow the linear solver (SolverCore::finish_linear_solver()).
+constexpr ArkodeSetting arkode_settings[] = {
+    set_by<&ArkodeCalls::create, &time_stepper>("time_stepper"),
+    sd::shown_as<ArkodeConfig, &ArkodeConfig::table>(
+        arkode<&ArkodeCalls::set_table_num, &ArkodeConfig::dirk_id, &ArkodeConfig::erk_id>(
+            "table", "options.table, or the method's default")),
+    sd::shown_as<ArkodeConfig, &IntegratorOptions::rtol>(
+        arkode<&ArkodeCalls::sstolerances, &IntegratorOptions::rtol, &IntegratorOptions::atol>(
+            "rtol", "options.rtol (scalar)")),
+    set_by<&ArkodeCalls::sstolerances, &IntegratorOptions::atol>("atol", "options.atol (scalar)"),
+    arkode<&ArkodeCalls::set_init_step, &IntegratorOptions::h_init>(
+        "h_init", "options.h_init; 0: ARKODE estimates it"),
+    arkode<&ArkodeCalls::set_max_step, &IntegratorOptions::h_max>("h_max",
+                                                                  "options.h_max; 0: unbounded"),
+    sd::reported<ArkodeConfig, void, &IntegratorOptions::max_steps>(
+        "max_steps", "options.max_steps: ordo's budget of accepted + failed steps per integration"),
+    // "Optional inputs for ARKStep" / "Optional inputs for ERKStep"
+    arkode<&ArkodeCalls::set_min_step, 0.0>("min_step", "no lower bound"),
+    arkode<&ArkodeCalls::set_max_num_steps, 500L>("max_num_steps",
+                                                  "per *Evolve() call, i.e. per step here"),
+    arkode<&ArkodeCalls::set_max_hnil_warns, 10>("max_hnil_warns",
+                                                 "`t + h == t` warnings (not printed)"),
+    arkode<&ArkodeCalls::set_max_err_test_fails, 7>("max_err_test_fails", "per step"),
+    // Used for the output at the stop time (which the last step lands on, so it returns that
+    // step's solution) and by predictor methods other than 0.
+    arkode<&ArkodeCalls::set_interpolant_type, Interpolant::hermite>("interpolant_type"),
+    arkode<&ArkodeCalls::set_interpolant_degree, ARK_INTERP_MAX_DEGREE>(
+        "interpolant_degree", "ARKODE lowers it to the method's order - 1"),
+    // "Optional inputs for time step adaptivity" (eta = h_new / h)
+    sd::shown_as<ArkodeConfig, &controller<&Ctl::method>>(
+        arkode<&ArkodeCalls::set_adaptivity_method, &controller<&Ctl::method>, 0,
+               &controller<&Ctl::order>, &controller<&Ctl::k1>, &controller<&Ctl::k2>,
+               &controller<&Ctl::k3>>("controller", "each stepper's own default")),
+    set_by<&ArkodeCalls::set_adaptivity_method, &controller<&Ctl::k1>>("controller_k1"),
+    set_by<&ArkodeCalls::set_adaptivity_method, &controller<&Ctl::k2>>("controller_k2"),
+    set_by<&ArkodeCalls::set_adaptivity_method, &controller<&Ctl::k3>>(
+        "controller_k3", "PID only (PI keeps 0.1, unused)", &is_pid),
+    set_by<&ArkodeCalls::set_adaptivity_method, &controller<&Ctl::order>>("adaptivity_order",
+                                                                          "pq = 0"),
+    arkode<&ArkodeCalls::set_safety_factor, &controller<&Ctl::safety_factor>>("safety_factor"),
+    arkode<&ArkodeCalls::set_error_bias, &controller<&Ctl::error_bias>>("error_bias"),
+    arkode<&ArkodeCalls::set_max_growth, &controller<&Ctl::max_growth>>("max_growth"),
+    arkode<&ArkodeCalls::set_min_reduction, 0.1>("min_reduction",
+                                                 "smallest eta after an error-test failure"),
+    arkode<&ArkodeCalls::set_fixed_step_bounds, 1.0, 1.5>("fixed_step_bounds",
+                                                          "h kept for 1 <= eta <= 1.5"),
+    arkode<&ArkodeCalls::set_max_first_growth, 1e4>("max_first_growth",
+                                                    "largest eta on the first step"),
+    arkode<&ArkodeCalls::set_max_efail_growth, 0.3>("max_efail_growth",
+                                                    "largest eta after error-test failures ..."),
+    arkode<&ArkodeCalls::set_small_num_efails, 2>("small_num_efails", "... from 2 on"),
+    arkode<&ArkodeCalls::set_cfl_fraction, 0.5>("cfl_fraction", "no stability function is given"),
+    arkstep<&ArkodeCalls::set_max_cfail_growth, 0.25>("max_cfail_growth",
+                                                      "largest eta after a convergence failure"),
+    // "Optional inputs for implicit stage solves"
+    sd::shown_as<ArkodeConfig, sd::FixedString{"nonlinear"}>(arkstep<&ArkodeCalls::set_nonlinear>(
+        "implicit_rhs", "f_I is nonlinear; set first, since it resets delta_gamma_max")),
+    sd::reported<ArkodeConfig, void, sd::FixedString{"newton"}>(
+        "nonlinear_solver", "ARKStep's default Newton solver", &is_arkstep),
+    arkstep<&ArkodeCalls::set_predictor_method, 0>("predictor_method", "0: the trivial predictor"),
+    arkstep<&ArkodeCalls::set_max_nonlin_iters, 3>("max_nonlin_iters",
+                                                   "Newton iterations per stage"),
+    arkstep<&ArkodeCalls::set_nonlin_conv_coef, 0.1>("nonlin_conv_coef"),
+    arkstep<&ArkodeCalls::set_nonlin_crdown, 0.3>("nonlin_crdown"),
+    arkstep<&ArkodeCalls::set_nonlin_rdiv, 2.3>("nonlin_rdiv",
+                                                "divergence when the ratio exceeds 2.3"),
+    arkstep<&ArkodeCalls::set_delta_gamma_max, 0.2>("delta_gamma_max",
+                                                    "a setup when gamma changed by more than 20 %"),
+    arkstep<&ArkodeCalls::set_lsetup_frequency, 20>("lsetup_frequency",
+                                                    "a setup at least every 20 steps"),
+    arkstep<&ArkodeCalls::set_max_conv_fails, 10>("max_conv_fails", "per step"),
+    arkstep<&ArkodeCalls::set_deduce_implicit_rhs, false>("deduce_implicit_rhs",
+                                                          "off: f_I is evaluated"),
+    // "Linear solver interface optional input functions"
+    arkstep<&ArkodeCalls::set_jac_eval_frequency, 51L>(
+        "jac_eval_frequency", "a Jacobian at least every 51 steps", sd::Interface::linear_solver),
+    arkstep<&ArkodeCalls::set_eps_lin, 0.05>(
+        "eps_lin", "linear tolerance 0.05 x nonlinear (iterative solvers)",
+        sd::Interface::linear_solver),
+};
+
+}  // namespace
+
+struct ArkodeIntegrator::Impl {
+  ArkodeConfig config;
+  sd::SolverCore core;
+
+  explicit Impl(ArkodeConfig c)
+      : config(std::move(c)), core(config.name(), config.calls().solver) {}
+};
+
+ArkodeIntegrator::ArkodeIntegrator(ArkodeMethod method, const IntegratorOptions& options)
+    : impl_(std::make_unique<Impl>(make_config(method, options))) {}
 
 ArkodeIntegrator::~ArkodeIntegrator() = default;
 ArkodeIntegrator::ArkodeIntegrator(ArkodeIntegrator&&) noexcept = default;
 ArkodeIntegrator& ArkodeIntegrator::operator=(ArkodeIntegrator&&) noexcept = default;
 
-std::string_view ArkodeIntegrator::name() const { return impl_->name; }
+std::string_view ArkodeIntegrator::name() const { return impl_->config.name(); }
 
 void ArkodeIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0) {
-  Impl& m = *impl_;
-  if (y0.size() != sys.size()) {
-    throw InputError(std::string(m.name) + ": initial state has size " + std::to_string(y0.size()) +
-                     ", system " + std::string(sys.name()) + " has size " +
-                     std::to_string(sys.size()));
-  }
-  if (m.method == ArkodeMethod::imex && !sys.has_split()) {
+  const ArkodeConfig& c = impl_->config;
+  sd::SolverCore& core = impl_->core;
+  core.check_size(sys, y0);
+  if (c.method == ArkodeMethod::imex && !sys.has_split()) {
     throw InputError("arkode-imex needs a system with an explicit/implicit split; system " +
                      std::string(sys.name()) + " has none");
   }
   LinearSolver linsol = LinearSolver::dense;
-  if (!m.is_erk()) linsol = resolve_linear_solver(m.options.linsol, sys);
-
-  // Tear down in dependency order, then build afresh: a re-init gives the same run as a first init.
-  m.mem.reset();
-  m.bridge.linear.reset();
-  m.y_nv.reset();
-  m.bridge.diag.clear();
-  m.bridge.sys = &sys;
-  m.y = y0;
-  m.t = t0;
+  if (!c.is_erk()) linsol = resolve_linear_solver(c.options.linsol, sys);
+  core.restart(sys, t0, y0);
   wall_s_ = 0.0;
-  try {
-    m.y_nv = sd::make_nvector(m.y, m.context);
-
-    if (m.is_erk()) {
-      m.mem = ArkodeMemPtr(ERKStepCreate(sd::SystemBridge::rhs, t0, m.y_nv.get(), m.context),
-                           ArkodeMemDeleter{ERKStepFree});
-      sd::check_created(m.mem.get(), "ERKStepCreate", m.name);
-      void* mem = m.mem.get();
-      m.check(sd::erkstep_set_error_handler(mem, sd::Diagnostics::error_handler, &m.bridge.diag),
-              "ERKStepSetErrHandlerFn");
-      m.check(ERKStepSetUserData(mem, &m.bridge), "ERKStepSetUserData");
-      m.check(ERKStepSStolerances(mem, m.options.rtol, m.options.atol), "ERKStepSStolerances");
-      m.check(ERKStepSetTableNum(mem, m.erk_id), "ERKStepSetTableNum");
-      m.check(ERKStepSetInitStep(mem, m.options.h_init), "ERKStepSetInitStep");  // 0: estimate
-      m.check(ERKStepSetMaxStep(mem, m.options.h_max), "ERKStepSetMaxStep");     // 0: unbounded
-
-      // Everything else that shapes the steps, at 6.4.1's defaults (ArkodeSettings).
-      const ArkodeSettings& a = arkode_settings;
-      const ArkodeController& ctl = m.controller();
-      m.check(ERKStepSetMinStep(mem, a.min_step), "ERKStepSetMinStep");
-      m.check(ERKStepSetMaxNumSteps(mem, a.max_num_steps), "ERKStepSetMaxNumSteps");
-      m.check(ERKStepSetMaxHnilWarns(mem, a.max_hnil_warns), "ERKStepSetMaxHnilWarns");
-      m.check(ERKStepSetMaxErrTestFails(mem, a.max_err_test_fails), "ERKStepSetMaxErrTestFails");
-      m.check(ERKStepSetInterpolantType(mem, a.interpolant_type), "ERKStepSetInterpolantType");
-      m.check(ERKStepSetInterpolantDegree(mem, a.interpolant_degree),
-              "ERKStepSetInterpolantDegree");
-      sunrealtype k[3] = {ctl.k1, ctl.k2, ctl.k3};
-      m.check(ERKStepSetAdaptivityMethod(mem, ctl.method, 0, a.adaptivity_pq, k),
-              "ERKStepSetAdaptivityMethod");
-      m.check(ERKStepSetSafetyFactor(mem, ctl.safety_factor), "ERKStepSetSafetyFactor");
-      m.check(ERKStepSetErrorBias(mem, ctl.error_bias), "ERKStepSetErrorBias");
-      m.check(ERKStepSetMaxGrowth(mem, ctl.max_growth), "ERKStepSetMaxGrowth");
-      m.check(ERKStepSetMinReduction(mem, a.min_reduction), "ERKStepSetMinReduction");
-      m.check(ERKStepSetFixedStepBounds(mem, a.fixed_step_lower, a.fixed_step_upper),
-              "ERKStepSetFixedStepBounds");
-      m.check(ERKStepSetMaxFirstGrowth(mem, a.max_first_growth), "ERKStepSetMaxFirstGrowth");
-      m.check(ERKStepSetMaxEFailGrowth(mem, a.max_efail_growth), "ERKStepSetMaxEFailGrowth");
-      m.check(ERKStepSetSmallNumEFails(mem, a.small_num_efails), "ERKStepSetSmallNumEFails");
-      m.check(ERKStepSetCFLFraction(mem, a.cfl_fraction), "ERKStepSetCFLFraction");
-      return;
-    }
-
-    const bool imex = m.method == ArkodeMethod::imex;
-    m.mem = ArkodeMemPtr(
-        imex ? ARKStepCreate(sd::SystemBridge::rhs_explicit, sd::SystemBridge::rhs_implicit, t0,
-                             m.y_nv.get(), m.context)
-             : ARKStepCreate(nullptr, sd::SystemBridge::rhs, t0, m.y_nv.get(), m.context),
-        ArkodeMemDeleter{ARKStepFree});
-    sd::check_created(m.mem.get(), "ARKStepCreate", m.name);
-    void* mem = m.mem.get();
-    m.check(sd::arkstep_set_error_handler(mem, sd::Diagnostics::error_handler, &m.bridge.diag),
-            "ARKStepSetErrHandlerFn");
-    m.check(ARKStepSetUserData(mem, &m.bridge), "ARKStepSetUserData");
-    m.check(ARKStepSStolerances(mem, m.options.rtol, m.options.atol), "ARKStepSStolerances");
-    m.check(ARKStepSetTableNum(mem, m.dirk_id, imex ? m.erk_id : ARKODE_ERK_NONE),
-            "ARKStepSetTableNum");
-    m.check(ARKStepSetInitStep(mem, m.options.h_init), "ARKStepSetInitStep");  // 0: estimate
-    m.check(ARKStepSetMaxStep(mem, m.options.h_max), "ARKStepSetMaxStep");     // 0: unbounded
-
-    // Everything else that shapes the steps, at 6.4.1's defaults (ArkodeSettings).
-    const ArkodeSettings& a = arkode_settings;
-    const ArkodeController& ctl = m.controller();
-    m.check(ARKStepSetMinStep(mem, a.min_step), "ARKStepSetMinStep");
-    m.check(ARKStepSetMaxNumSteps(mem, a.max_num_steps), "ARKStepSetMaxNumSteps");
-    m.check(ARKStepSetMaxHnilWarns(mem, a.max_hnil_warns), "ARKStepSetMaxHnilWarns");
-    m.check(ARKStepSetMaxErrTestFails(mem, a.max_err_test_fails), "ARKStepSetMaxErrTestFails");
-    m.check(ARKStepSetInterpolantType(mem, a.interpolant_type), "ARKStepSetInterpolantType");
-    m.check(ARKStepSetInterpolantDegree(mem, a.interpolant_degree), "ARKStepSetInterpolantDegree");
-    sunrealtype k[3] = {ctl.k1, ctl.k2, ctl.k3};
-    m.check(ARKStepSetAdaptivityMethod(mem, ctl.method, 0, a.adaptivity_pq, k),
-            "ARKStepSetAdaptivityMethod");
-    m.check(ARKStepSetSafetyFactor(mem, ctl.safety_factor), "ARKStepSetSafetyFactor");
-    m.check(ARKStepSetErrorBias(mem, ctl.error_bias), "ARKStepSetErrorBias");
-    m.check(ARKStepSetMaxGrowth(mem, ctl.max_growth), "ARKStepSetMaxGrowth");
-    m.check(ARKStepSetMinReduction(mem, a.min_reduction), "ARKStepSetMinReduction");
-    m.check(ARKStepSetFixedStepBounds(mem, a.fixed_step_lower, a.fixed_step_upper),
-            "ARKStepSetFixedStepBounds");
-    m.check(ARKStepSetMaxFirstGrowth(mem, a.max_first_growth), "ARKStepSetMaxFirstGrowth");
-    m.check(ARKStepSetMaxEFailGrowth(mem, a.max_efail_growth), "ARKStepSetMaxEFailGrowth");
-    m.check(ARKStepSetSmallNumEFails(mem, a.small_num_efails), "ARKStepSetSmallNumEFails");
-    m.check(ARKStepSetCFLFraction(mem, a.cfl_fraction), "ARKStepSetCFLFraction");
-    m.check(ARKStepSetMaxCFailGrowth(mem, a.max_cfail_growth), "ARKStepSetMaxCFailGrowth");
-    // ARKStepSetNonlinear first: it resets delta_gamma_max.
-    m.check(ARKStepSetNonlinear(mem), "ARKStepSetNonlinear");
-    m.check(ARKStepSetPredictorMethod(mem, a.predictor_method), "ARKStepSetPredictorMethod");
-    m.check(ARKStepSetMaxNonlinIters(mem, a.max_nonlin_iters), "ARKStepSetMaxNonlinIters");
-    m.check(ARKStepSetNonlinConvCoef(mem, a.nonlin_conv_coef), "ARKStepSetNonlinConvCoef");
-    m.check(ARKStepSetNonlinCRDown(mem, a.nonlin_crdown), "ARKStepSetNonlinCRDown");
-    m.check(ARKStepSetNonlinRDiv(mem, a.nonlin_rdiv), "ARKStepSetNonlinRDiv");
-    m.check(ARKStepSetDeltaGammaMax(mem, a.delta_gamma_max), "ARKStepSetDeltaGammaMax");
-    m.check(ARKStepSetLSetupFrequency(mem, a.lsetup_frequency), "ARKStepSetLSetupFrequency");
-    m.check(ARKStepSetMaxConvFails(mem, a.max_conv_fails), "ARKStepSetMaxConvFails");
-    m.check(ARKStepSetDeduceImplicitRhs(mem, a.deduce_implicit_rhs ? SUNTRUE : SUNFALSE),
-            "ARKStepSetDeduceImplicitRhs");
-
+  const sd::ArkodeCalls& calls = c.calls();
+  core.build([&] {
+    core.own(calls.create.fn(c.explicit_rhs(), c.implicit_rhs(), t0, core.y_nv.get(), core.context),
+             calls.create.name);
+    core.call(calls.solver.set_user_data, static_cast<void*>(&core.bridge));
+    core.apply<ArkodeConfig>(arkode_settings, sd::Interface::integrator, c);
+    if (c.is_erk()) return;  // explicit: no stage solves, no linear algebra
     // ARKODE scales direct solutions for a changed gamma; reduced-klu does too.
-    m.bridge.linear.create(linsol, sys, imex ? sd::JacobianOf::f_implicit : sd::JacobianOf::f,
-                           m.y_nv.get(), m.context, m.name, m.options.klu_ordering(), true);
-    m.check_ls(ARKStepSetLinearSolver(mem, m.bridge.linear.solver(), m.bridge.linear.matrix()),
-               "ARKStepSetLinearSolver");
-    if (m.bridge.linear.analytic()) {
-      m.check_ls(ARKStepSetJacFn(mem, sd::SystemBridge::jacobian), "ARKStepSetJacFn");
-    }
-    if (m.bridge.linear.reduced()) {
-      m.check_ls(ARKStepSetPreconditioner(mem, sd::SystemBridge::reduced_setup,
-                                          sd::SystemBridge::reduced_solve),
-                 "ARKStepSetPreconditioner");
-    }
-    // The linear-solver interface options (ARKStepSetLinearSolver has just reset them).
-    m.check_ls(ARKStepSetJacEvalFrequency(mem, a.jac_eval_frequency), "ARKStepSetJacEvalFrequency");
-    m.check_ls(ARKStepSetEpsLin(mem, a.eps_lin), "ARKStepSetEpsLin");
-    if (sd::is_iterative(linsol)) {  // sqrt(N), as SUNDIALS computes it (the sum of N ones)
-      m.check_ls(ARKStepSetLSNormFactor(mem, std::sqrt(static_cast<Real>(sys.size()))),
-                 "ARKStepSetLSNormFactor");
-    }
-    if (m.bridge.linear.matrix() != nullptr) {
-      m.check_ls(
-          ARKStepSetLinearSolutionScaling(mem, Impl::solution_scaling(linsol) ? SUNTRUE : SUNFALSE),
-          "ARKStepSetLinearSolutionScaling");
-    }
-  } catch (...) {
-    // a half-built solver is unusable: drop it, so that step() asks for init() again
-    m.mem.reset();
-    m.bridge.linear.reset();
-    throw;
-  }
+    const bool imex = c.method == ArkodeMethod::imex;
+    core.attach_linear_solver(linsol, imex ? sd::JacobianOf::f_implicit : sd::JacobianOf::f,
+                              c.options.klu_ordering(), true);
+    core.apply<ArkodeConfig>(arkode_settings, sd::Interface::linear_solver, c);
+    core.finish_linear_solver(true);
+  });
 }
 
 Real ArkodeIntegrator::do_step(Real t_stop) {
-  Impl& m = *impl_;
-  if (!m.mem) throw SolverError(std::string(m.name) + ": step() before init()");
-  sd::check_stop_time(t_stop, m.t, m.name);
-  if (t_stop == m.t) return m.t;
-  sd::check_budget(m.steps() + m.attempts_failed(), m.options.max_steps, m.t, m.name);
-  // 6.4.1 clears the stop time once reached, so it is set before every step.
-  sunrealtype t_reached = m.t;
-  if (m.is_erk()) {
-    if (m.reset_before_each_step && m.steps() > 0) {
-      // evaluate the first stage afresh instead of ERKStep's wrong reuse of the last one
-      m.check(ERKStepReset(m.mem.get(), m.t, m.y_nv.get()), "ERKStepReset");
-    }
-    m.check(ERKStepSetStopTime(m.mem.get(), t_stop), "ERKStepSetStopTime");
-    const int flag = ERKStepEvolve(m.mem.get(), t_stop, m.y_nv.get(), &t_reached, ARK_ONE_STEP);
-    m.check(flag, "ERKStepEvolve");
-  } else {
-    m.check(ARKStepSetStopTime(m.mem.get(), t_stop), "ARKStepSetStopTime");
-    const int flag = ARKStepEvolve(m.mem.get(), t_stop, m.y_nv.get(), &t_reached, ARK_ONE_STEP);
-    m.check(flag, "ARKStepEvolve");
+  const ArkodeConfig& c = impl_->config;
+  sd::SolverCore& core = impl_->core;
+  if (!core.begin_step(t_stop, c.options.max_steps)) return core.t;
+  if (c.reset_before_each_step && core.steps() > 0) {
+    // evaluate the first stage afresh instead of ERKStep's wrong reuse of the last one
+    core.call(c.calls().reset, core.t, core.y_nv.get());
   }
-  m.t = t_reached;
-  return m.t;
+  return core.evolve_to(t_stop);
 }
 
-Real ArkodeIntegrator::time() const { return impl_->t; }
+Real ArkodeIntegrator::time() const { return impl_->core.t; }
 
-const Vector& ArkodeIntegrator::state() const { return impl_->y; }
+const Vector& ArkodeIntegrator::state() const { return impl_->core.y; }
 
-std::string_view ArkodeIntegrator::table() const { return impl_->table; }
+std::string_view ArkodeIntegrator::table() const { return impl_->config.table; }
 
 LinearSolver ArkodeIntegrator::linsol() const {
-  return impl_->mem && !impl_->is_erk() ? impl_->bridge.linear.kind() : LinearSolver::automatic;
+  const bool in_use = impl_->core.mem && !impl_->config.is_erk();
+  return in_use ? impl_->core.bridge.linear.kind() : LinearSolver::automatic;
 }
 
 std::vector<std::pair<std::string, std::string>> ArkodeIntegrator::settings() const {
-  const Impl& m = *impl_;
-  const ArkodeSettings& a = arkode_settings;
-  const ArkodeController& ctl = m.controller();
-  const bool initialized = m.mem != nullptr;
-  std::vector<std::pair<std::string, std::string>> s;
-  auto add = [&s](std::string key, std::string value) {
-    s.emplace_back(std::move(key), std::move(value));
-  };
-  char version[32] = "";
-  SUNDIALSGetVersion(version, sizeof version);
-  add("method", std::string(m.name));
-  add("sundials_version", version);
-  add("time_stepper", m.is_erk() ? "ERKStep" : "ARKStep");
-  add("table", m.table);
-  add("rtol", setting_text(m.options.rtol));
-  add("atol", setting_text(m.options.atol));
-  add("h_init", setting_text(m.options.h_init));
-  add("h_max", setting_text(m.options.h_max));
-  add("max_steps", std::to_string(m.options.max_steps));
-  add("min_step", setting_text(a.min_step));
-  add("max_num_steps", setting_text(a.max_num_steps));
-  add("max_hnil_warns", setting_text(a.max_hnil_warns));
-  add("max_err_test_fails", setting_text(a.max_err_test_fails));
-  add("interpolant_type", a.interpolant_type == ARK_INTERP_HERMITE ? "hermite" : "lagrange");
-  add("interpolant_degree", setting_text(a.interpolant_degree));
-  add("controller", std::string(ctl.name));
-  add("controller_k1", setting_text(ctl.k1));
-  add("controller_k2", setting_text(ctl.k2));
-  if (ctl.method == ARK_ADAPT_PID) add("controller_k3", setting_text(ctl.k3));
-  add("adaptivity_order", a.adaptivity_pq == 0 ? "embedding" : "method");
-  add("safety_factor", setting_text(ctl.safety_factor));
-  add("error_bias", setting_text(ctl.error_bias));
-  add("max_growth", setting_text(ctl.max_growth));
-  add("min_reduction", setting_text(a.min_reduction));
-  add("fixed_step_bounds",
-      setting_text(a.fixed_step_lower) + " " + setting_text(a.fixed_step_upper));
-  add("max_first_growth", setting_text(a.max_first_growth));
-  add("max_efail_growth", setting_text(a.max_efail_growth));
-  add("small_num_efails", setting_text(a.small_num_efails));
-  add("cfl_fraction", setting_text(a.cfl_fraction));
-  if (m.is_erk()) return s;  // explicit: no stage solves, no linear algebra
-  add("max_cfail_growth", setting_text(a.max_cfail_growth));
-  add("implicit_rhs", "nonlinear");
-  add("nonlinear_solver", "newton");
-  add("predictor_method", setting_text(a.predictor_method));
-  add("max_nonlin_iters", setting_text(a.max_nonlin_iters));
-  add("nonlin_conv_coef", setting_text(a.nonlin_conv_coef));
-  add("nonlin_crdown", setting_text(a.nonlin_crdown));
-  add("nonlin_rdiv", setting_text(a.nonlin_rdiv));
-  add("delta_gamma_max", setting_text(a.delta_gamma_max));
-  add("lsetup_frequency", setting_text(a.lsetup_frequency));
-  add("max_conv_fails", setting_text(a.max_conv_fails));
-  add("deduce_implicit_rhs", setting_text(a.deduce_implicit_rhs));
-  add("jac_eval_frequency", setting_text(a.jac_eval_frequency));
-  add("eps_lin", setting_text(a.eps_lin));
-  if (!initialized) {
-    sd::append_requested_linear_solver_settings(s, m.options.linsol, m.options.klu_ordering());
-    return s;
-  }
-  const LinearSolver kind = m.bridge.linear.kind();
-  m.bridge.linear.append_settings(s, Impl::solution_scaling(kind));
+  const ArkodeConfig& c = impl_->config;
+  sd::Settings s = sd::identity_settings(c.name());
+  sd::append<ArkodeConfig>(arkode_settings, c, s);
+  // explicit: no stage solves, no linear algebra
+  if (!c.is_erk()) impl_->core.append_linear_settings(s, c.options, true);
   return s;
 }
 
 IntegrationStats ArkodeIntegrator::stats() const {
+  sd::SolverCore& core = impl_->core;
   IntegrationStats s;
-  s.wall_s = wall_s_;
-  Impl& m = *impl_;
-  if (!m.mem) return s;
-  s.steps = m.steps();
-  s.failed_steps = m.attempts_failed();
-  if (m.is_erk()) {
-    s.rhs_evals = m.counter(ERKStepGetNumRhsEvals, "ERKStepGetNumRhsEvals");
-    return s;  // explicit: no Jacobian, no linear algebra
+  if (core.mem) {
+    long nfe = 0;
+    long nfi = 0;
+    core.call(impl_->config.calls().get_num_rhs_evals, &nfe, &nfi);
+    // An f_E and an f_I evaluation at the same stage count as one evaluation of f.
+    s = core.stats(std::max(nfe, nfi));
   }
-  long nfe = 0;
-  long nfi = 0;
-  m.check(ARKStepGetNumRhsEvals(m.mem.get(), &nfe, &nfi), "ARKStepGetNumRhsEvals");
-  // An f_E and an f_I evaluation at the same stage count as one evaluation of f.
-  s.rhs_evals =
-      std::max(nfe, nfi) + m.counter(ARKStepGetNumLinRhsEvals, "ARKStepGetNumLinRhsEvals", true);
-  s.jac_evals = m.counter(ARKStepGetNumJacEvals, "ARKStepGetNumJacEvals", true);
-  s.lin_setups = m.counter(ARKStepGetNumLinSolvSetups, "ARKStepGetNumLinSolvSetups");
-  s.lin_solves = m.counter(ARKStepGetNumNonlinSolvIters, "ARKStepGetNumNonlinSolvIters");
-  s.lin_iters = m.counter(ARKStepGetNumLinIters, "ARKStepGetNumLinIters", true);
-  m.bridge.linear.add_stats(s, static_cast<long>(s.lin_setups));
+  s.wall_s = wall_s_;
   return s;
+}
+
+std::string sd::arkode_settings_markdown() {
+  const ArkodeConfig configs[] = {make_config(ArkodeMethod::erk, {}),
+                                  make_config(ArkodeMethod::dirk, {}),
+                                  make_config(ArkodeMethod::imex, {})};
+  std::vector<std::string> columns;
+  for (const ArkodeConfig& c : configs) columns.emplace_back(c.name());
+  return settings_markdown(columns, setting_rows<ArkodeConfig>(arkode_settings, configs));
 }
 
 std::vector<std::string> arkode_erk_table_names() { return usable_names(sd::erk_tables); }

@@ -15,7 +15,7 @@
 
 namespace ordo::sundials_detail {
 
-/// Returns the name of a SUNDIALS flag ("CV_ILL_INPUT"), see compat.hpp.
+/// Returns the name of a SUNDIALS flag ("CV_ILL_INPUT"), see compat.hpp and arkode_calls.hpp.
 using FlagNameFn = std::string (*)(long flag);
 /// For calls whose flags have no name function (SUNMatrix, SUNLinearSolver): "flag -3".
 std::string plain_flag_name(long flag);

@@ -1,25 +1,26 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Everything that differs between SUNDIALS versions, in one place (the only file that tests
-// SUNDIALS_VERSION_MAJOR): error-handler hooks, flag names, the lists of ARKODE's Butcher tables.
-// Written against 6.4.1 (Debian 12). Porting to 7.x touches this file only: the *SetErrHandlerFn
-// hooks become SUNContext_PushErrHandler, ERKStep*/ARKStep* option calls become ARKode*, and
-// 7.x adds Butcher tables to the lists below.
+// Everything that differs between SUNDIALS versions, in one place with arkode_calls.hpp (this is
+// the only file that tests SUNDIALS_VERSION_MAJOR): CVODE's error-handler hook and flag names,
+// ERKStep's FSAL bug, the lists of ARKODE's Butcher tables. arkode_calls.hpp holds every
+// ERKStep*/ARKStep* call of the adapters. Written against 6.4.1 (Debian 12). A port to 7.x
+// touches these two files only: CVodeSetErrHandlerFn becomes SUNContext_PushErrHandler, the
+// calls in arkode_calls.hpp become ARKode*, and 7.x adds Butcher tables to the lists below.
 #pragma once
 
 #include <cstdlib>
 #include <string>
 #include <string_view>
 
-#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_butcher.h>
 #include <arkode/arkode_butcher_dirk.h>
 #include <arkode/arkode_butcher_erk.h>
-#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <sundials/sundials_config.h>
 
 #if SUNDIALS_VERSION_MAJOR != 6 || SUNDIALS_VERSION_MINOR < 4
-#error "ordo's SUNDIALS adapters support SUNDIALS 6.4-6.x; port lib/src/sundials/detail/compat.hpp"
+#error \
+    "ordo's SUNDIALS adapters support SUNDIALS 6.4-6.x; port lib/src/sundials/detail/compat.hpp and arkode_calls.hpp"
 #endif
 
 namespace ordo::sundials_detail {
@@ -30,12 +31,6 @@ using ErrorHandlerFn = void (*)(int error_code, const char* module, const char* 
 
 inline int cvode_set_error_handler(void* mem, ErrorHandlerFn fn, void* data) {
   return CVodeSetErrHandlerFn(mem, fn, data);
-}
-inline int arkstep_set_error_handler(void* mem, ErrorHandlerFn fn, void* data) {
-  return ARKStepSetErrHandlerFn(mem, fn, data);
-}
-inline int erkstep_set_error_handler(void* mem, ErrorHandlerFn fn, void* data) {
-  return ERKStepSetErrHandlerFn(mem, fn, data);
 }
 
 /// SUNDIALS 6 returns flag names in malloc'd storage that the caller frees.
@@ -49,12 +44,6 @@ inline std::string cvode_flag_name(long flag) {
 }
 inline std::string cvode_ls_flag_name(long flag) {
   return take_flag_name(CVodeGetLinReturnFlagName(flag));
-}
-inline std::string arkode_flag_name(long flag) {
-  return take_flag_name(ARKStepGetReturnFlagName(flag));
-}
-inline std::string arkode_ls_flag_name(long flag) {
-  return take_flag_name(ARKStepGetLinReturnFlagName(flag));
 }
 
 /// @brief ERKStep's first-same-as-last bug (llnl/sundials issue #311, fixed by PR #324, 2023).
