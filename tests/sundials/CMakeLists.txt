@@ -15,3 +15,7 @@ ordo_add_test(FOLDER sundials SOURCE test_solver_settings.cpp
               LIBS SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                    SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr)
 target_include_directories(sundials_test_solver_settings PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+ordo_add_test(FOLDER sundials SOURCE test_settings_docs.cpp LIBS SUNDIALS::cvode)
+target_include_directories(sundials_test_settings_docs PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_compile_definitions(sundials_test_settings_docs
+                           PRIVATE ORDO_METHODS_MD="${PROJECT_SOURCE_DIR}/docs/methods.md")
