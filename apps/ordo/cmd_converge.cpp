@@ -270,7 +270,7 @@ nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
                        {"expected_order", m.expected_order},
                        {"observed_order", json_number(m.observed_order)},
                        {"constant", json_number(m.constant)},
-                       {"verdict", m.verdict},
+                       {"verdict", to_string(m.verdict)},
                        {"note", m.note},
                        {"fitted_points", m.fitted_points},
                        {"self_convergence_order", json_number(m.self_convergence_order)},
@@ -322,8 +322,8 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
       << ", round-off floor " << sci(r.error_floor, 1) << "\n";
   for (const auto& m : r.methods) {
     out << '\n'
-        << m.method << " (expected order " << m.expected_order << "): " << m.verdict << " - "
-        << m.note << '\n';
+        << m.method << " (expected order " << m.expected_order << "): " << to_string(m.verdict)
+        << " - " << m.note << '\n';
     out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
     if (m.adaptive) out << std::setw(10) << "rtol";
     out << std::setw(11) << "error" << std::setw(7) << "slope" << std::setw(9) << "steps"
@@ -346,7 +346,7 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
     out << "  " << std::setw(20) << m.method << std::setw(10) << m.expected_order << std::setw(10)
         << fixed2(m.observed_order) << std::setw(8)
         << (std::to_string(m.fitted_points) + "/" + std::to_string(m.points.size()))
-        << std::setw(12) << sci(m.constant, 2) << m.verdict << '\n';
+        << std::setw(12) << sci(m.constant, 2) << to_string(m.verdict) << '\n';
   }
   for (const auto& w : r.warnings) out << "warning: " << w << '\n';
 }
@@ -371,8 +371,8 @@ void print_csv(std::ostream& out, const ConvergenceResult& r) {
   for (const auto& m : r.methods)
     for (const auto& p : m.points)
       out << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
-          << g(m.constant) << ',' << m.verdict << ',' << g(p.h) << ',' << g(p.tolerance) << ','
-          << g(p.error) << ',' << g(p.errors.max) << ',' << g(p.errors.wrms) << ','
+          << g(m.constant) << ',' << to_string(m.verdict) << ',' << g(p.h) << ',' << g(p.tolerance)
+          << ',' << g(p.error) << ',' << g(p.errors.max) << ',' << g(p.errors.wrms) << ','
           << g(p.errors.max_times) << ',' << g(p.errors.position) << ',' << g(p.local_slope) << ','
           << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s) << ','
           << g(p.energy_drift) << ',' << csv_field(p.excluded) << '\n';

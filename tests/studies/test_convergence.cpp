@@ -90,7 +90,7 @@ BOOST_AUTO_TEST_CASE(study_on_harmonic_passes_and_does_not_depend_on_jobs) {
   BOOST_TEST(calls == 12u);
   BOOST_TEST(one.methods.size() == 3u);
   for (std::size_t m = 0; m < 3; ++m) {
-    BOOST_TEST(one.methods[m].verdict == "pass");
+    BOOST_TEST((one.methods[m].verdict == ordo::Verdict::pass));
     BOOST_TEST(one.methods[m].observed_order == three.methods[m].observed_order);
     BOOST_TEST(one.methods[m].note == three.methods[m].note);
     for (std::size_t i = 0; i < 4; ++i) {
@@ -120,7 +120,7 @@ BOOST_AUTO_TEST_CASE(local_errors_have_order_p_plus_1) {
     for (const auto& m : r.methods) {
       BOOST_TEST_CONTEXT(m.method << " " << ordo::to_string(kind)) {
         BOOST_TEST(m.expected_order == ordo::method_info(m.method).order + 1);
-        BOOST_TEST(m.verdict == "pass");
+        BOOST_TEST((m.verdict == ordo::Verdict::pass));
         BOOST_TEST(m.points.front().steps == 1);
       }
     }

@@ -51,10 +51,10 @@ ordo::ConvergenceResult check(const std::string& problem, const ordo::ParamMap& 
                                << ordo::to_string(error) << ": " << m.note) {
       const bool is_exact = std::find(exact.begin(), exact.end(), m.method) != exact.end();
       if (is_exact) {
-        BOOST_TEST(m.verdict == "exact");
+        BOOST_TEST((m.verdict == ordo::Verdict::exact));
         continue;
       }
-      BOOST_TEST(m.verdict == "pass");
+      BOOST_TEST((m.verdict == ordo::Verdict::pass));
       BOOST_TEST(m.fitted_points >= 2);
       BOOST_TEST(std::abs(m.observed_order - m.expected_order) <= 0.15);
       const int p = ordo::method_info(m.method).order;

@@ -66,16 +66,17 @@ BOOST_AUTO_TEST_CASE(stiff_decay_explicit_methods_are_reported_not_misfitted) {
   o.tolerances = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
   const auto r = ordo::run_convergence_study(ordo::make_problem("stiff-decay"), o);
   for (const auto& m : r.methods) {
-    BOOST_TEST_CONTEXT(m.method << ": " << m.verdict << " - " << m.note) {
+    BOOST_TEST_CONTEXT(m.method << ": " << ordo::to_string(m.verdict) << " - " << m.note) {
       if (m.method == "cvode-bdf") {
-        BOOST_TEST(m.verdict == "pass");
+        BOOST_TEST((m.verdict == ordo::Verdict::pass));
         for (const auto& p : m.points) BOOST_TEST(p.tolerance_ratio <= 10);
         continue;
       }
       // h lambda = -10 at the coarsest step: outside every explicit stability region
       BOOST_TEST(m.points.front().excluded.rfind("unstable", 0) == 0u);
-      BOOST_TEST(m.verdict != "fail");  // never a wrong order
-      if (m.verdict == "pass") BOOST_TEST(std::abs(m.observed_order - m.expected_order) <= 0.15);
+      BOOST_TEST((m.verdict != ordo::Verdict::fail));  // never a wrong order
+      if (m.verdict == ordo::Verdict::pass)
+        BOOST_TEST(std::abs(m.observed_order - m.expected_order) <= 0.15);
     }
   }
 }
@@ -86,7 +87,7 @@ BOOST_AUTO_TEST_CASE(round_off_points_are_excluded_not_fitted) {
   for (int k = 0; k < 7; ++k) o.steps.push_back(1e-2 / std::pow(3.0, k));  // refine 3
   const auto r = ordo::run_convergence_study(ordo::make_problem("harmonic"), o);
   const auto& m = r.methods.front();
-  BOOST_TEST(m.verdict == "pass");
+  BOOST_TEST((m.verdict == ordo::Verdict::pass));
   BOOST_TEST(std::abs(m.observed_order - 4) <= 0.15);
   BOOST_TEST(m.points.back().excluded.find("round-off") != std::string::npos);
   BOOST_TEST(m.fitted_points < 7);
@@ -104,6 +105,6 @@ BOOST_AUTO_TEST_CASE(cloth_n32_is_reported_ill_conditioned) {
   o.jobs = 2;
   const auto r = ordo::run_convergence_study(ordo::make_problem("cloth"), o);
   BOOST_TEST(r.ill_conditioned);
-  BOOST_TEST(r.methods.front().verdict == "ill-conditioned");
+  BOOST_TEST((r.methods.front().verdict == ordo::Verdict::ill_conditioned));
   BOOST_TEST(std::isnan(r.methods.front().observed_order));
 }

@@ -24,6 +24,24 @@
 #include "studies/study_setup.hpp"
 
 namespace ordo {
+
+std::string_view to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::pass:
+      return "pass";
+    case Verdict::fail:
+      return "fail";
+    case Verdict::exact:
+      return "exact";
+    case Verdict::pre_asymptotic:
+      return "pre-asymptotic";
+    case Verdict::no_fit:
+      return "no-fit";
+    case Verdict::ill_conditioned:
+      return "ill-conditioned";
+  }
+  return "unknown";
+}
 namespace {
 
 constexpr Real nan = std::numeric_limits<Real>::quiet_NaN();
@@ -75,7 +93,7 @@ std::vector<std::string> fixed_step_method_names() {
 std::string MethodConvergence::brief_report() const {
   std::ostringstream s;
   s << method << ": expected " << expected_order << ", observed " << num(observed_order) << " ("
-    << fitted_points << " of " << points.size() << " points), " << verdict;
+    << fitted_points << " of " << points.size() << " points), " << to_string(verdict);
   return s.str();
 }
 
@@ -529,7 +547,7 @@ void Study::richardson(MethodConvergence& m, const std::vector<std::size_t>& run
 // ------------------------------------------------------------------------------ the verdict
 
 /// The verdict without an order: observed order and constant NaN.
-void no_order(MethodConvergence& m, const char* verdict, std::string note) {
+void no_order(MethodConvergence& m, Verdict verdict, std::string note) {
   m.verdict = verdict;
   m.note = std::move(note);
   m.observed_order = nan;
@@ -540,7 +558,7 @@ void judge_ill_conditioned(MethodConvergence& m) {
   for (auto& p : m.points)
     if (p.excluded.empty()) p.excluded = "ill-conditioned problem: the reference is not trusted";
   m.fitted_points = 0;
-  m.verdict = "ill-conditioned";
+  m.verdict = Verdict::ill_conditioned;
   m.note =
       "the problem amplifies perturbations at this setting (the two references disagree); "
       "no order is fitted";
@@ -568,14 +586,14 @@ void judge_by_tolerance(MethodConvergence& m) {
       any = true;
     }
   if (!any) {
-    m.verdict = "no-fit";
+    m.verdict = Verdict::no_fit;
     m.note = "no run gave a finite error";
   } else if (worst <= tolerance_factor) {
-    m.verdict = "pass";
+    m.verdict = Verdict::pass;
     m.note =
         "meets its tolerance: error <= " + num(worst) + " (rtol scale + atol) at every tolerance";
   } else {
-    m.verdict = "fail";
+    m.verdict = Verdict::fail;
     m.note = "misses its tolerance: error up to " + num(worst) + " (rtol scale + atol)";
   }
   m.note += "; slope of log error over log rtol " + num(m.tolerance_slope) +
@@ -596,7 +614,7 @@ void judge_no_fit(MethodConvergence& m) {
   s << "fewer than two points in the asymptotic range (" << unstable << " unstable or "
     << "unresolved, " << pre_asym << " pre-asymptotic, " << floor
     << " at the error floor): refine the sweep";
-  no_order(m, "no-fit", s.str());
+  no_order(m, Verdict::no_fit, s.str());
 }
 
 /// Two points give one slope, which cannot show that it is steady: if the coarser points were
@@ -614,11 +632,11 @@ bool unsteady_finest_pair(const MethodConvergence& m, const OrderFit& fit) {
 /// The observed order against the expected one.
 void judge_order(MethodConvergence& m, const OrderFit& fit, Real order_tol) {
   const Real diff = std::abs(fit.order - m.expected_order);
-  m.verdict = diff <= order_tol ? "pass" : "fail";
+  m.verdict = diff <= order_tol ? Verdict::pass : Verdict::fail;
   std::ostringstream s;
   s << "observed " << num(fit.order) << " over " << fit.used << " points, expected "
     << m.expected_order << " (|difference| " << num(diff, 2)
-    << (m.verdict == "pass" ? " <= " : " > ") << num(order_tol, 2) << ")";
+    << (m.verdict == Verdict::pass ? " <= " : " > ") << num(order_tol, 2) << ")";
   if (fit.used == 2) s << "; from 2 points only";
   if (std::isfinite(m.self_convergence_order))
     s << "; self-convergence order from the finest three " << num(m.self_convergence_order);
@@ -657,12 +675,12 @@ void Study::assess(MethodConvergence& m) const {
   if (m.adaptive) m.tolerance_slope = tolerance_slope(m);
   if (sundials_adaptive) return judge_by_tolerance(m);
   if (fit.all_at_floor)
-    return no_order(m, "exact",
+    return no_order(m, Verdict::exact,
                     "exact to round-off: every error is at the round-off floor (the method "
                     "integrates this problem exactly)");
   if (fit.used < 2 || !std::isfinite(fit.order)) return judge_no_fit(m);
   if (unsteady_finest_pair(m, fit))
-    return no_order(m, "pre-asymptotic",
+    return no_order(m, Verdict::pre_asymptotic,
                     "only the finest pair is usable and its slope " + num(fit.order) +
                         " cannot be shown to be steady (the coarser points are unstable or "
                         "pre-asymptotic): no order yet; refine the sweep (smaller --dt0 or more "

@@ -18,7 +18,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "core/setting_text.hpp"
+#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
 #include "sundials/detail/check.hpp"
 #include "sundials/detail/reduced_linear_solver.hpp"

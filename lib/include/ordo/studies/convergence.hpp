@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ordo/problems/problem.hpp"
@@ -32,6 +33,18 @@ struct TraceRecord {
   bool accepted = true;
   std::int64_t rejected_before = 0;  ///< rejected attempts reported only as counts (SUNDIALS)
 };
+
+/// @brief The verdict on one method's fitted order.
+enum class Verdict {
+  pass,            ///< |observed - expected| <= order_tol
+  fail,            ///< the observed order is not the expected one
+  exact,           ///< every error at round-off: the method is exact on the problem
+  pre_asymptotic,  ///< the local slope is still changing at the finest levels
+  no_fit,          ///< fewer than two points in the asymptotic range
+  ill_conditioned  ///< the problem amplifies perturbations too much for an order to be measured
+};
+/// "pass", "fail", "exact", "pre-asymptotic", "no-fit", "ill-conditioned" (the report's words).
+std::string_view to_string(Verdict verdict);
 
 /// @brief What a convergence study does.
 struct ConvergenceOptions {
@@ -90,10 +103,7 @@ struct MethodConvergence {
   int expected_order = 0;  ///< registry order (+1 for local errors)
   Real observed_order = ErrorMeasures::none;
   Real constant = ErrorMeasures::none;  ///< C in error = C h^p over the fitted range
-  /// "pass", "fail", "exact" (every error at round-off: the method is exact on the problem),
-  /// "pre-asymptotic" (the local slope is still changing at the finest levels), "no-fit"
-  /// (fewer than two points in the asymptotic range), "ill-conditioned".
-  std::string verdict;
+  Verdict verdict = Verdict::no_fit;
   std::string note;                      ///< why, in one sentence
   std::vector<ConvergencePoint> points;  ///< coarse to fine
   int fitted_points = 0;

@@ -19,7 +19,7 @@
 
 #include <sundials/sundials_types.h>
 
-#include "core/setting_text.hpp"
+#include "core/format.hpp"
 #include "ordo/core/types.hpp"
 #include "ordo/integrate/options.hpp"
 
