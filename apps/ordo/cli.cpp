@@ -110,6 +110,12 @@ Format parse_format(const std::string& text, bool csv) {
   reject("--format", csv ? "must be table, json or csv" : "must be table or json", text);
 }
 
+Real parse_positive(std::string_view flag, const std::string& text) {
+  const Real v = parse_real(flag, text);
+  if (!(v > 0)) reject(flag, "must be > 0", text);
+  return v;
+}
+
 int parse_integer_in(std::string_view flag, const std::string& text, std::int64_t lo,
                      std::int64_t hi) {
   const std::int64_t v = parse_integer(flag, text);

@@ -59,6 +59,8 @@ Format parse_format(const std::string& text, bool csv = false);
 Real parse_real(std::string_view flag, const std::string& text);
 /// @brief An integer (also accepted in exponent form if integral, "1e6"); otherwise InputError.
 std::int64_t parse_integer(std::string_view flag, const std::string& text);
+/// @brief A finite real number > 0; otherwise InputError "<flag>: must be > 0 (got ...)".
+Real parse_positive(std::string_view flag, const std::string& text);
 /// @brief An integer in [lo, hi]; otherwise InputError "<flag>: must be an integer in [lo, hi]".
 int parse_integer_in(std::string_view flag, const std::string& text, std::int64_t lo,
                      std::int64_t hi);

@@ -84,25 +84,19 @@ po::options_description bench_options_description() {
   return o;
 }
 
-Real positive_real(const char* flag, const std::string& text) {
-  const Real v = parse_real(flag, text);
-  if (!(v > 0)) reject(flag, "must be > 0", text);
-  return v;
-}
-
 /// "A:B:K" (K log-spaced values from A to B) or "r1,r2,...".
 std::vector<Real> parse_tols(const std::string& text) {
   const char* flag = "--tols";
   std::vector<Real> tols;
   if (text.find(':') == std::string::npos) {
-    for (const auto& item : split_list(flag, text)) tols.push_back(positive_real(flag, item));
+    for (const auto& item : split_list(flag, text)) tols.push_back(parse_positive(flag, item));
     return tols;
   }
   const std::size_t a = text.find(':'), b = text.find(':', a + 1);
   if (b == std::string::npos || text.find(':', b + 1) != std::string::npos)
     reject(flag, "must be A:B:K or a comma-separated list", text);
-  const Real first = positive_real(flag, text.substr(0, a));
-  const Real last = positive_real(flag, text.substr(a + 1, b - a - 1));
+  const Real first = parse_positive(flag, text.substr(0, a));
+  const Real last = parse_positive(flag, text.substr(a + 1, b - a - 1));
   const int k = parse_integer_in(flag, text.substr(b + 1), 2, 40);
   for (int i = 0; i < k; ++i)
     tols.push_back(first * std::pow(last / first, static_cast<Real>(i) / (k - 1)));
@@ -123,7 +117,7 @@ BenchRequest read_request(const po::variables_map& vm) {
   }
   if (const auto v = option_value(vm, "dts"))
     for (const auto& item : split_list("--dts", *v))
-      s.steps.push_back(positive_real("--dts", item));
+      s.steps.push_back(parse_positive("--dts", item));
   if (const auto v = option_value(vm, "tols")) {
     s.tolerances = parse_tols(*v);
     for (Real t : s.tolerances)
@@ -139,7 +133,7 @@ BenchRequest read_request(const po::variables_map& vm) {
     s.repeat = parse_integer_in("--repeat", *v, 1, 1000);
   if (const auto v = option_value(vm, "warmup"))
     s.warmup = parse_integer_in("--warmup", *v, 0, 1000);
-  if (const auto v = option_value(vm, "budget")) s.budget_s = positive_real("--budget", *v);
+  if (const auto v = option_value(vm, "budget")) s.budget_s = parse_positive("--budget", *v);
   r.crossover.sweeps = read_sweeps(vm, !r.problem.scene.empty());
   const bool sweep = !r.crossover.sweeps.empty();
   s.max_steps = sweep ? CrossoverOptions::default_max_steps : WorkPrecisionOptions{}.max_steps;
@@ -158,7 +152,7 @@ BenchRequest read_request(const po::variables_map& vm) {
   }
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
-    s.target_error = positive_real("--target-error", *v);
+    s.target_error = parse_positive("--target-error", *v);
   if (const auto v = option_value(vm, "plot")) {
     if (!plot_extension_ok(*v)) reject("--plot", "must name a .png, .svg or .pdf file", *v);
     r.plot = *v;
@@ -167,7 +161,7 @@ BenchRequest read_request(const po::variables_map& vm) {
     if (!sweep) throw InputError("--sweep-errors: only with --sweep");
     r.crossover.target_errors.clear();
     for (const auto& item : split_list("--sweep-errors", *v))
-      r.crossover.target_errors.push_back(positive_real("--sweep-errors", item));
+      r.crossover.target_errors.push_back(parse_positive("--sweep-errors", item));
   }
   if (sweep) {
     if (s.target_error) throw InputError("--target-error: not with --sweep (use --sweep-errors)");

@@ -76,12 +76,6 @@ po::options_description converge_options_description() {
   return o;
 }
 
-Real positive(const char* flag, const std::string& text) {
-  const Real v = parse_real(flag, text);
-  if (!(v > 0)) reject(flag, "must be > 0", text);
-  return v;
-}
-
 /// Which kinds of method --methods lists.
 struct MethodMix {
   bool fixed = false, adaptive = false;
@@ -132,13 +126,14 @@ void read_steps(const po::variables_map& vm, bool any_fixed, std::int64_t levels
   }
   if (dts) {
     if (vm.count("refine")) throw InputError("--refine: not with --dts (the list gives the steps)");
-    for (const auto& item : split_list("--dts", *dts)) s.steps.push_back(positive("--dts", item));
+    for (const auto& item : split_list("--dts", *dts))
+      s.steps.push_back(parse_positive("--dts", item));
     if (s.steps.size() < 2) reject("--dts", "needs at least 2 steps", *dts);
     for (std::size_t i = 0; i < s.steps.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
         if (s.steps[i] == s.steps[j]) reject("--dts", "steps must differ", *dts);
   } else if (dt0) {
-    const Real h0 = positive("--dt0", *dt0);
+    const Real h0 = parse_positive("--dt0", *dt0);
     for (std::int64_t k = 0; k < levels; ++k)
       s.steps.push_back(h0 / std::pow(refine, static_cast<Real>(k)));
   } else {
@@ -156,7 +151,7 @@ void read_tolerances(const po::variables_map& vm, bool any_adaptive, std::int64_
     return;
   }
   Real rtol0 = 1e-3, tol_refine = 10;
-  if (const auto v = option_value(vm, "rtol0")) rtol0 = positive("--rtol0", *v);
+  if (const auto v = option_value(vm, "rtol0")) rtol0 = parse_positive("--rtol0", *v);
   if (const auto v = option_value(vm, "tol-refine")) {
     tol_refine = parse_real("--tol-refine", *v);
     if (!(tol_refine > 1)) reject("--tol-refine", "must be > 1", *v);
@@ -224,7 +219,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
       reject("--error", "must be global or local", *v);
   }
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
-  if (const auto v = option_value(vm, "order-tol")) s.order_tol = positive("--order-tol", *v);
+  if (const auto v = option_value(vm, "order-tol")) s.order_tol = parse_positive("--order-tol", *v);
   if (const auto v = option_value(vm, "jobs")) {
     const std::int64_t jobs = parse_integer("--jobs", *v);
     if (jobs < 1 || jobs > 256) reject("--jobs", "must be an integer in [1, 256]", *v);

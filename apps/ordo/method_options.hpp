@@ -30,7 +30,8 @@ nlohmann::json method_options_json(const IntegratorOptions& options);
 
 /// @brief The tool's flag for a library option field: "linsol" -> "--linsol", "newton.tol" ->
 /// "--newton-tol", "reference.rtol" -> "--reference-rtol", "h" -> "--dt", "params.k" ->
-/// "--param k"; in general "--" and the field with '.' and '_' read as '-'. A few study fields are named per command: "steps" is
+/// "--param k"; in general "--" and the field with '.' and '_' read as '-'. A few study fields are
+/// named per command: "steps" is
 /// --dt0 in converge and --dts in bench, "tolerances" --rtol0 and --tols, "sweeps" --sweep,
 /// bench's "budget_s" --budget and "target_errors" --sweep-errors.
 /// @param[in] command the command whose flags are meant ("run", "converge", "bench", ...)
