@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "core/fixed_string.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
@@ -56,20 +57,16 @@ std::unique_ptr<Stepper> newton_stepper(const IntegratorOptions& options) {
   return std::make_unique<S>(options);
 }
 /// A registry id as a template argument: explicit_rk<ralston_2_2, "ralston">.
-template <std::size_t N>
-struct Id {
-  char text[N];
-  constexpr Id(const char (&s)[N]) { std::copy_n(s, N, text); }  // NOLINT: implicit on purpose
-};
+using detail::FixedString;
 /// The generic explicit RK stepper on a tableau, reporting the entry's name.
-template <const ButcherTableau& (*T)(), Id name>
+template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
-  return std::make_unique<ExplicitRk>(T(), name.text);
+  return std::make_unique<ExplicitRk>(T(), name.c_str());
 }
 /// The generic DIRK stepper on a tableau, reporting the entry's name.
-template <const ButcherTableau& (*T)(), Id name>
+template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
-  return std::make_unique<Dirk>(T(), name.text, options);
+  return std::make_unique<Dirk>(T(), name.c_str(), options);
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {

@@ -19,6 +19,7 @@
 
 #include <sundials/sundials_types.h>
 
+#include "core/fixed_string.hpp"
 #include "core/format.hpp"
 #include "ordo/core/types.hpp"
 #include "ordo/integrate/options.hpp"
@@ -39,13 +40,7 @@ struct Call {
 #define ORDO_SUNDIALS_CALL(f) f, #f
 
 /// A string literal as a template argument: a setting's text value, a function's name.
-template <std::size_t N>
-struct FixedString {
-  char chars[N]{};
-  // NOLINTNEXTLINE(google-explicit-constructor): converts string literals in template arguments
-  constexpr FixedString(const char (&s)[N]) { std::copy_n(s, N, chars); }
-  constexpr std::string_view view() const { return {chars, N - 1}; }
-};
+using detail::FixedString;
 
 /// Where a setting is set: on the integrator, or on its linear-solver interface (after the linear
 /// solver is attached, which resets those; their failures carry the linear solver's flag names).
