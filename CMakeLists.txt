@@ -11,7 +11,6 @@ endif()
 option(ORDO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(ORDO_BUILD_APPS "Build the ordo command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(ORDO_BUILD_VALIDATION "Build the validation studies and benchmarks" ${PROJECT_IS_TOP_LEVEL})
-option(ORDO_BUILD_BENCHMARKS "Build the Google Benchmark programs (needs libbenchmark-dev)" ${PROJECT_IS_TOP_LEVEL})
 option(ORDO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(ORDO_WERROR "Treat warnings as errors" OFF)
 option(ORDO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -28,6 +27,35 @@ if(SUNDIALS_VERSION VERSION_LESS 6.4)
   message(FATAL_ERROR "ordo needs SUNDIALS >= 6.4, found ${SUNDIALS_VERSION}")
 endif()
 find_package(tomlplusplus 3 REQUIRED)
+
+# Google Benchmark is optional: the benchmark programs under validation/bench are built by
+# default when it is found. Asking for them (-DORDO_BUILD_BENCHMARKS=ON) without it is an error,
+# not a silent skip. The first configure caches the default: after installing libbenchmark-dev,
+# reconfigure with -DORDO_BUILD_BENCHMARKS=ON.
+if(ORDO_BUILD_VALIDATION)
+  find_package(benchmark QUIET)
+endif()
+set(ordo_benchmarks_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND benchmark_FOUND)
+  set(ordo_benchmarks_default ON)
+endif()
+option(ORDO_BUILD_BENCHMARKS
+  "Build the benchmark programs (Google Benchmark, libbenchmark-dev; default ON when found)"
+  ${ordo_benchmarks_default})
+# What is built: validation/bench/CMakeLists.txt reads ordo_benchmarks, the summary the note.
+set(ordo_benchmarks OFF)
+set(ordo_benchmarks_note "")
+if(ORDO_BUILD_VALIDATION AND ORDO_BUILD_BENCHMARKS)
+  if(NOT benchmark_FOUND)
+    message(FATAL_ERROR "ORDO_BUILD_BENCHMARKS=ON but Google Benchmark was not found: install "
+      "libbenchmark-dev (or set benchmark_DIR), or configure with -DORDO_BUILD_BENCHMARKS=OFF")
+  endif()
+  set(ordo_benchmarks ON)
+elseif(ORDO_BUILD_VALIDATION AND NOT benchmark_FOUND)
+  set(ordo_benchmarks_note " (Google Benchmark not found)")
+  message(STATUS "ordo: Google Benchmark not found: the benchmark programs (bench_*) are not "
+                 "built, the validation checks are")
+endif()
 
 add_subdirectory(lib)
 
@@ -49,5 +77,6 @@ if(ORDO_BUILD_VALIDATION)
 endif()
 
 message(STATUS "ordo ${PROJECT_VERSION}: SUNDIALS ${SUNDIALS_VERSION}, Eigen ${Eigen3_VERSION}, "
-               "tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} validation=${ORDO_BUILD_VALIDATION} "
-               "benchmarks=${ORDO_BUILD_BENCHMARKS} sanitize=${ORDO_SANITIZE}")
+               "tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} "
+               "validation=${ORDO_BUILD_VALIDATION} "
+               "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} sanitize=${ORDO_SANITIZE}")

@@ -1,4 +1,17 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# A validation check (label validation, always built with the studies) and the benchmark
+# programs (label bench), which are built only when ordo_benchmarks is ON: Google Benchmark found
+# and ORDO_BUILD_BENCHMARKS not turned off (top CMakeLists.txt).
+
+# Not a timing: a pass/fail check that explicit methods never build a Jacobian (peak memory).
+add_executable(check_explicit_memory check_explicit_memory.cpp)
+target_link_libraries(check_explicit_memory PRIVATE ordo::ordo ordo_warnings)
+add_test(NAME validation.explicit_memory COMMAND check_explicit_memory)
+set_tests_properties(validation.explicit_memory PROPERTIES LABELS validation TIMEOUT 300)
+
+if(NOT ordo_benchmarks)
+  return()
+endif()
 # Overhead benchmarks: ordo's drivers against hand-rolled loops and raw SUNDIALS on the same RHS.
 add_executable(bench_overhead bench_overhead.cpp)
 target_link_libraries(bench_overhead PRIVATE ordo::ordo benchmark::benchmark ordo_warnings
@@ -33,8 +46,3 @@ target_link_libraries(bench_scaling PRIVATE ordo::ordo benchmark::benchmark ordo
 add_test(NAME bench.scaling COMMAND bench_scaling --benchmark_min_time=0.01
   --benchmark_filter=/16$)
 set_tests_properties(bench.scaling PROPERTIES LABELS bench)
-# Not a timing: a pass/fail check that explicit methods never build a Jacobian (peak memory).
-add_executable(check_explicit_memory check_explicit_memory.cpp)
-target_link_libraries(check_explicit_memory PRIVATE ordo::ordo ordo_warnings)
-add_test(NAME validation.explicit_memory COMMAND check_explicit_memory)
-set_tests_properties(validation.explicit_memory PROPERTIES LABELS validation TIMEOUT 300)
