@@ -26,6 +26,8 @@ find_package(SUNDIALS CONFIG REQUIRED
 if(SUNDIALS_VERSION VERSION_LESS 6.4)
   message(FATAL_ERROR "ordo needs SUNDIALS >= 6.4, found ${SUNDIALS_VERSION}")
 endif()
+# lib/ calls KLU itself (klu_factorization.cpp), not only through SUNDIALS' KLU linear solver.
+find_package(KLU REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 
 # Google Benchmark is optional: the benchmark programs under validation/bench are built by
@@ -77,6 +79,6 @@ if(ORDO_BUILD_VALIDATION)
 endif()
 
 message(STATUS "ordo ${PROJECT_VERSION}: SUNDIALS ${SUNDIALS_VERSION}, Eigen ${Eigen3_VERSION}, "
-               "tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} "
+               "KLU ${KLU_VERSION}, tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} "
                "validation=${ORDO_BUILD_VALIDATION} "
                "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} sanitize=${ORDO_SANITIZE}")

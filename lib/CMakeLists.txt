@@ -19,7 +19,7 @@ target_link_libraries(ordo
   PRIVATE
     SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
     SUNDIALS::sunmatrixband SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense
-    SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::KLU
+    SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr KLU::KLU
     $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>
     $<BUILD_INTERFACE:ordo_warnings>)
 target_compile_definitions(ordo PRIVATE ORDO_VERSION="${PROJECT_VERSION}")
@@ -33,10 +33,18 @@ if(ORDO_INSTALL)
     FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(ordo_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ordo)
   install(EXPORT ordoTargets NAMESPACE ordo:: DESTINATION ${ordo_cmake_dir})
+  # A static ordo's users link its private dependencies: ordoConfig.cmake finds them then only.
+  get_target_property(ordo_type ordo TYPE)
+  if(ordo_type STREQUAL "STATIC_LIBRARY")
+    set(ordo_static_library ON)
+  else()
+    set(ordo_static_library OFF)
+  endif()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ordoConfig.cmake.in
     ${PROJECT_BINARY_DIR}/ordoConfig.cmake INSTALL_DESTINATION ${ordo_cmake_dir})
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/ordoConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/ordoConfig.cmake ${PROJECT_BINARY_DIR}/ordoConfigVersion.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/FindKLU.cmake
     DESTINATION ${ordo_cmake_dir})
 endif()
