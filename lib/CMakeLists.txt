@@ -20,7 +20,7 @@ target_link_libraries(ordo
     SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
     SUNDIALS::sunmatrixband SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense
     SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr KLU::KLU
-    $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>
+    tomlplusplus::tomlplusplus
     $<BUILD_INTERFACE:ordo_warnings>)
 target_compile_definitions(ordo PRIVATE ORDO_VERSION="${PROJECT_VERSION}")
 
