@@ -22,6 +22,11 @@
 namespace {
 std::atomic<long> allocations{0};
 }  // namespace
+// GCC 12 at -O2 (the asan preset) inlines these into Boost.Test's code and reports their free()
+// of memory from operator new as -Wmismatched-new-delete: a false positive, since this operator
+// new allocates with malloc.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   ++allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -29,6 +34,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
