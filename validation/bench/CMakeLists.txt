@@ -4,10 +4,14 @@
 # and ORDO_BUILD_BENCHMARKS not turned off (top CMakeLists.txt).
 
 # Not a timing: a pass/fail check that explicit methods never build a Jacobian (peak memory).
-add_executable(check_explicit_memory check_explicit_memory.cpp)
-target_link_libraries(check_explicit_memory PRIVATE ordo::ordo ordo_warnings)
-add_test(NAME validation.explicit_memory COMMAND check_explicit_memory)
-set_tests_properties(validation.explicit_memory PROPERTIES LABELS validation TIMEOUT 300)
+# Not under the sanitizers: ASan's shadow memory and quarantine grow the peak RSS of the explicit
+# runs by more than the check allows (it fails there without a leak or a Jacobian).
+if(NOT ORDO_SANITIZE)
+  add_executable(check_explicit_memory check_explicit_memory.cpp)
+  target_link_libraries(check_explicit_memory PRIVATE ordo::ordo ordo_warnings)
+  add_test(NAME validation.explicit_memory COMMAND check_explicit_memory)
+  set_tests_properties(validation.explicit_memory PROPERTIES LABELS validation TIMEOUT 300)
+endif()
 
 if(NOT ordo_benchmarks)
   return()
