@@ -1,17 +1,37 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # One-command setup on Debian 12: installs the packages ordo needs (when missing), configures,
-# builds, then either runs the main job (`demo`) or the test suite (`test`).
+# builds, then runs the main job (`demo`), the test suite (`test`) or the test suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer (`asan`).
 #   bash scripts/dev.sh demo     # install + build + run the main job
-#   bash scripts/dev.sh test     # install + build + ctest (what CI runs)
-# Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra -D options),
+#   bash scripts/dev.sh test     # install + build + ctest -LE bench (CI's first pass)
+#   bash scripts/dev.sh asan     # install + the presets `asan` (build-asan/): configure, build,
+#                                # ctest --preset asan (CI's second pass)
+# Environment: BUILD_DIR (demo/test; default build; asan always uses the preset's build-asan),
+# JOBS (default nproc), CMAKE_ARGS (extra -D options, all modes; CI passes -DORDO_WERROR=ON),
 # PLOT (demo: the plot file, default convergence.png in the current directory).
 set -euo pipefail
 
 mode=${1:-test}
+case "$mode" in
+  demo|test|asan) ;;
+  *)
+    echo "dev.sh: unknown mode '$mode' (use demo, test or asan)" >&2
+    exit 2
+    ;;
+esac
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$here/build}
 jobs=${JOBS:-$(nproc)}
+
+# step NAME COMMAND...: runs the command and prints its wall time (CI's log shows where it goes).
+step() {
+  local name=$1 t0
+  shift
+  t0=$(date +%s)
+  "$@"
+  echo "dev.sh: $mode: $name took $(( $(date +%s) - t0 )) s"
+}
 
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev
           libboost-test-dev libboost-program-options-dev libtomlplusplus-dev nlohmann-json3-dev
@@ -30,9 +50,21 @@ if [ ${#missing[@]} -gt 0 ]; then
     "${missing[@]}"
 fi
 
-# shellcheck disable=SC2086
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
-cmake --build "$build" -j "$jobs"
+case "$mode" in
+  demo|test)
+    # shellcheck disable=SC2086
+    step configure cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
+    step build cmake --build "$build" -j "$jobs"
+    ;;
+  asan)
+    # The presets name their build folder (build-asan/) and read CMakePresets.json from the
+    # current directory. The test preset leaves out the labels bench and package.
+    cd "$here"
+    # shellcheck disable=SC2086
+    step configure cmake --preset asan ${CMAKE_ARGS:-}
+    step build cmake --build --preset asan -j "$jobs"
+    ;;
+esac
 
 case "$mode" in
   demo)
@@ -46,10 +78,9 @@ case "$mode" in
       --dt0 1e-3 --levels 8 --reference sundials --jobs "$jobs" --plot "${PLOT:-convergence.png}"
     ;;
   test)
-    ctest --test-dir "$build" -LE bench --output-on-failure -j "$jobs"
+    step ctest ctest --test-dir "$build" -LE bench --output-on-failure -j "$jobs"
     ;;
-  *)
-    echo "dev.sh: unknown mode '$mode' (use demo or test)" >&2
-    exit 2
+  asan)
+    step ctest ctest --preset asan -j "$jobs"
     ;;
 esac
