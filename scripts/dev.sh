@@ -24,13 +24,13 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$here/build}
 jobs=${JOBS:-$(nproc)}
 
-# step NAME COMMAND...: runs the command and prints its wall time (CI's log shows where it goes).
+# step NAME COMMAND...: runs the command and prints its wall and CPU seconds (CI's log shows
+# where the time goes; CPU seconds do not depend on what else runs on the machine).
 step() {
-  local name=$1 t0
+  local name=$1
   shift
-  t0=$(date +%s)
-  "$@"
-  echo "dev.sh: $mode: $name took $(( $(date +%s) - t0 )) s"
+  local TIMEFORMAT="dev.sh: $mode: $name took %0R s (CPU %0U s user + %0S s system)"
+  time "$@"
 }
 
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev
