@@ -11,6 +11,7 @@
 
 #include "method_options.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 
 namespace po = boost::program_options;
 
@@ -167,12 +168,9 @@ nlohmann::json json_number(double value) {
   return value;
 }
 
-std::string table_number(double value) {
-  if (!std::isfinite(value)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", value);
-  return buf;
-}
+std::string table_number(double value) { return format_measured(value, 6); }
+
+std::string csv_number(double value) { return std::isfinite(value) ? format_exact(value) : ""; }
 
 std::string shell_join(const std::vector<std::string>& argv) {
   std::string out;

@@ -86,8 +86,10 @@ std::vector<ParameterSweep> read_sweeps(const boost::program_options::variables_
 
 /// @brief A number for JSON: null when not finite (JSON has no NaN or infinity).
 nlohmann::json json_number(double value);
-/// @brief A number for tables, "%.6g", or "n/a" when not finite.
+/// @brief A number for tables, "%.6g", or "n/a" when not finite (ordo::format_measured).
 std::string table_number(double value);
+/// @brief A number for CSV files, "%.17g" (reads back exactly), or an empty field when not finite.
+std::string csv_number(double value);
 
 /// @brief The command line as one string a shell would accept (single quotes where needed).
 std::string shell_join(const std::vector<std::string>& argv);

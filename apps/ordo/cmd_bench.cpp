@@ -25,6 +25,7 @@
 #include "converge_io.hpp"
 #include "method_options.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/crossover.hpp"
 #include "ordo/studies/work_precision.hpp"
@@ -288,12 +289,7 @@ nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult
   return j;
 }
 
-std::string e3(double x) {
-  if (!std::isfinite(x)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", x);
-  return buf;
-}
+std::string e3(double x) { return std::isfinite(x) ? format_scientific(x, 3) : "-"; }
 
 void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecisionResult& r) {
   const auto& mj = j["machine"];
@@ -335,12 +331,7 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
 void print_csv(std::ostream& out, const WorkPrecisionResult& r) {
   out << "method,setting,error,median_s,min_s,max_s,runs,rhs_evals,jac_evals,lin_solves,steps,"
          "peak_rss_kb,pareto\n";
-  char buf[64];
-  auto g = [&buf](double x) {
-    if (!std::isfinite(x)) return std::string();
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return std::string(buf);
-  };
+  const auto g = csv_number;
   for (std::size_t mi = 0; mi < r.methods.size(); ++mi)
     for (std::size_t pi = 0; pi < r.methods[mi].points.size(); ++pi) {
       const auto& p = r.methods[mi].points[pi];
@@ -474,12 +465,7 @@ void print_crossover_table(std::ostream& out, const nlohmann::json& j, const Ben
 
 /// One row per (grid point, target error).
 void print_crossover_csv(std::ostream& out, const CrossoverResult& x) {
-  char buf[64];
-  auto g = [&buf](double v) {
-    if (!std::isfinite(v)) return std::string();
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return std::string(buf);
-  };
+  const auto g = csv_number;
   for (const auto& s : x.sweeps) out << s.key << ',';
   out << "target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,"
          "runner_up_kind,runner_up_error,runner_up_median_s,over_budget\n";

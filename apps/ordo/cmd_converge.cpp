@@ -20,6 +20,7 @@
 #include "converge_io.hpp"
 #include "method_options.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/convergence.hpp"
 #include "problem_options.hpp"
@@ -294,18 +295,10 @@ nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
 }
 
 std::string sci(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*e", digits, x);
-  return buf;
+  return std::isfinite(x) ? format_scientific(x, digits) : "-";
 }
 
-std::string fixed2(double x) {
-  if (!std::isfinite(x)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", x);
-  return buf;
-}
+std::string fixed2(double x) { return std::isfinite(x) ? format_fixed(x, 2) : "-"; }
 
 void print_table(std::ostream& out, const ConvergenceResult& r) {
   out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
@@ -354,12 +347,7 @@ std::string csv_field(const std::string& s) {
 }
 
 void print_csv(std::ostream& out, const ConvergenceResult& r) {
-  auto g = [](double x) {
-    if (!std::isfinite(x)) return std::string();
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return std::string(buf);
-  };
+  const auto g = csv_number;
   out << "method,expected_order,observed_order,constant,verdict,h,tolerance,error,error_max,"
          "error_wrms,error_max_times,error_position,local_slope,steps,failed_steps,rhs_evals,"
          "wall_s,energy_drift,excluded\n";

@@ -320,12 +320,7 @@ void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
   out << "method,param,value,measured_h_max,predicted_h_max,ratio,runs,unstable_for_every_h,"
          "measured_capped,steps,failed_steps,rhs_evals,jac_evals,lin_setups,stable,lambda_max,"
          "omega_max\n";
-  auto num = [](const std::optional<Real>& v) {
-    if (!v || !std::isfinite(*v)) return std::string();
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", *v);
-    return std::string(buf);
-  };
+  auto num = [](const std::optional<Real>& v) { return v ? csv_number(*v) : std::string(); };
   auto rows = [&](const Point& p) {
     for (const MethodStability& m : p.result.methods) {
       out << m.method << ',' << (p.value ? r.sweep->key : "") << ',' << num(p.value) << ','

@@ -12,16 +12,13 @@
 
 #include "cli.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 
 namespace ordo::cli {
 namespace {
 
-std::string g17(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+std::string g17(double x) { return format_exact(x); }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/core/ode_system.hpp"
 #include "ordo/core/stats.hpp"
 #include "ordo/core/types.hpp"

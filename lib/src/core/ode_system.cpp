@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/core/stats.hpp"
 
 namespace ordo {
@@ -57,7 +57,7 @@ std::string IntegrationStats::brief_report() const {
   if (factorizations > 0 || lin_iters > 0)
     s += ", factorizations " + to_string(factorizations) + ", lin iters " + to_string(lin_iters) +
          ", fallbacks " + to_string(lin_fallbacks);
-  return s + ", " + detail::format_scientific(wall_s, 3) + " s";
+  return s + ", " + format_scientific(wall_s, 3) + " s";
 }
 
 }  // namespace ordo

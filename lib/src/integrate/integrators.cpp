@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/format.hpp"
 #include "core/weighted_norm.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 
@@ -148,7 +148,7 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
   for (;;) {
     if (steps_ + failed_ >= options_.max_steps) {
       throw SolverError(name_ + ": step budget of " + std::to_string(options_.max_steps) +
-                        " steps exhausted at t = " + detail::format_number(t_, 6));
+                        " steps exhausted at t = " + format_number(t_, 6));
     }
     const Real remaining = t_stop - t_;
     const bool clamped = h_ >= remaining * (1 - 1e-12);
@@ -174,8 +174,8 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     last_rejected_ = true;
     h_ = h * std::clamp(factor, shrink_min, 1.0);
     if (!(h_ > 1e-14 * std::max(std::abs(t_), Real(1)))) {
-      throw SolverError(name_ + ": step size underflow (h = " + detail::format_number(h_, 6) +
-                        ") at t = " + detail::format_number(t_, 6));
+      throw SolverError(name_ + ": step size underflow (h = " + format_number(h_, 6) +
+                        ") at t = " + format_number(t_, 6));
     }
   }
 }
@@ -191,8 +191,6 @@ IntegrationStats StepDoublingIntegrator::stats() const {
 }
 
 // ---------------------------------------------------------------- settings
-
-using detail::setting_text;
 
 std::vector<std::pair<std::string, std::string>> FixedStepIntegrator::settings() const {
   std::vector<std::pair<std::string, std::string>> s = {{"method", std::string(name())},

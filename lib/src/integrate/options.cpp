@@ -7,8 +7,8 @@
 #include <cmath>
 #include <utility>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo {
 namespace {
@@ -84,7 +84,7 @@ KluOrdering parse_klu_ordering(std::string_view text) {
 
 void IntegratorOptions::validate() const {
   const auto require = [](bool ok, const char* field, const std::string& what, Real value) {
-    if (!ok) throw OptionError(field, what + " (got " + detail::setting_text(value) + ")");
+    if (!ok) throw OptionError(field, what + " (got " + setting_text(value) + ")");
   };
   const auto nonnegative = [](Real x) { return std::isfinite(x) && x >= 0; };
   require(nonnegative(h), "h", "the step size must be >= 0 and finite", h);

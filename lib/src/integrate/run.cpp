@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo {
 namespace {
@@ -34,7 +34,6 @@ RunResult run_to(Integrator& integrator, Real t_end, Observer* observer,
     result.t = integrator.step(t_end);
     ++result.steps;
     if (const Index i = first_diverged(y, bound); i >= 0) {
-      using detail::format_number;
       const std::string component = "y[" + std::to_string(i) + "]";
       std::string what = component + " is not finite";
       if (std::isfinite(y[i]))

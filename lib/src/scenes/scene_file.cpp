@@ -13,8 +13,8 @@
 
 #include <toml++/toml.h>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/scenes/mass_spring.hpp"
 #include "problems/params.hpp"
 
@@ -138,7 +138,7 @@ Real SceneReader::number(const toml::node& node, std::string_view key) const {
     fail(node.source(), quote_key(key) + " must be a number, not " + type_name(node.type()));
   }
   if (!std::isfinite(value)) {
-    fail(node.source(), quote_key(key) + " must be finite, got " + detail::setting_text(value));
+    fail(node.source(), quote_key(key) + " must be finite, got " + setting_text(value));
   }
   return value;
 }
@@ -146,7 +146,7 @@ Real SceneReader::number(const toml::node& node, std::string_view key) const {
 Real SceneReader::non_negative(const toml::node& node, std::string_view key) const {
   const Real value = number(node, key);
   if (value < 0) {
-    fail(node.source(), quote_key(key) + " must be >= 0, got " + detail::setting_text(value));
+    fail(node.source(), quote_key(key) + " must be >= 0, got " + setting_text(value));
   }
   return value;
 }
@@ -205,7 +205,7 @@ void SceneReader::read_builder(const toml::table& table, Scene& scene) const {
       shown = b->get() ? "true" : "false";
     } else {
       value = number(*node, spec.name);
-      shown = detail::setting_text(value);
+      shown = setting_text(value);
     }
     if (!detail::accepts(spec, value)) {
       fail(node->source(), quote_key(spec.name) + " of " + entry->name + ": expected " +
@@ -247,7 +247,7 @@ void SceneReader::read_particle(const toml::table& table, Scene& scene) const {
   if (mass == nullptr) fail(table.source(), "[[particle]] needs 'mass'");
   p.mass = number(*mass, "mass");
   if (!(p.mass > 0)) {
-    fail(mass->source(), "'mass' must be > 0, got " + detail::setting_text(p.mass));
+    fail(mass->source(), "'mass' must be > 0, got " + setting_text(p.mass));
   }
   if (const toml::node* pinned = table.get("pinned")) {
     const auto* b = pinned->as_boolean();
@@ -326,7 +326,7 @@ SceneFile SceneReader::read(std::string_view text) {
   if (const toml::node* t_end = root.get("t_end")) {
     out.t_end = number(*t_end, "t_end");
     if (!(out.t_end > 0)) {
-      fail(t_end->source(), "'t_end' must be > 0, got " + detail::setting_text(out.t_end));
+      fail(t_end->source(), "'t_end' must be > 0, got " + setting_text(out.t_end));
     }
   }
   Scene& scene = out.scene;

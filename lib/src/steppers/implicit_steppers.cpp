@@ -10,15 +10,14 @@
 #include <limits>
 #include <string>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo {
 namespace {
 
 constexpr Real eps = std::numeric_limits<Real>::epsilon();
 
-using detail::format_number;
 /// Significant digits of the numbers in Newton's messages and settings.
 constexpr int digits = 9;
 

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <thread>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
@@ -60,7 +60,7 @@ constexpr Real ill_conditioning_amplification = 1e4;
 /// An adaptive SUNDIALS method meets its tolerance when error <= this * (rtol scale + atol).
 constexpr Real tolerance_factor = 10;
 
-std::string num(Real x, int digits = 3) { return detail::format_measured(x, digits); }
+std::string num(Real x, int digits = 3) { return format_measured(x, digits); }
 
 bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "studies/study_setup.hpp"
 
 namespace ordo {
@@ -44,7 +44,7 @@ void CrossoverOptions::validate() const {
   for (Real e : target_errors)
     if (!(e > 0) || !std::isfinite(e))
       throw OptionError("target_errors",
-                        "every target error must be > 0 (got " + detail::format_number(e, 3) + ")");
+                        "every target error must be > 0 (got " + format_number(e, 3) + ")");
   if (study.reference.kind == ReferenceKind::file)
     throw OptionError("reference", "a file holds the reference of one problem; not with a sweep");
   study.validate();

@@ -10,7 +10,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/studies/convergence.hpp"
 
 namespace ordo {
@@ -57,7 +57,7 @@ constexpr Real slope_deviation = 0.2;
 /// Errors below this multiple of the floor may show round-off in their local slopes.
 constexpr Real near_floor_factor = 10;
 
-std::string num(Real x) { return detail::format_measured(x, 3); }
+std::string num(Real x) { return format_measured(x, 3); }
 
 /// The sweep and what is known of it while points are cut.
 struct Sweep {

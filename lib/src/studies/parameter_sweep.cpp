@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo {
 namespace {
@@ -15,10 +15,10 @@ namespace {
 /// Shortest "%.*g" text that reads back as the same double; whole numbers below 1e15 in full
 /// ("100000", not "1e+05": "%.17g" writes them without exponent or fraction).
 std::string shortest(Real value) {
-  if (value == std::round(value) && std::abs(value) < 1e15) return detail::format_number(value, 17);
+  if (value == std::round(value) && std::abs(value) < 1e15) return format_number(value, 17);
   std::string text;
   for (int precision = 1; precision <= 17; ++precision) {
-    text = detail::format_number(value, precision);
+    text = format_number(value, precision);
     if (std::strtod(text.c_str(), nullptr) == value) break;
   }
   return text;
@@ -36,7 +36,7 @@ bool parse_number(const std::string& text, Real& out) {
 Real snap(Real x) {
   const Real r = std::round(x);
   if (r != 0 && std::abs(x - r) <= 1e-9 * std::abs(x)) return r;
-  const Real y = std::strtod(detail::format_number(x, 6).c_str(), nullptr);
+  const Real y = std::strtod(format_number(x, 6).c_str(), nullptr);
   return std::abs(x - y) <= 1e-12 * std::abs(x) ? y : x;
 }
 

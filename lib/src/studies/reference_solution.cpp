@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "studies/study_setup.hpp"
 
@@ -171,12 +171,12 @@ std::vector<Vector> run_reference(const Problem& problem, const std::string& met
     for (Real t : times) {
       integrator->advance_to(t);
       if (!integrator->state().allFinite())
-        throw SolverError("the state became non-finite at t = " + detail::format_number(t, 6));
+        throw SolverError("the state became non-finite at t = " + format_number(t, 6));
       states.push_back(integrator->state());
     }
   } catch (const SolverError& e) {
-    throw SolverError("reference run (" + method + ", rtol " +
-                      detail::format_number(options.rtol, 6) + ") failed: " + e.what());
+    throw SolverError("reference run (" + method + ", rtol " + format_number(options.rtol, 6) +
+                      ") failed: " + e.what());
   }
   return states;
 }
@@ -231,7 +231,6 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
     accuracy.max_times =
         std::max(accuracy.max_times, measure_error(problem, loose_states[i], tight_states[i]));
 
-  using detail::format_number;
   std::string description = options.method + " rtol " + format_number(tight.rtol, 6) + " atol " +
                             format_number(tight.atol, 6) + " (checked against rtol " +
                             format_number(loose.rtol, 6) + " from a perturbed y0)";

@@ -10,8 +10,8 @@
 #include <map>
 #include <memory>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/scenes/mass_spring.hpp"
@@ -76,7 +76,6 @@ class CriterionObserver final : public Observer {
     if (step == 0) return true;
     const Real value = c_.kind == StabilityCriterion::Kind::energy ? sys_.energy(t, y) : y.norm();
     if (value <= c_.bound()) return true;  // NaN fails too
-    using detail::format_number;
     message_ = std::string(c_.kind == StabilityCriterion::Kind::energy ? "energy" : "|y|") + " " +
                format_number(value, 6) + " exceeds the bound " + format_number(c_.bound(), 6) +
                " at t = " + format_number(t, 6) + ", step " + std::to_string(step);

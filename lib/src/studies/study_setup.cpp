@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo::detail {
 

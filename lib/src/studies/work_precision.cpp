@@ -9,8 +9,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
@@ -19,8 +19,6 @@
 
 namespace ordo {
 namespace {
-
-using detail::format_number;
 
 constexpr Real nan = ErrorMeasures::none;
 constexpr Real divergence_factor = 1e8;  // as RunOptions::divergence_factor

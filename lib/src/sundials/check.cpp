@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo::sundials_detail {
 
@@ -78,13 +78,13 @@ void check_created(const void* object, const char* function, std::string_view me
 void check_budget(std::int64_t used, std::int64_t budget, Real t, std::string_view method) {
   if (used < budget) return;
   throw SolverError(std::string(method) + ": step budget of " + std::to_string(budget) +
-                    " steps exhausted at t = " + detail::format_number(t, 9));
+                    " steps exhausted at t = " + format_number(t, 9));
 }
 
 void check_stop_time(Real t_stop, Real t, std::string_view method) {
   if (t_stop >= t) return;
-  throw InputError(std::string(method) + ": step(t_stop = " + detail::format_number(t_stop, 9) +
-                   ") is behind the current time " + detail::format_number(t, 9));
+  throw InputError(std::string(method) + ": step(t_stop = " + format_number(t_stop, 9) +
+                   ") is behind the current time " + format_number(t, 9));
 }
 
 }  // namespace ordo::sundials_detail

@@ -18,8 +18,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "core/format.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "sundials/detail/check.hpp"
 #include "sundials/detail/reduced_linear_solver.hpp"
 
@@ -67,7 +67,7 @@ void LinearSystem::append_settings(Settings& s, bool solution_scaling) const {
   }
   if (is_iterative(kind_)) {
     // sqrt(N), as SUNDIALS computes it
-    add("ls_norm_factor", detail::setting_text(std::sqrt(static_cast<Real>(sys_->size()))));
+    add("ls_norm_factor", setting_text(std::sqrt(static_cast<Real>(sys_->size()))));
   }
   add("linear_solution_scaling", solution_scaling ? "true" : "false");
 }

@@ -20,7 +20,7 @@
 #include <sundials/sundials_types.h>
 
 #include "core/fixed_string.hpp"
-#include "core/format.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/core/types.hpp"
 #include "ordo/integrate/options.hpp"
 
@@ -63,11 +63,11 @@ struct Setting {
 
 /// The text of a value (numbers: the shortest text that reads back; enums: value_text() next to
 /// the enum, found by argument-dependent lookup).
-inline std::string value_text(Real v) { return detail::setting_text(v); }
-inline std::string value_text(int v) { return detail::setting_text(v); }
-inline std::string value_text(long v) { return detail::setting_text(v); }
+inline std::string value_text(Real v) { return setting_text(v); }
+inline std::string value_text(int v) { return setting_text(v); }
+inline std::string value_text(long v) { return setting_text(v); }
 inline std::string value_text(long long v) { return std::to_string(v); }
-inline std::string value_text(bool v) { return detail::setting_text(v); }
+inline std::string value_text(bool v) { return setting_text(v); }
 inline std::string value_text(std::string_view v) { return std::string(v); }
 
 /// A value as SUNDIALS takes it: booleans as SUNTRUE / SUNFALSE, ordo's enums (scoped, named

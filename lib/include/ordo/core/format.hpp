@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Private: the library's one way of writing a number as text, for messages, reports and
-// settings. Messages use a few significant digits ("%.*g"); settings and parameters that must
-// read back exactly use the shortest round-trip form.
+// The one way ordo writes a number as text, for messages, reports, settings and files (the
+// library and the tool): messages use a few significant digits ("%.*g"); settings and
+// parameters that must read back exactly the shortest round-trip form; data files "%.17g".
 #pragma once
 
 #include <charconv>
@@ -11,7 +11,7 @@
 
 #include "ordo/core/types.hpp"
 
-namespace ordo::detail {
+namespace ordo {
 
 /// @brief x with `significant` significant digits, as printf's "%.*g" writes it ("0.001",
 /// "1e-06", "nan", "inf"); the same text as an ostream of that precision.
@@ -33,6 +33,17 @@ inline std::string format_scientific(double x, int digits) {
   return buffer;
 }
 
+/// @brief x in fixed notation with `digits` digits after the point ("%.*f": "1.25").
+inline std::string format_fixed(double x, int digits) {
+  char buffer[352];  // the largest double in "%f" has 309 digits before the point
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
+  return buffer;
+}
+
+/// @brief x with 17 significant digits ("%.17g"), which reads back as the same double: the form
+/// of numbers in data files (CSV).
+inline std::string format_exact(double x) { return format_number(x, 17); }
+
 /// The shortest decimal that reads back as the same double (std::to_chars).
 inline std::string setting_text(Real value) {
   char buffer[32];
@@ -43,4 +54,4 @@ inline std::string setting_text(long value) { return std::to_string(value); }
 inline std::string setting_text(int value) { return std::to_string(value); }
 inline std::string setting_text(bool value) { return value ? "true" : "false"; }
 
-}  // namespace ordo::detail
+}  // namespace ordo
