@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <complex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -41,22 +42,23 @@ class ComplexDecay final : public ordo::OdeSystem {
 const char* const oscillator_methods[] = {"symplectic-euler", "const-accel", "verlet"};
 
 /// Every explicit method with a Dahlquist-model R(z) and its tableau (the tableau-driven methods
-/// run on theirs; the hand-written ones must agree with theirs).
-std::vector<std::pair<std::string, const ordo::ButcherTableau*>> dahlquist_methods() {
+/// run on theirs; the hand-written ones must agree with theirs). A copy: a tableau stepper's own
+/// tableau dies with the stepper. nullopt where none is known.
+std::vector<std::pair<std::string, std::optional<ordo::ButcherTableau>>> dahlquist_methods() {
   const std::pair<std::string, const ordo::ButcherTableau*> hand_written[] = {
       {"euler", &ordo::euler_1_1()},
       {"midpoint", &ordo::midpoint_2_2()},
       {"rk4", &ordo::rk4_4_4()}};
-  std::vector<std::pair<std::string, const ordo::ButcherTableau*>> methods;
+  std::vector<std::pair<std::string, std::optional<ordo::ButcherTableau>>> methods;
   for (const std::string& name : ordo::stepper_names()) {
     const auto stepper = ordo::make_stepper(name);
     if (stepper->stability_model() != ordo::Stepper::StabilityModel::dahlquist) continue;
-    const ordo::ButcherTableau* tableau = nullptr;
+    std::optional<ordo::ButcherTableau> tableau;
     if (const auto* rk = dynamic_cast<const ordo::ExplicitRk*>(stepper.get()))
-      tableau = &rk->tableau();
+      tableau = rk->tableau();
     for (const auto& [hand_name, t] : hand_written)
-      if (hand_name == name) tableau = t;
-    methods.emplace_back(name, tableau);
+      if (hand_name == name) tableau = *t;
+    methods.emplace_back(name, std::move(tableau));
   }
   return methods;
 }
@@ -69,7 +71,7 @@ BOOST_AUTO_TEST_CASE(stability_function_is_the_step) {
   const std::complex<Real> zs[] = {{-0.3, 0.0}, {-1.2, 0.7}, {0.0, 2.5}, {-2.7, -0.1}, {0.4, 1e-3}};
   const auto methods = dahlquist_methods();
   for (const auto& [name, tableau] : methods) {
-    BOOST_REQUIRE_MESSAGE(tableau, name << " has no tableau to compare R(z) with");
+    BOOST_REQUIRE_MESSAGE(tableau.has_value(), name << " has no tableau to compare R(z) with");
     auto stepper = ordo::make_stepper(name);
     const ordo::ExplicitRk generic(*tableau);
     BOOST_TEST((stepper->stability_model() == ordo::Stepper::StabilityModel::dahlquist));
