@@ -80,7 +80,8 @@ std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const
   s.emplace_back("newton_iterations_per_setup",
                  std::to_string(newton_options_.iterations_per_setup));
   s.emplace_back("newton_max_contraction", format_number(newton_options_.max_contraction, digits));
-  s.emplace_back("newton", "simplified Newton from z = 0, Jacobian at the start of the step");
+  s.emplace_back("newton",
+                 "simplified Newton from z = 0, Jacobian at the start of each implicit stage");
   return s;
 }
 

@@ -29,7 +29,7 @@ namespace ordo {
 ///   then allocates nothing except in KLU's first factorisation (and a first CG fallback).
 /// - rhs_evals() counts every evaluation of f, one per Newton iteration; stages() is the number
 ///   of stages of the formula (1), not a bound on the evaluations of a step.
-/// - step() throws SolverError when Newton does not converge in max_newton_iterations, when an
+/// - step() throws SolverError when Newton does not converge in newton.max_iterations, when an
 ///   iterate is not finite, or when the Newton matrix is singular (a fixed-step method cannot
 ///   reduce its step; the driver reports the failure).
 class NewtonStepper : public Stepper {
@@ -59,9 +59,10 @@ class NewtonStepper : public Stepper {
   /// @brief Solves z = gamma f(t_f, y + z) by simplified Newton and returns with z_ holding z.
   /// @param[in] scale the solution is y + scale z: its correction, scale |dz|_inf, is tested
   /// Contract: the Newton matrix I - gamma J is set up at (t_f, y) and re-set up at the current
-  /// iterate when the contraction theta = |dz_k| / |dz_{k-1}| exceeds max_contraction or after
-  /// iterations_per_setup iterations on one matrix. Converged when scale |dz|_inf <= newton_tol
-  /// (1 + |y + scale z|_inf), or when a correction below the round-off floor no longer contracts.
+  /// iterate when the contraction theta = |dz_k| / |dz_{k-1}| exceeds newton.max_contraction or
+  /// after iterations_per_setup iterations on one matrix. Converged when scale |dz|_inf <=
+  /// newton.tol (1 + |y + scale z|_inf), or when a correction below the round-off floor no longer
+  /// contracts.
   void solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma, ConstVectorRef y,
                    Real scale);
   /// Sets up I - gamma J with J at (t_jac, y_jac); SolverError naming (t, h) when it is singular.
