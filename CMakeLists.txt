@@ -34,6 +34,8 @@ endif()
 # lib/ calls KLU itself (klu_factorization.cpp), not only through SUNDIALS' KLU linear solver.
 find_package(KLU REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+# Boost's headers: Boost.Math's TOMS 748 root bracketing locates events (lib/src/integrate/run.cpp).
+find_package(Boost 1.74 CONFIG REQUIRED)
 
 # Google Benchmark is optional: the benchmark programs under validation/bench are built by
 # default when it is found. Asking for them (-DORDO_BUILD_BENCHMARKS=ON) without it is an error,

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The ordo library: one target, ordo::ordo. Eigen is public (its types are in the headers);
-# SUNDIALS, KLU, toml++ and the dynamic loader (plugins) are private (SUNDIALS types never appear
+# SUNDIALS, KLU, toml++, Boost's headers and the dynamic loader (plugins) are private (SUNDIALS types never appear
 # in public headers).
 # One target rather than core/sundials/scenes parts: the method registry spans hand-written and
 # SUNDIALS methods, and every user of ordo wants both.
@@ -26,6 +26,7 @@ target_link_libraries(ordo
     SUNDIALS::sunmatrixband SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense
     SUNDIALS::sunlinsolband SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr KLU::KLU
     tomlplusplus::tomlplusplus
+    $<BUILD_INTERFACE:Boost::headers>  # header-only (Boost.Math): nothing for users to link
     ${CMAKE_DL_LIBS}
     $<BUILD_INTERFACE:ordo_warnings>)
 target_compile_definitions(ordo PRIVATE ORDO_VERSION="${PROJECT_VERSION}")

@@ -28,6 +28,23 @@ Real Integrator::step(Real t_stop) {
   return t;
 }
 
+void Integrator::attach_events(const Events& events) {
+  (void)events;
+  throw std::logic_error(std::string(name()) +
+                         " has no root finding of its own (run_to locates "
+                         "its events on the dense output)");
+}
+
+namespace {
+/// Throws std::invalid_argument unless t lies in [t0, t1].
+void check_in_step(std::string_view method, Real t, Real t0, Real t1) {
+  if (t >= t0 && t <= t1) return;
+  throw std::invalid_argument(std::string(method) + ": interpolate(" + format_number(t, 17) +
+                              ") outside the last step [" + format_number(t0, 17) + ", " +
+                              format_number(t1, 17) + "]");
+}
+}  // namespace
+
 void Integrator::advance_to(Real t_out) {
   check_step_budget(t_out);
   const auto start = Clock::now();
@@ -67,11 +84,33 @@ void FixedStepIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0)
                                 std::string(sys.name()) + "'");
   sys_ = &sys;
   stepper_->init(sys);
-  grid_t0_ = t_ = t0;
+  grid_t0_ = t_ = t_start_ = t0;
   grid_i_ = steps_ = 0;
   y_ = y0;
   y_next_.resize(y0.size());
+  dense_.resize(y0.size());
+  dense_.reset_count();
   wall_s_ = 0;
+}
+
+int FixedStepIntegrator::dense_output_order() const { return std::min(stepper_->order(), 3); }
+
+void FixedStepIntegrator::interpolate(Real t, VectorRef y) {
+  check_in_step(name(), t, t_start_, t_);
+  if (t_start_ == t_) {
+    y = y_;
+    return;
+  }
+  dense_.evaluate(*sys_, t_start_, y_next_, t_, y_, t, y);
+}
+
+void FixedStepIntegrator::restart(Real t, ConstVectorRef y) {
+  if (!sys_) throw SolverError(std::string(name()) + ": restart() before init()");
+  check_in_step(name(), t, t_start_, t_);
+  y_ = y;
+  grid_t0_ = t_ = t_start_ = t;
+  grid_i_ = 0;
+  dense_.invalidate();
 }
 
 Real FixedStepIntegrator::do_step(Real t_stop) {
@@ -90,6 +129,8 @@ Real FixedStepIntegrator::do_step(Real t_stop) {
   }
   stepper_->step(*sys_, t_, h, y_, y_next_);
   y_.swap(y_next_);
+  dense_.step_taken();
+  t_start_ = t_;
   ++steps_;
   if (lands_on_stop) {
     grid_t0_ = t_stop;
@@ -104,7 +145,7 @@ Real FixedStepIntegrator::do_step(Real t_stop) {
 IntegrationStats FixedStepIntegrator::stats() const {
   IntegrationStats s;
   s.steps = steps_;
-  s.rhs_evals = stepper_->rhs_evals();
+  s.rhs_evals = stepper_->rhs_evals() + dense_.evaluations();
   stepper_->linear_stats(s);  // Jacobians and linear solves of implicit methods
   s.wall_s = wall_s_;
   return s;
@@ -128,11 +169,13 @@ void StepDoublingIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef 
   atol_ = options_.atol_vector(n);  // throws OptionError on "atol" for a wrong size
   sys_ = &sys;
   stepper_->init(sys);
-  t_ = t0;
+  t_ = t_start_ = t0;
   y_ = y0;
   y_full_.resize(n);
   y_half_.resize(n);
   y_two_halves_.resize(n);
+  dense_.resize(n);
+  dense_.reset_count();
   h_ = options_.h_init;  // 0: estimated on the first step
   last_rejected_ = false;
   steps_ = failed_ = extra_evals_ = 0;
@@ -190,8 +233,10 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     const Real factor = err == 0 ? growth_max : safety * std::pow(err, -1.0 / (p + 1));
     if (on_attempt_) on_attempt_(t_, h, err, err <= 1);
     if (err <= 1) {
+      t_start_ = t_;
       t_ = clamped ? t_stop : t_ + h;
       y_.swap(y_two_halves_);
+      dense_.step_taken();
       ++steps_;
       Real h_new = h * std::clamp(factor, shrink_min, last_rejected_ ? 1.0 : growth_max);
       if (clamped) h_new = std::max(h_new, h_);  // a step cut to land on t_stop says little
@@ -204,6 +249,27 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     h_ = h * std::clamp(factor, shrink_min, 1.0);
     check_step_size(h, err);
   }
+}
+
+int StepDoublingIntegrator::dense_output_order() const { return std::min(stepper_->order(), 3); }
+
+void StepDoublingIntegrator::interpolate(Real t, VectorRef y) {
+  check_in_step(name_, t, t_start_, t_);
+  if (t_start_ == t_) {
+    y = y_;
+    return;
+  }
+  dense_.evaluate(*sys_, t_start_, y_two_halves_, t_, y_, t, y);
+}
+
+void StepDoublingIntegrator::restart(Real t, ConstVectorRef y) {
+  if (!sys_) throw SolverError(name_ + ": restart() before init()");
+  check_in_step(name_, t, t_start_, t_);
+  y_ = y;
+  t_ = t_start_ = t;
+  h_ = options_.h_init;  // 0: estimated afresh, as after init()
+  last_rejected_ = false;
+  dense_.invalidate();
 }
 
 void StepDoublingIntegrator::check_attainable_accuracy() const {
@@ -241,7 +307,7 @@ IntegrationStats StepDoublingIntegrator::stats() const {
   IntegrationStats s;
   s.steps = steps_;
   s.failed_steps = failed_;
-  s.rhs_evals = stepper_->rhs_evals() + extra_evals_;
+  s.rhs_evals = stepper_->rhs_evals() + extra_evals_ + dense_.evaluations();
   stepper_->linear_stats(s);
   s.wall_s = wall_s_;
   return s;

@@ -198,6 +198,73 @@ void Projectile::exact(Real t, VectorRef y) const {
 Vector Projectile::initial_state() const { return Vector{{0.0, 0.0, 0.0, 1.0, 0.0, 10.0}}; }
 
 // ---------------------------------------------------------------------------------------------
+BouncingBall::BouncingBall(Real g, Real e, Real h0) : g_(g), e_(e), h0_(h0) {
+  require(finite(g) && g > 0, "BouncingBall: g must be finite and > 0");
+  require(e > 0 && e <= 1, "BouncingBall: the restitution e must be in (0, 1]");
+  require(finite(h0) && h0 > 0, "BouncingBall: the height h0 must be finite and > 0");
+}
+
+void BouncingBall::acceleration(Real, ConstVectorRef, ConstVectorRef, VectorRef a) const {
+  a[0] = -g_;
+}
+
+void BouncingBall::jacobian_pattern(SparseMatrix& J) const {
+  detail::set_pattern(J, 2, {0, 0, 1}, {0});
+}
+
+void BouncingBall::jacobian(Real, ConstVectorRef, SparseMatrix& J) const {
+  detail::require_pattern(J, 2, 1, "bouncing-ball");
+  J.valuePtr()[0] = 1;
+}
+
+Real BouncingBall::energy(Real, ConstVectorRef y) const { return 0.5 * y[1] * y[1] + g_ * y[0]; }
+
+Real BouncingBall::bounce_time(int k) const {
+  require(k >= 1, "BouncingBall::bounce_time: k must be >= 1");
+  const Real v1 = std::sqrt(2 * g_ * h0_);
+  Real t = std::sqrt(2 * h0_ / g_);
+  Real v = v1;
+  for (int j = 1; j < k; ++j) {
+    v *= e_;
+    t += 2 * v / g_;
+  }
+  return t;
+}
+
+void BouncingBall::exact(Real t, VectorRef y) const {
+  Real t_k = std::sqrt(2 * h0_ / g_);
+  if (t < t_k) {
+    y[0] = h0_ - 0.5 * g_ * t * t;
+    y[1] = -g_ * t;
+    return;
+  }
+  Real v = e_ * std::sqrt(2 * g_ * h0_);  // leaving the first impact
+  // Past the accumulation point t_1 (1 + e) / (1 - e) the ball rests (the flights vanish).
+  while (v > 0 && t >= t_k + 2 * v / g_) {
+    t_k += 2 * v / g_;
+    v *= e_;
+    if (v < 1e-300) v = 0;
+  }
+  const Real s = t - t_k;
+  y[0] = v > 0 ? v * s - 0.5 * g_ * s * s : 0;
+  y[1] = v > 0 ? v - g_ * s : 0;
+}
+
+Events BouncingBall::events() const {
+  Events ev;
+  ev.specs = {{"bounce", -1, false, true}};
+  ev.values = [](Real, ConstVectorRef y, VectorRef g) { g[0] = y[0]; };
+  const Real e = e_;
+  ev.reset = [e](std::size_t, Real, VectorRef y) {
+    y[0] = 0;  // on the floor (the located root is within round-off of it)
+    y[1] = -e * y[1];
+  };
+  return ev;
+}
+
+Vector BouncingBall::initial_state() const { return Vector{{h0_, 0.0}}; }
+
+// ---------------------------------------------------------------------------------------------
 KeplerProblem::KeplerProblem(Real e) : e_(e) {
   require(e >= 0 && e < 1, "KeplerProblem: the eccentricity must be in [0, 1)");
 }

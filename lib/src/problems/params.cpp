@@ -23,6 +23,8 @@ std::string_view to_string(ParamKind kind) {
       return "non_positive";
     case ParamKind::eccentricity:
       return "eccentricity";
+    case ParamKind::restitution:
+      return "restitution";
     case ParamKind::count:
       return "count";
     case ParamKind::flag:
@@ -43,6 +45,8 @@ std::string requirement(const ParamSpec& spec) {
       return "a number <= 0";
     case ParamKind::eccentricity:
       return "a number in [0, 1)";
+    case ParamKind::restitution:
+      return "a number in (0, 1]";
     case ParamKind::count:
       return "an integer in [" + std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]";
     case ParamKind::flag:
@@ -64,6 +68,8 @@ bool accepts(const ParamSpec& spec, Real value) {
       return value <= 0;
     case ParamKind::eccentricity:
       return value >= 0 && value < 1;
+    case ParamKind::restitution:
+      return value > 0 && value <= 1;
     case ParamKind::count:
       return value == std::floor(value) && value >= static_cast<Real>(spec.min) &&
              value <= static_cast<Real>(spec.max);

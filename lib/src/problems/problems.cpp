@@ -52,7 +52,23 @@ Problem make_damped(const ResolvedParams& p) {
               p);
 }
 Problem make_projectile(const ResolvedParams& p) {
-  return wrap("projectile", std::make_shared<Projectile>(p.at("g")), 2.0, p);
+  Problem problem = wrap("projectile", std::make_shared<Projectile>(p.at("g")), 2.0, p);
+  // Reported, not answered: the exact solution goes on below the ground (problems.md).
+  Events ground;
+  ground.specs = {{"ground", -1, false, false}};
+  ground.values = [](Real, ConstVectorRef y, VectorRef g) { g[0] = y[2]; };
+  problem.events = std::make_shared<const Events>(std::move(ground));
+  return problem;
+}
+Problem make_bouncing_ball(const ResolvedParams& p) {
+  auto ball = std::make_shared<BouncingBall>(p.at("g"), p.at("e"), p.at("h0"));
+  // To the apex after the tenth bounce: ten impacts, none near the end of the run.
+  const Real t_end = ball->bounce_time(10) +
+                     std::pow(p.at("e"), 10) * std::sqrt(2 * p.at("g") * p.at("h0")) / p.at("g");
+  Problem problem = wrap("bouncing-ball", ball, t_end, p);
+  problem.events = std::make_shared<const Events>(ball->events());
+  problem.component_names = {"z", "v"};
+  return problem;
 }
 Problem make_kepler(const ResolvedParams& p) {
   return wrap("kepler", std::make_shared<KeplerProblem>(p.at("e")), 2.5, p);
@@ -102,6 +118,12 @@ std::vector<ProblemEntry> build_entries() {
                "x'' = (0, 0, g) in 3-D from (0, 0, 0) at (1, 0, 10); exact solution",
                {{"g", -9.81, ParamKind::real}},
                make_projectile});
+  e.push_back({"bouncing-ball",
+               "z'' = -g, dropped from h0 onto a floor that reflects v to -e v; exact impacts",
+               {{"e", 0.9, ParamKind::restitution},
+                {"g", 9.81, ParamKind::positive},
+                {"h0", 1.0, ParamKind::positive}},
+               make_bouncing_ball});
   e.push_back({"kepler",
                "q'' = -q/|q|^3, the two-body orbit of eccentricity e; exact solution",
                {{"e", 0.5, ParamKind::eccentricity}},

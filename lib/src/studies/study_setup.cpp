@@ -33,7 +33,24 @@ void validate_sweep_fields(const SweepFields& f, Real max_tolerance) {
   f.reference.validate();
 }
 
+namespace {
+/// @brief Throws OptionError on "problem" when the problem has events that change its solution
+/// (terminal or resetting ones): the studies integrate without events, so their runs and
+/// references would follow another trajectory. Events that are only reported are fine.
+void check_no_answered_events(const Problem& problem) {
+  if (!problem.events) return;
+  for (const EventSpec& spec : problem.events->specs) {
+    if (!spec.terminal && !spec.resets) continue;
+    throw OptionError("problem", problem.name + "'s event '" + spec.name + "' " +
+                                     (spec.resets ? "resets the state" : "ends the run") +
+                                     ", which the studies do not apply (use `ordo run`, or the "
+                                     "library's run_to with RunOptions::events)");
+  }
+}
+}  // namespace
+
 Real study_t_end(const Problem& problem, const std::optional<Real>& t_end) {
+  check_no_answered_events(problem);  // every study asks for its interval first
   if (!t_end) return problem.t_end;
   if (!(*t_end > problem.t0))
     throw OptionError("t_end", "must be > t0 = " + format_number(problem.t0, 6) + " (got " +

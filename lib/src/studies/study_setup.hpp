@@ -60,7 +60,8 @@ bool valid_by_validate(const Options& options, std::string* why) {
 }
 
 /// @brief The end of a study's interval: t_end when given, else the problem's.
-/// @throws OptionError on "t_end" unless it is after t0.
+/// @throws OptionError on "t_end" unless it is after t0; on "problem" for a problem whose events
+/// end the run or reset the state (the studies do not apply events).
 Real study_t_end(const Problem& problem, const std::optional<Real>& t_end);
 
 /// @brief What a sweep study starts from.

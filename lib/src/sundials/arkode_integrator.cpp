@@ -450,6 +450,25 @@ Real ArkodeIntegrator::do_step(Real t_stop) {
 
 Real ArkodeIntegrator::time() const { return impl_->core.t; }
 
+int ArkodeIntegrator::dense_output_order() const {
+  const ArkodeConfig& c = impl_->config;
+  const ButcherTablePtr table = c.dirk_id != ARKODE_DIRK_NONE ? load(c.dirk_id) : load(c.erk_id);
+  // ARKODE lowers the Hermite interpolant's degree to the method's order - 1 (settings table).
+  return table ? std::clamp(table->q - 1, 1, ARK_INTERP_MAX_DEGREE) : 1;
+}
+
+Real ArkodeIntegrator::step_start() const { return impl_->core.t_start; }
+
+void ArkodeIntegrator::interpolate(Real t, VectorRef y) { impl_->core.interpolate(t, y); }
+
+void ArkodeIntegrator::restart(Real t, ConstVectorRef y) { impl_->core.restart_at(t, y); }
+
+void ArkodeIntegrator::attach_events(const Events& events) { impl_->core.attach_events(events); }
+
+std::vector<std::pair<std::size_t, int>> ArkodeIntegrator::events_found() const {
+  return impl_->core.events_found();
+}
+
 const Vector& ArkodeIntegrator::state() const { return impl_->core.y; }
 
 std::string_view ArkodeIntegrator::table() const { return impl_->config.table; }

@@ -175,6 +175,13 @@ constexpr sd::SolverCalls cvode_calls{
     .evolve = {ORDO_SUNDIALS_CALL(CVode)},
     .get_num_steps = {ORDO_SUNDIALS_CALL(CVodeGetNumSteps)},
     .get_num_err_test_fails = {ORDO_SUNDIALS_CALL(CVodeGetNumErrTestFails)},
+    .get_dky = {ORDO_SUNDIALS_CALL(CVodeGetDky)},
+    .root_init = {ORDO_SUNDIALS_CALL(CVodeRootInit)},
+    .set_root_direction = {ORDO_SUNDIALS_CALL(CVodeSetRootDirection)},
+    .set_no_inactive_root_warn = {ORDO_SUNDIALS_CALL(CVodeSetNoInactiveRootWarn)},
+    .get_root_info = {ORDO_SUNDIALS_CALL(CVodeGetRootInfo)},
+    .reinit = {ORDO_SUNDIALS_CALL(CVodeReInit)},
+    .reinit_zeroes_counters = true,
     .get_num_step_solve_fails = {ORDO_SUNDIALS_CALL(CVodeGetNumStepSolveFails)},
     .set_linear_solver = {ORDO_SUNDIALS_CALL(CVodeSetLinearSolver)},
     .set_jac_fn = {ORDO_SUNDIALS_CALL(CVodeSetJacFn)},
@@ -242,6 +249,20 @@ Real CvodeIntegrator::do_step(Real t_stop) {
 }
 
 Real CvodeIntegrator::time() const { return impl_->core.t; }
+
+int CvodeIntegrator::dense_output_order() const { return max_order(impl_->config); }
+
+Real CvodeIntegrator::step_start() const { return impl_->core.t_start; }
+
+void CvodeIntegrator::interpolate(Real t, VectorRef y) { impl_->core.interpolate(t, y); }
+
+void CvodeIntegrator::restart(Real t, ConstVectorRef y) { impl_->core.restart_at(t, y); }
+
+void CvodeIntegrator::attach_events(const Events& events) { impl_->core.attach_events(events); }
+
+std::vector<std::pair<std::size_t, int>> CvodeIntegrator::events_found() const {
+  return impl_->core.events_found();
+}
 
 const Vector& CvodeIntegrator::state() const { return impl_->core.y; }
 

@@ -7,9 +7,12 @@
 #include <cmath>
 #include <string>
 
+#include <arkode/arkode.h>
+#include <cvode/cvode.h>
 #include <sundials/sundials_version.h>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 
 namespace ordo::sundials_detail {
 
@@ -54,11 +57,18 @@ void SolverCore::restart(const OdeSystem& sys, Real t0, ConstVectorRef y0, NVect
   mem.reset();
   bridge.linear.reset();
   y_nv.reset();
+  dky_nv.reset();
   bridge.diag.clear();
   bridge.sys = &sys;
+  bridge.events = nullptr;
   y = y0;
-  t = t0;
+  t = t_start = t0;
+  at_root = false;
+  carried = IntegrationStats{};
+  root_flags.clear();
   y_nv = make_nvector(y, context, kind);
+  dky.resize(y.size());
+  dky_nv = make_nvector(dky, context, kind);
 }
 
 void SolverCore::own(void* created, const char* function) {
@@ -102,34 +112,90 @@ bool SolverCore::begin_step(Real t_stop, std::int64_t max_steps) {
   return true;
 }
 
+namespace {
+constexpr int root_return = 2;
+static_assert(CV_ROOT_RETURN == root_return && ARK_ROOT_RETURN == root_return);
+}  // namespace
+
 Real SolverCore::evolve_to(Real t_stop) {
   // 6.4.1 clears the stop time once reached, so it is set before every step.
   call(calls->set_stop_time, t_stop);
   sunrealtype t_reached = t;
-  call(calls->evolve, t_stop, y_nv.get(), &t_reached, calls->one_step);
+  const int flag = calls->evolve.fn(mem.get(), t_stop, y_nv.get(), &t_reached, calls->one_step);
+  check(flag, calls->evolve.name);
+  at_root = flag == root_return;  // CV_ROOT_RETURN == ARK_ROOT_RETURN == 2
+  t_start = t;
   t = t_reached;
   return t;
 }
 
-std::int64_t SolverCore::steps() { return counter(calls->get_num_steps); }
+std::int64_t SolverCore::steps() { return carried.steps + counter(calls->get_num_steps); }
 
 std::int64_t SolverCore::attempts_failed() {
-  std::int64_t failed = counter(calls->get_num_err_test_fails);
+  std::int64_t failed = carried.failed_steps + counter(calls->get_num_err_test_fails);
   if (calls->implicit()) failed += counter(calls->get_num_step_solve_fails);
   return failed;
+}
+
+void SolverCore::interpolate(Real at, VectorRef out) {
+  if (!mem) throw SolverError(std::string(name) + ": interpolate() before init()");
+  if (!(at >= t_start && at <= t)) {
+    throw std::invalid_argument(std::string(name) + ": interpolate(" + format_number(at, 17) +
+                                ") outside the last step [" + format_number(t_start, 17) + ", " +
+                                format_number(t, 17) + "]");
+  }
+  if (at == t) {
+    out = y;
+    return;
+  }
+  call(calls->get_dky, at, 0, dky_nv.get());
+  out = dky;
+}
+
+void SolverCore::restart_at(Real t0, ConstVectorRef y0) {
+  if (!mem) throw SolverError(std::string(name) + ": restart() before init()");
+  if (calls->reinit_zeroes_counters) carried = stats(0);
+  y = y0;
+  call(calls->reinit, t0, y_nv.get());
+  t = t_start = t0;
+  at_root = false;
+}
+
+void SolverCore::attach_events(const Events& events) {
+  if (!mem) throw SolverError(std::string(name) + ": attach_events() before init()");
+  events.validate();
+  bridge.events = &events;
+  const int n = static_cast<int>(events.size());
+  call(calls->root_init, n, &SystemBridge::roots);
+  if (n == 0) return;
+  std::vector<int> directions;
+  for (const EventSpec& spec : events.specs) directions.push_back(spec.direction);
+  call(calls->set_root_direction, directions.data());
+  call(calls->set_no_inactive_root_warn);
+  root_flags.assign(events.size(), 0);
+}
+
+std::vector<std::pair<std::size_t, int>> SolverCore::events_found() {
+  std::vector<std::pair<std::size_t, int>> found;
+  if (!at_root || root_flags.empty()) return found;
+  call(calls->get_root_info, root_flags.data());
+  for (std::size_t i = 0; i < root_flags.size(); ++i)
+    if (root_flags[i] != 0) found.emplace_back(i, root_flags[i] > 0 ? 1 : -1);
+  return found;
 }
 
 IntegrationStats SolverCore::stats(long rhs_evals) {
   IntegrationStats s;
   s.steps = steps();
   s.failed_steps = attempts_failed();
-  s.rhs_evals = rhs_evals;
+  s.rhs_evals = carried.rhs_evals + rhs_evals;
   if (!calls->implicit()) return s;  // explicit: no Jacobian, no linear algebra
   s.rhs_evals += counter(calls->get_num_lin_rhs_evals, true);
-  s.jac_evals = counter(calls->get_num_jac_evals, true);
-  s.lin_setups = counter(calls->get_num_lin_solv_setups);
-  s.lin_solves = counter(calls->get_num_nonlin_solv_iters);
-  s.lin_iters = counter(calls->get_num_lin_iters, true);
+  s.jac_evals = carried.jac_evals + counter(calls->get_num_jac_evals, true);
+  s.lin_setups = carried.lin_setups + counter(calls->get_num_lin_solv_setups);
+  s.lin_solves = carried.lin_solves + counter(calls->get_num_nonlin_solv_iters);
+  s.lin_iters = carried.lin_iters + counter(calls->get_num_lin_iters, true);
+  // The linear system outlives a reinit: its own counters, and setups in total, run on.
   bridge.linear.add_stats(s, static_cast<long>(s.lin_setups));
   return s;
 }

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "ordo/integrate/detail/hermite_interpolant.hpp"
 #include "ordo/integrate/integrator.hpp"
 #include "ordo/steppers/stepper.hpp"
 
@@ -39,6 +40,13 @@ class FixedStepIntegrator final : public Integrator {
   std::vector<std::pair<std::string, std::string>> settings() const override;
   const Stepper& stepper() const { return *stepper_; }
 
+  /// Cubic Hermite interpolation within the last step: order min(p, 3).
+  int dense_output_order() const override;
+  Real step_start() const override { return t_start_; }
+  void interpolate(Real t, VectorRef y) override;
+  /// Continues from (t, y); the grid restarts at t (steps t + i h).
+  void restart(Real t, ConstVectorRef y) override;
+
  protected:
   Real do_step(Real t_stop) override;
 
@@ -47,9 +55,10 @@ class FixedStepIntegrator final : public Integrator {
   Real h_;
   std::int64_t max_steps_;
   const OdeSystem* sys_ = nullptr;
-  Real grid_t0_ = 0, t_ = 0;
+  Real grid_t0_ = 0, t_ = 0, t_start_ = 0;
   std::int64_t grid_i_ = 0, steps_ = 0;
-  Vector y_, y_next_;
+  Vector y_, y_next_;  // after a step, y_next_ holds the state at t_start_
+  detail::HermiteInterpolant dense_;
 };
 
 }  // namespace ordo

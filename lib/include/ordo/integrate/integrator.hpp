@@ -11,6 +11,7 @@
 
 #include "ordo/core/ode_system.hpp"
 #include "ordo/core/stats.hpp"
+#include "ordo/integrate/events.hpp"
 #include "ordo/integrate/options.hpp"
 
 namespace ordo {
@@ -31,7 +32,12 @@ namespace ordo {
 /// - Every integrator honours options.max_steps (accepted + failed steps since init()).
 /// - Each step (each attempt of an adaptive one, each SUNDIALS callback) checks
 ///   interrupt_requested() and throws ordo::Interrupted (core/interrupt.hpp).
-/// - stats() counts from the last init().
+/// - stats() counts from the last init(); restart() keeps counting.
+/// - Dense output: after a step, interpolate(t) gives y(t) anywhere in [step_start(), time()]
+///   without changing the step sequence, with local error O(h^{q+1}), q = dense_output_order().
+///   Hand-written methods use the cubic Hermite interpolant of the step's end values and
+///   derivatives (two evaluations of f per step in which it is used, counted in rhs_evals);
+///   SUNDIALS methods their own interpolants (CVodeGetDky, ARKStepGetDky, ERKStepGetDky).
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -49,6 +55,38 @@ class Integrator {
   virtual Real time() const = 0;
   virtual const Vector& state() const = 0;
   virtual IntegrationStats stats() const = 0;
+
+  /// @name Dense output
+  ///@{
+  /// @brief The order q of the continuous extension: interpolate() within one step of size h
+  /// has local error O(h^{q+1}); at most the method's order (min(p, 3) for the cubic Hermite
+  /// interpolant of the hand-written methods; the largest order of a variable-order one).
+  virtual int dense_output_order() const = 0;
+  /// Where the last step began (time() after init() or restart(), before any step).
+  virtual Real step_start() const = 0;
+  /// @brief y(t) for t in [step_start(), time()] (the state itself at either end).
+  /// @throws std::invalid_argument for a t outside; SolverError from the solver.
+  virtual void interpolate(Real t, VectorRef y) = 0;
+  ///@}
+
+  /// @name Events and restarts
+  ///@{
+  /// @brief Continues from (t, y) as from init(), on the same system and with the same options,
+  /// but counting on (stats() and the step budget are kept): after a reset event, or to stop at
+  /// a terminal one. Fixed-step methods restart their grid at t; step doubling estimates a new
+  /// first step; SUNDIALS methods reinitialise (CVodeReInit, ARKStepReset), keeping their root
+  /// functions. t must lie in [step_start(), time()].
+  virtual void restart(Real t, ConstVectorRef y) = 0;
+  /// True when the integrator locates events itself (SUNDIALS' root finding); run_to then
+  /// calls attach_events() and reads events_found() after every step.
+  virtual bool locates_events() const { return false; }
+  /// @brief Hands the event functions to the integrator's own root finding (after init(); the
+  /// functions must outlive the run). Only where locates_events().
+  virtual void attach_events(const Events& events);
+  /// @brief The events at time() when the last step() returned at a root (its own root
+  /// finding), with their crossing directions (+1, -1); empty otherwise.
+  virtual std::vector<std::pair<std::size_t, int>> events_found() const { return {}; }
+  ///@}
 
   /// @brief Every setting that shapes the run, as (key, value) text in a fixed order, so that a
   /// report can state how a result was obtained and it can be reproduced elsewhere.

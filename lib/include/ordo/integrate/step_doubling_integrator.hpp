@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "ordo/integrate/detail/hermite_interpolant.hpp"
 #include "ordo/integrate/integrator.hpp"
 #include "ordo/steppers/stepper.hpp"
 
@@ -37,6 +38,12 @@ class StepDoublingIntegrator final : public Integrator {
   /// method, the stepper's order, rtol, atol, h_init, h_max, max_steps, error_norm (wrms),
   /// safety, growth_max, shrink_min.
   std::vector<std::pair<std::string, std::string>> settings() const override;
+  /// Cubic Hermite interpolation within the last step: order min(p, 3).
+  int dense_output_order() const override;
+  Real step_start() const override { return t_start_; }
+  void interpolate(Real t, VectorRef y) override;
+  /// Continues from (t, y) with a freshly estimated first step.
+  void restart(Real t, ConstVectorRef y) override;
   /// The step size the controller proposes for the next step.
   Real proposed_step() const { return h_; }
 
@@ -61,11 +68,12 @@ class StepDoublingIntegrator final : public Integrator {
   IntegratorOptions options_;
   std::string name_;
   const OdeSystem* sys_ = nullptr;
-  Real t_ = 0, h_ = 0;
+  Real t_ = 0, h_ = 0, t_start_ = 0;
   bool last_rejected_ = false;
   std::int64_t steps_ = 0, failed_ = 0, extra_evals_ = 0;
   Vector atol_;  // the absolute tolerance of each component, set by init()
-  Vector y_, y_full_, y_half_, y_two_halves_;
+  Vector y_, y_full_, y_half_, y_two_halves_;  // after a step, y_two_halves_ holds y(t_start_)
+  detail::HermiteInterpolant dense_;
   AttemptCallback on_attempt_;
 };
 

@@ -28,6 +28,7 @@
 #include <string_view>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/integrate/events.hpp"
 
 namespace ordo {
 
@@ -105,6 +106,36 @@ class Projectile final : public SecondOrderSystem, public ExactSolution {
 
  private:
   Real g_z_;
+};
+
+/// @brief bouncing-ball: z'' = -g above a floor at z = 0, dropped from height h0 at rest; at
+/// each impact the velocity becomes -e times itself (the event "bounce", Problem::events).
+///
+/// Exact: the first impact at t_1 = sqrt(2 h0 / g) with speed v_1 = sqrt(2 g h0); the k-th
+/// rebound leaves at e^k v_1, so t_{k+1} = t_k + 2 e^k v_1 / g (bounce_time()). Between impacts
+/// the flight is a parabola, which every method of order >= 2 integrates exactly.
+class BouncingBall final : public SecondOrderSystem, public ExactSolution {
+ public:
+  BouncingBall(Real g, Real e, Real h0);
+  Index dofs() const override { return 1; }
+  std::string_view name() const override { return "bouncing-ball"; }
+  void acceleration(Real t, ConstVectorRef x, ConstVectorRef v, VectorRef a) const override;
+  bool acceleration_depends_on_velocity() const override { return false; }
+  bool has_jacobian() const override { return true; }
+  void jacobian_pattern(SparseMatrix& J) const override;
+  void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const override;
+  bool has_energy() const override { return true; }
+  Real energy(Real t, ConstVectorRef y) const override;
+  /// The piecewise parabola through the exact impacts (the state just after an impact at one).
+  void exact(Real t, VectorRef y) const override;
+  /// t_k, the time of the k-th impact (k >= 1).
+  Real bounce_time(int k) const;
+  /// The events: "bounce", z falling through 0, resets v to -e v (and z to 0).
+  Events events() const;
+  Vector initial_state() const;
+
+ private:
+  Real g_, e_, h0_;
 };
 
 /// kepler: q'' = -q/|q|^3 on y = [q; p] in 2-D.

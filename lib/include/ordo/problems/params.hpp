@@ -22,6 +22,7 @@ enum class ParamKind {
   non_negative,  ///< >= 0
   non_positive,  ///< <= 0
   eccentricity,  ///< in [0, 1)
+  restitution,   ///< in (0, 1] (a coefficient of restitution)
   count,         ///< an integer in [min, max]
   flag           ///< 0 or 1
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/integrate/events.hpp"
 
 namespace ordo {
 
@@ -42,6 +43,10 @@ struct Problem {
   Vector default_atol;
   /// Names of the state's components (state size; empty: none), used as CSV columns.
   std::vector<std::string> component_names;
+  /// @brief The system's events (null: none): `ordo run` locates and reports them, terminal ones
+  /// stop it, resetting ones (a bounce) restart it (RunOptions::events). Built by the factory
+  /// with the system, so a rebuild has its own.
+  std::shared_ptr<const Events> events;
 };
 
 /// @brief The error of y against y_ref under the problem's measure.

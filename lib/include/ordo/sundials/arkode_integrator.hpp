@@ -88,6 +88,19 @@ class ArkodeIntegrator final : public Integrator {
   /// The Butcher table(s) in use, e.g. "ARKODE_ZONNEVELD_5_3_4" or, for arkode-imex,
   /// "ARKODE_ARK436L2SA_ERK_6_3_4 + ARKODE_ARK436L2SA_DIRK_6_3_4".
   std::string_view table() const;
+  /// @name Dense output, events, restarts (Integrator): SUNDIALS' own interpolant and root
+  /// finding; restart() reinitialises the solver at (t, y) with every option kept.
+  ///@{
+  /// ARKODE's Hermite interpolant of degree min(5, q - 1), q the table's order (at least 1).
+  int dense_output_order() const override;
+  Real step_start() const override;
+  void interpolate(Real t, VectorRef y) override;
+  void restart(Real t, ConstVectorRef y) override;
+  bool locates_events() const override { return true; }
+  void attach_events(const Events& events) override;
+  std::vector<std::pair<std::size_t, int>> events_found() const override;
+  ///@}
+
   /// The linear solver in use since the last init() ("" for arkode-erk and before init()).
   LinearSolver linsol() const;
 

@@ -93,6 +93,19 @@ class CvodeIntegrator final : public Integrator {
   /// "klu_ordering" (klu, reduced-klu), the Jacobian source and the linear solver's own options.
   std::vector<std::pair<std::string, std::string>> settings() const override;
 
+  /// @name Dense output, events, restarts (Integrator): SUNDIALS' own interpolant and root
+  /// finding; restart() reinitialises the solver at (t, y) with every option kept.
+  ///@{
+  /// CVODE's interpolant is the Nordsieck polynomial of the order in use: up to max_order.
+  int dense_output_order() const override;
+  Real step_start() const override;
+  void interpolate(Real t, VectorRef y) override;
+  void restart(Real t, ConstVectorRef y) override;
+  bool locates_events() const override { return true; }
+  void attach_events(const Events& events) override;
+  std::vector<std::pair<std::size_t, int>> events_found() const override;
+  ///@}
+
   /// The linear solver in use since the last init() (one of sundials_linear_solvers();
   /// `automatic` before).
   LinearSolver linsol() const;

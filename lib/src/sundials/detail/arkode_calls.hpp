@@ -101,38 +101,44 @@ struct ArkodeCalls {
 
 /// @brief The calls both steppers have, ERKStep's or ARKStep's (stepper).
 /// The three that differ in shape (create, set_table_num, get_num_rhs_evals) are set apart.
-#define ORDO_ARKODE_SHARED_CALLS(c, stepper)                                       \
-  c.solver.free = stepper##Free;                                                   \
-  c.solver.flag_name = arkode_flag_name;                                           \
-  c.solver.ls_flag_name = arkode_ls_flag_name;                                     \
-  c.solver.one_step = ARK_ONE_STEP;                                                \
-  ORDO_ARKODE_CALL(c, solver.set_error_handler, stepper, SetErrHandlerFn);         \
-  ORDO_ARKODE_CALL(c, solver.set_user_data, stepper, SetUserData);                 \
-  ORDO_ARKODE_CALL(c, solver.set_stop_time, stepper, SetStopTime);                 \
-  ORDO_ARKODE_CALL(c, solver.evolve, stepper, Evolve);                             \
-  ORDO_ARKODE_CALL(c, solver.get_num_steps, stepper, GetNumSteps);                 \
-  ORDO_ARKODE_CALL(c, solver.get_num_err_test_fails, stepper, GetNumErrTestFails); \
-  ORDO_ARKODE_CALL(c, reset, stepper, Reset);                                      \
-  ORDO_ARKODE_CALL(c, sstolerances, stepper, SStolerances);                        \
-  ORDO_ARKODE_CALL(c, svtolerances, stepper, SVtolerances);                        \
-  ORDO_ARKODE_CALL(c, set_init_step, stepper, SetInitStep);                        \
-  ORDO_ARKODE_CALL(c, set_max_step, stepper, SetMaxStep);                          \
-  ORDO_ARKODE_CALL(c, set_min_step, stepper, SetMinStep);                          \
-  ORDO_ARKODE_CALL(c, set_max_num_steps, stepper, SetMaxNumSteps);                 \
-  ORDO_ARKODE_CALL(c, set_max_hnil_warns, stepper, SetMaxHnilWarns);               \
-  ORDO_ARKODE_CALL(c, set_max_err_test_fails, stepper, SetMaxErrTestFails);        \
-  ORDO_ARKODE_CALL(c, set_interpolant_type, stepper, SetInterpolantType);          \
-  ORDO_ARKODE_CALL(c, set_interpolant_degree, stepper, SetInterpolantDegree);      \
-  c.set_adaptivity_method = {adaptivity_method<stepper##SetAdaptivityMethod>,      \
-                             #stepper "SetAdaptivityMethod"};                      \
-  ORDO_ARKODE_CALL(c, set_safety_factor, stepper, SetSafetyFactor);                \
-  ORDO_ARKODE_CALL(c, set_error_bias, stepper, SetErrorBias);                      \
-  ORDO_ARKODE_CALL(c, set_max_growth, stepper, SetMaxGrowth);                      \
-  ORDO_ARKODE_CALL(c, set_min_reduction, stepper, SetMinReduction);                \
-  ORDO_ARKODE_CALL(c, set_fixed_step_bounds, stepper, SetFixedStepBounds);         \
-  ORDO_ARKODE_CALL(c, set_max_first_growth, stepper, SetMaxFirstGrowth);           \
-  ORDO_ARKODE_CALL(c, set_max_efail_growth, stepper, SetMaxEFailGrowth);           \
-  ORDO_ARKODE_CALL(c, set_small_num_efails, stepper, SetSmallNumEFails);           \
+#define ORDO_ARKODE_SHARED_CALLS(c, stepper)                                             \
+  c.solver.free = stepper##Free;                                                         \
+  c.solver.flag_name = arkode_flag_name;                                                 \
+  c.solver.ls_flag_name = arkode_ls_flag_name;                                           \
+  c.solver.one_step = ARK_ONE_STEP;                                                      \
+  ORDO_ARKODE_CALL(c, solver.set_error_handler, stepper, SetErrHandlerFn);               \
+  ORDO_ARKODE_CALL(c, solver.set_user_data, stepper, SetUserData);                       \
+  ORDO_ARKODE_CALL(c, solver.set_stop_time, stepper, SetStopTime);                       \
+  ORDO_ARKODE_CALL(c, solver.evolve, stepper, Evolve);                                   \
+  ORDO_ARKODE_CALL(c, solver.get_num_steps, stepper, GetNumSteps);                       \
+  ORDO_ARKODE_CALL(c, solver.get_num_err_test_fails, stepper, GetNumErrTestFails);       \
+  ORDO_ARKODE_CALL(c, reset, stepper, Reset);                                            \
+  ORDO_ARKODE_CALL(c, solver.reinit, stepper, Reset);                                    \
+  ORDO_ARKODE_CALL(c, solver.get_dky, stepper, GetDky);                                  \
+  ORDO_ARKODE_CALL(c, solver.root_init, stepper, RootInit);                              \
+  ORDO_ARKODE_CALL(c, solver.set_root_direction, stepper, SetRootDirection);             \
+  ORDO_ARKODE_CALL(c, solver.set_no_inactive_root_warn, stepper, SetNoInactiveRootWarn); \
+  ORDO_ARKODE_CALL(c, solver.get_root_info, stepper, GetRootInfo);                       \
+  ORDO_ARKODE_CALL(c, sstolerances, stepper, SStolerances);                              \
+  ORDO_ARKODE_CALL(c, svtolerances, stepper, SVtolerances);                              \
+  ORDO_ARKODE_CALL(c, set_init_step, stepper, SetInitStep);                              \
+  ORDO_ARKODE_CALL(c, set_max_step, stepper, SetMaxStep);                                \
+  ORDO_ARKODE_CALL(c, set_min_step, stepper, SetMinStep);                                \
+  ORDO_ARKODE_CALL(c, set_max_num_steps, stepper, SetMaxNumSteps);                       \
+  ORDO_ARKODE_CALL(c, set_max_hnil_warns, stepper, SetMaxHnilWarns);                     \
+  ORDO_ARKODE_CALL(c, set_max_err_test_fails, stepper, SetMaxErrTestFails);              \
+  ORDO_ARKODE_CALL(c, set_interpolant_type, stepper, SetInterpolantType);                \
+  ORDO_ARKODE_CALL(c, set_interpolant_degree, stepper, SetInterpolantDegree);            \
+  c.set_adaptivity_method = {adaptivity_method<stepper##SetAdaptivityMethod>,            \
+                             #stepper "SetAdaptivityMethod"};                            \
+  ORDO_ARKODE_CALL(c, set_safety_factor, stepper, SetSafetyFactor);                      \
+  ORDO_ARKODE_CALL(c, set_error_bias, stepper, SetErrorBias);                            \
+  ORDO_ARKODE_CALL(c, set_max_growth, stepper, SetMaxGrowth);                            \
+  ORDO_ARKODE_CALL(c, set_min_reduction, stepper, SetMinReduction);                      \
+  ORDO_ARKODE_CALL(c, set_fixed_step_bounds, stepper, SetFixedStepBounds);               \
+  ORDO_ARKODE_CALL(c, set_max_first_growth, stepper, SetMaxFirstGrowth);                 \
+  ORDO_ARKODE_CALL(c, set_max_efail_growth, stepper, SetMaxEFailGrowth);                 \
+  ORDO_ARKODE_CALL(c, set_small_num_efails, stepper, SetSmallNumEFails);                 \
   ORDO_ARKODE_CALL(c, set_cfl_fraction, stepper, SetCFLFraction)
 
 /// ERKStep's calls (arkode-erk): the shared ones; no stage solves, no linear solver.

@@ -10,6 +10,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -39,6 +41,8 @@ using LsPrecSetupFn = int (*)(sunrealtype, N_Vector, N_Vector, sunbooleantype, s
                               sunrealtype, void*);
 using LsPrecSolveFn = int (*)(sunrealtype, N_Vector, N_Vector, N_Vector, N_Vector, sunrealtype,
                               sunrealtype, int, void*);
+/// CVRootFn / ARKRootFn: gout = g(t, y).
+using RootFn = int (*)(sunrealtype, N_Vector, sunrealtype*, void*);
 
 /// @brief The SUNDIALS calls through which SolverCore drives a solver (the same signatures in
 /// CVODE, ERKStep and ARKStep). The implicit solvers' part is null for ERKStep, which solves no
@@ -54,6 +58,16 @@ struct SolverCalls {
   Call<int(void*, sunrealtype, N_Vector, sunrealtype*, int)> evolve;
   Call<CounterFn> get_num_steps;
   Call<CounterFn> get_num_err_test_fails;
+  // Dense output, root finding and restarts:
+  Call<int(void*, sunrealtype, int, N_Vector)> get_dky;  ///< *GetDky(mem, t, k, dky)
+  Call<int(void*, int, RootFn)> root_init;
+  Call<int(void*, int*)> set_root_direction;
+  Call<int(void*)> set_no_inactive_root_warn;
+  Call<int(void*, int*)> get_root_info;
+  /// CVodeReInit, ERKStepReset, ARKStepReset: continue from (t, y) with every option and the
+  /// root functions kept; CVodeReInit also zeroes the counters (reinit_zeroes_counters).
+  Call<int(void*, sunrealtype, N_Vector)> reinit;
+  bool reinit_zeroes_counters = false;
   // Implicit solvers only:
   Call<CounterFn> get_num_step_solve_fails;
   Call<int(void*, SUNLinearSolver, SUNMatrix)> set_linear_solver;  ///< linear-solver interface
@@ -99,6 +113,12 @@ struct SolverCore {
   SystemBridge bridge;  // user_data of every callback; owns matrix and linear solver
   SolverMemoryPtr mem;  // declared last: freed first (it uses the linear solver)
   Real t = 0;
+  Real t_start = 0;          // where the last step began (dense output's interval)
+  bool at_root = false;      // the last step returned at a root (*_ROOT_RETURN)
+  IntegrationStats carried;  // counters zeroed by reinit (CVodeReInit), added by stats()
+  Vector dky;                // interpolate()'s output, and its N_Vector view
+  NVectorPtr dky_nv;
+  std::vector<int> root_flags;  // *GetRootInfo's output
 
   /// check() with the solver's flag names, or those of its linear-solver interface.
   void check(int flag, const char* function);
@@ -163,9 +183,19 @@ struct SolverCore {
   bool begin_step(Real t_stop, std::int64_t max_steps);
   /// One internal step (the one-step task) with the stop time t_stop; returns the new t.
   Real evolve_to(Real t_stop);
-  /// Accepted steps, and steps failed by error tests or (implicit solvers) by the stage solve.
+  /// Accepted steps, and steps failed by error tests or (implicit solvers) by the stage solve,
+  /// since init() (counting on over restarts).
   std::int64_t steps();
   std::int64_t attempts_failed();
+
+  /// y(t) for t in [t_start, t] from the solver's interpolant (*GetDky).
+  void interpolate(Real at, VectorRef out);
+  /// Continues from (t0, y0) (reinit), keeping every option and root function; counters carry.
+  void restart_at(Real t0, ConstVectorRef y0);
+  /// Root finding on events (after the solver is built): *RootInit with the directions.
+  void attach_events(const Events& events);
+  /// The events at t when the last step returned at a root, with their directions.
+  std::vector<std::pair<std::size_t, int>> events_found();
 
   /// @brief stats() of an initialised solver: steps, failed steps, rhs_evals (those given plus,
   /// for implicit solvers, the difference-quotient evaluations) and the linear-solver counters.

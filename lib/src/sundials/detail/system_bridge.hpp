@@ -14,6 +14,7 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/core/ode_system.hpp"
+#include "ordo/integrate/events.hpp"
 #include "sundials/detail/check.hpp"
 #include "sundials/detail/linear_system.hpp"
 #include "sundials/detail/nvector_eigen.hpp"
@@ -35,6 +36,7 @@ inline void check_callback_time(sunrealtype t) {
 /// @brief What a solver's user_data points to: the system, its linear system and the diagnostics.
 struct SystemBridge {
   const OdeSystem* sys = nullptr;
+  const Events* events = nullptr;  // the root functions, when attached
   Diagnostics diag;
   LinearSystem linear;
 
@@ -44,6 +46,15 @@ struct SystemBridge {
     return self->diag.guard("rhs()", [&] {
       check_callback_time(t);
       self->sys->rhs(t, as_const_eigen(y), as_eigen(ydot));
+    });
+  }
+  /// CVRootFn / ARKRootFn: gout = g(t, y) of the attached events.
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data) noexcept {
+    auto* self = static_cast<SystemBridge*>(user_data);
+    return self->diag.guard("event functions", [&] {
+      check_callback_time(t);
+      const auto n = static_cast<Index>(self->events->size());
+      self->events->values(t, as_const_eigen(y), Eigen::Map<Vector>(gout, n));
     });
   }
   /// ARKRhsFn for the explicit part f_E of an IMEX split.
