@@ -40,8 +40,8 @@ step() {
 }
 
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev
-          libboost-test-dev libboost-program-options-dev libtomlplusplus-dev nlohmann-json3-dev
-          libbenchmark-dev python3-matplotlib)
+          libboost-dev libboost-test-dev libboost-program-options-dev libtomlplusplus-dev
+          nlohmann-json3-dev libbenchmark-dev python3-matplotlib)
 [ "$mode" = fuzz ] && packages+=(clang)
 
 missing=()

@@ -5,4 +5,5 @@
 # both; its benchmark programs are built only when ordo_benchmarks is ON (top CMakeLists.txt).
 add_subdirectory(convergence)
 add_subdirectory(stability)
+add_subdirectory(events)
 add_subdirectory(bench)

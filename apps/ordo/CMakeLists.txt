@@ -12,6 +12,7 @@ add_executable(ordo_cli
   build_info.cpp
   problem_options.cpp
   run_summary.cpp
+  run_output.cpp
   trajectory_csv.cpp
   output_files.cpp
   interruption.cpp
@@ -182,7 +183,7 @@ ordo_cli_check(atol_wrong_count STATUS 2 ${bad}
   STDERR "^ordo run: --atol: has 3 values, the state of harmonic has 2 components\n$"
   ARGS run --problem harmonic --method cvode-bdf --atol 1e-8,1e-6,1 --out bad.csv)
 ordo_cli_check(atol_file_bad_number STATUS 2 ${bad}
-  STDERR "^ordo run: --atol-file: apps/ordo/samples/spring_pendulum.toml:[0-9]+: must be a number"
+  STDERR "^ordo run: --atol-file: apps/ordo/samples/spring_pendulum.toml:[0-9]+:[0-9]+: must be a number"
   ARGS run --problem harmonic --method cvode-bdf --atol-file apps/ordo/samples/spring_pendulum.toml
        --out bad.csv)
 ordo_cli_check(atol_ratio_wrong_count STATUS 2

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <new>
@@ -243,6 +244,30 @@ std::vector<ParameterSweep> read_sweeps(const po::variables_map& vm, bool scene_
   std::vector<ParameterSweep> sweeps;
   for (const auto& text : texts) sweeps.push_back(parse_sweep(text));
   return sweeps;
+}
+
+std::vector<Real> read_number_file(
+    const std::string& flag, const std::string& path,
+    const std::function<Real(const std::string& where, const std::string& word)>& parse) {
+  std::ifstream in(path);
+  if (!in) throw InputError(flag + ": cannot read " + path);
+  std::vector<Real> values;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string text = line.substr(0, line.find('#'));
+    std::size_t end = 0;
+    for (;;) {
+      const std::size_t begin = text.find_first_not_of(" \t\r,", end);
+      if (begin == std::string::npos) break;
+      end = std::min(text.find_first_of(" \t\r,", begin), text.size());
+      const std::string where =
+          flag + ": " + path + ":" + std::to_string(number) + ":" + std::to_string(begin + 1);
+      values.push_back(parse(where, text.substr(begin, end - begin)));
+    }
+  }
+  if (in.bad()) throw InputError(flag + ": cannot read " + path);
+  if (values.empty()) throw InputError(flag + ": " + path + " holds no number");
+  return values;
 }
 
 std::vector<std::string> split_list(const std::string& flag, const std::string& text) {

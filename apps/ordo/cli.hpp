@@ -76,6 +76,12 @@ std::optional<std::string> option_value(const boost::program_options::variables_
 
 /// The items of a comma-separated list; an empty list or an empty item is rejected naming flag.
 std::vector<std::string> split_list(const std::string& flag, const std::string& text);
+/// @brief The blank-separated words of a text file (a `#` starts a comment to the end of the
+/// line), each turned into a number by parse(where, word) with where = "FLAG: PATH:LINE:COLUMN".
+/// @throws InputError "FLAG: cannot read PATH", "FLAG: PATH holds no number", or parse's own.
+std::vector<Real> read_number_file(
+    const std::string& flag, const std::string& path,
+    const std::function<Real(const std::string& where, const std::string& word)>& parse);
 
 /// @brief The --sweep KEY=LO:HI:N values of a command, parsed by ordo::parse_sweep (an option
 /// declared as std::string takes one sweep, as std::vector<std::string> repeats); none when

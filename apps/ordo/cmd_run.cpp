@@ -2,6 +2,8 @@
 // `ordo run`: integrates one problem (built-in or scene file) with one registered method, writes
 // the trajectory as CSV with a JSON metadata sidecar when asked, and prints a summary. Every flag
 // is validated before any work; the numerics are all the library's.
+#include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -16,6 +18,7 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "problem_options.hpp"
+#include "run_output.hpp"
 #include "run_summary.hpp"
 #include "trajectory_csv.hpp"
 
@@ -33,7 +36,9 @@ struct RunRequest {
   AtolInput atol;  ///< --atol / --atol-file, put into options once the problem is known
   std::optional<Real> t_end;
   std::string t_end_text;
-  std::optional<std::string> out;  ///< --out's path, when given
+  std::optional<std::string> out;     ///< --out's path, when given
+  std::optional<std::string> events;  ///< --events' path, when given
+  OutputTimesRequest times;
   std::int64_t every = 1;
   Format format = Format::table;
 };
@@ -50,22 +55,29 @@ po::options_description run_options_description() {
       "budget of accepted + failed steps (default " + std::to_string(defaults.max_steps) + ")";
   po::options_description options("Options", 100);
   add_problem_options(options);
-  options.add_options()                                                                 //
-      ("method", po::value<std::string>()->value_name("NAME"),                          //
-       "method from the registry (see `ordo methods`)")                                 //
-      ("dt", po::value<std::string>()->value_name("H"),                                 //
-       "fixed step size (fixed-step methods: required; adaptive: rejected)")            //
-      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())            //
-      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())            //
-      ("atol-file", po::value<std::string>()->value_name("FILE"),                       //
-       "one absolute tolerance per component, from FILE (blank- or line-separated)")    //
-      ("t-end", po::value<std::string>()->value_name("T"),                              //
-       "end time (default: the problem's)")                                             //
-      ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())  //
-      ("out", po::value<std::string>()->value_name("FILE.csv"),                         //
-       "write the trajectory to FILE.csv, its metadata to FILE.csv.json")               //
-      ("every", po::value<std::string>()->value_name("K"),                              //
-       "with --out: every K-th accepted step (default 1), plus first and last")         //
+  options.add_options()                                                                      //
+      ("method", po::value<std::string>()->value_name("NAME"),                               //
+       "method from the registry (see `ordo methods`)")                                      //
+      ("dt", po::value<std::string>()->value_name("H"),                                      //
+       "fixed step size (fixed-step methods: required; adaptive: rejected)")                 //
+      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())                 //
+      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())                 //
+      ("atol-file", po::value<std::string>()->value_name("FILE"),                            //
+       "one absolute tolerance per component, from FILE (blank- or line-separated)")         //
+      ("t-end", po::value<std::string>()->value_name("T"),                                   //
+       "end time (default: the problem's)")                                                  //
+      ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())       //
+      ("out", po::value<std::string>()->value_name("FILE.csv"),                              //
+       "write the trajectory to FILE.csv, its metadata to FILE.csv.json")                    //
+      ("times", po::value<std::string>()->value_name("T0:T1:N|T1,T2,..|steps"),              //
+       "output times, from the dense output without changing the steps (default with "       //
+       "--out: 501 equally spaced times over the run; steps: every accepted step)")          //
+      ("times-file", po::value<std::string>()->value_name("FILE"),                           //
+       "output times read from FILE (blank-, comma- or line-separated, increasing)")         //
+      ("every", po::value<std::string>()->value_name("K"),                                   //
+       "with --out: every K-th accepted step (implies --times steps), plus first and last")  //
+      ("events", po::value<std::string>()->value_name("FILE.csv"),                           //
+       "write the events found (time, index, name, direction, state) to FILE.csv")           //
       ("format", po::value<std::string>()->value_name("table|json")->default_value("table"),
        "summary format")  //
       ("help", "print this help");
@@ -138,11 +150,16 @@ RunRequest read_request(const po::variables_map& vm) {
   if (const auto out = option_value(vm, "out")) {  // the path is checked by OutputPlan
     r.out = *out;
   }
+  r.times = read_output_times(vm);
   if (const auto every = option_value(vm, "every")) {
     if (!r.out) throw InputError("--every: only with --out");
     r.every = parse_integer("--every", *every);
     if (r.every < 1) reject("--every", "must be >= 1", *every);
+    if (!r.times.every_step && (option_value(vm, "times") || option_value(vm, "times-file")))
+      throw InputError("--every: only with --times steps (it thins the steps, not given times)");
+    r.times.every_step = true;
   }
+  if (const auto events = option_value(vm, "events")) r.events = *events;
   check_options(info, r.options);  // OptionError naming the field: run_guarded names the flag
   return r;
 }
@@ -154,6 +171,17 @@ void check_against_problem(const RunRequest& r, const Problem& problem) {
     reject("--t-end", "must be > t0 = " + table_number(problem.t0), r.t_end_text);
   std::string why;
   if (!applies_to(info, *problem.system, &why)) throw InputError("--method: " + why);
+  if (r.events && !problem.events)
+    throw InputError("--events: " + problem.name + " declares no events");
+}
+
+/// The rows --out will write, when known before the run (-1: every step of an adaptive method).
+std::int64_t expected_rows(const RunRequest& r, const Problem& problem) {
+  if (!r.run_options.output_times.empty())
+    return static_cast<std::int64_t>(r.run_options.output_times.size());
+  if (r.method->adaptive) return -1;
+  const double steps = std::ceil((problem.t_end - problem.t0) / r.options.h);
+  return static_cast<std::int64_t>(std::min(steps, 9e18) / static_cast<double>(r.every)) + 2;
 }
 
 /// Checks for an interrupt after every step (throws ordo::Interrupted), and forwards to the CSV
@@ -193,7 +221,10 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
   meta["csv"] = {{"file", r.out.value_or("")},
                  {"columns", problem.system->size() + 1},
                  {"rows", rows},
-                 {"every", r.every}};
+                 {"every", r.every},
+                 {"times", r.run_options.output_times.empty() ? "steps" : "output times"},
+                 {"interpolated_rows", result.interpolated}};
+  if (problem.events) meta["events"] = events_json(result.events, problem);
   meta["method"] = {{"name", r.method->name},
                     {"provider", to_string(r.method->provider)},
                     {"kind", std::string(to_string(r.method->kind))},
@@ -248,11 +279,12 @@ int cmd_run(const Invocation& invocation) {
   const MethodInfo& info = *request.method;
   OutputPlan plan;
   add_problem_inputs(plan, request.problem);
-  std::optional<OutputTarget> csv_target, meta_target;
+  std::optional<OutputTarget> csv_target, meta_target, events_target;
   if (request.out) {
     csv_target = plan.add_output("--out", *request.out);
     meta_target = sidecar_target(plan, *csv_target);  // none for a device such as /dev/null
   }
+  if (request.events) events_target = plan.add_output("--events", *request.events);
 
   // 2. The problem and the integrator (the library validates parameters and options).
   Problem problem = build_problem(request.problem);
@@ -262,7 +294,16 @@ int cmd_run(const Invocation& invocation) {
     request.options.validate();
   }
   if (request.t_end) problem.t_end = *request.t_end;
+  if (request.out || request.times.from || !request.times.listed.empty())
+    request.run_options.output_times =
+        resolve_output_times(request.times, problem.t0, problem.t_end);
+  request.run_options.events = problem.events.get();
   const std::unique_ptr<Integrator> integrator = make_integrator(info.name, request.options);
+  if (request.out) {
+    const std::string warning =
+        output_size_warning(expected_rows(request, problem), problem.system->size(), request.every);
+    if (!warning.empty()) std::cerr << warning << '\n';
+  }
 
   // 3. Output files, written under temporary names until the run is over.
   std::optional<AtomicFile> csv_file, meta_file;
@@ -299,6 +340,11 @@ int cmd_run(const Invocation& invocation) {
   }
 
   // 6. Commit the files, then report.
+  if (events_target) {
+    AtomicFile events_file(*events_target);
+    write_events_csv(events_file.get(), result.events, problem, state_columns(problem));
+    events_file.commit();
+  }
   if (csv) {
     csv->finish();
     const std::string meta =
@@ -307,10 +353,14 @@ int cmd_run(const Invocation& invocation) {
     csv_file->commit();
     if (meta_file) meta_file->commit();
   }
-  if (request.format == Format::json)
-    std::cout << to_json(summary).dump(2) << '\n';
-  else
+  if (request.format == Format::json) {
+    nlohmann::json json = to_json(summary);
+    if (problem.events) json["events"] = events_json(result.events, problem);
+    std::cout << json.dump(2) << '\n';
+  } else {
     print_table(std::cout, summary);
+    std::cout << events_table(result.events, problem);
+  }
   std::cout.flush();
   if (result.diverged) {
     std::cerr << "ordo run: " << result.message << '\n';

@@ -32,20 +32,9 @@ Real atol_value(const std::string& where, const std::string& text) {
   return value;
 }
 
-/// The numbers of an atol file, each checked, errors naming FILE:LINE.
+/// The numbers of an atol file, each checked, errors naming FILE:LINE:COLUMN.
 std::vector<Real> read_atol_file(const std::string& flag, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(flag + ": cannot read " + path);
-  std::vector<Real> values;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    std::istringstream words(line.substr(0, line.find('#')));
-    for (std::string word; words >> word;)
-      values.push_back(atol_value(flag + ": " + path + ":" + std::to_string(number), word));
-  }
-  if (in.bad()) throw InputError(flag + ": cannot read " + path);
-  if (values.empty()) throw InputError(flag + ": " + path + " holds no number");
-  return values;
+  return read_number_file(flag, path, atol_value);
 }
 
 }  // namespace

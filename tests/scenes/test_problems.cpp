@@ -72,9 +72,9 @@ std::string input_error_of(const std::string& name, const ordo::ParamMap& params
 BOOST_AUTO_TEST_SUITE(problems)
 
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
-  const std::vector<std::string> expected{"harmonic", "damped",      "projectile",
-                                          "kepler",   "stiff-decay", "rope",
-                                          "cloth",    "membrane",    "softbody"};
+  const std::vector<std::string> expected{"harmonic", "damped",      "projectile", "bouncing-ball",
+                                          "kepler",   "stiff-decay", "rope",       "cloth",
+                                          "membrane", "softbody"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 
@@ -368,7 +368,8 @@ BOOST_AUTO_TEST_CASE(particle_error_is_the_largest_position_distance) {
 BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
   const std::string msg = input_error_of("pendulum", {});
   BOOST_TEST(msg ==
-             "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, kepler, "
+             "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, "
+             "bouncing-ball, kepler, "
              "stiff-decay, rope, cloth, membrane, softbody)");
 }
 

@@ -162,7 +162,7 @@ BOOST_AUTO_TEST_CASE(unknown_top_level_key_is_reported_at_the_key) {
                  "unknown key 'colour' in [[particle]] (known: position, velocity, mass, pinned)");
   BOOST_TEST(error_of("t_end = 1.0\n  colour = 3\n" + particle) ==
              at(2, 3) +
-                 "unknown key 'colour' (known: name, t_end, gravity, drag, builder, particle, "
+                 "unknown key 'colour' (known: name, t_end, gravity, drag, ground, builder, particle, "
                  "spring)");
 }
 

@@ -14,6 +14,23 @@ Index Scene::pinned_count() const {
 
 Index Scene::free_count() const { return static_cast<Index>(particles.size()) - pinned_count(); }
 
+namespace {
+std::string ground_defect(const Scene& scene) {
+  const GroundPlane& g = *scene.ground;
+  if (!std::isfinite(g.height)) return "ground: height must be finite";
+  if (g.contact == GroundPlane::Contact::bounce && !(g.restitution > 0 && g.restitution <= 1))
+    return "ground: restitution must be in (0, 1]";
+  for (std::size_t i = 0; i < scene.particles.size(); ++i) {
+    const Particle& p = scene.particles[i];
+    if (!p.pinned && !(p.position.z() > g.height)) {
+      return "particle " + std::to_string(i) + " starts at z = " + std::to_string(p.position.z()) +
+             ", not above the ground at z = " + std::to_string(g.height);
+    }
+  }
+  return {};
+}
+}  // namespace
+
 std::string scene_defect(const Scene& scene) {
   const auto n = static_cast<Index>(scene.particles.size());
   if (!scene.gravity.allFinite()) return "gravity is not finite";
@@ -46,6 +63,7 @@ std::string scene_defect(const Scene& scene) {
     }
   }
   if (scene.free_count() == 0) return "no free particle";
+  if (scene.ground) return ground_defect(scene);
   return {};
 }
 

@@ -121,6 +121,7 @@ class SceneReader {
   void read_builder(const PlannedBuilder& plan, Scene& scene) const;
   void read_particle(const toml::table& table, Scene& scene) const;
   void read_spring(const toml::table& table, Scene& scene) const;
+  void read_ground(const toml::node& node, Scene& scene) const;
 
   std::string source_;
   SceneLimits limits_;
@@ -383,6 +384,41 @@ void SceneReader::read_spring(const toml::table& table, Scene& scene) const {
   scene.springs.push_back(s);
 }
 
+void SceneReader::read_ground(const toml::node& node, Scene& scene) const {
+  const toml::table* table = node.as_table();
+  if (table == nullptr)
+    fail(node.source(), "'ground' must be a table ([ground]), not " + type_name(node.type()));
+  check_keys(*table, {"height", "contact", "restitution"}, " in [ground]");
+  GroundPlane g;
+  if (const toml::node* height = table->get("height")) g.height = number(*height, "height");
+  if (const toml::node* contact = table->get("contact")) {
+    const auto* text = contact->as_string();
+    if (text == nullptr || (text->get() != "bounce" && text->get() != "stop")) {
+      fail(contact->source(),
+           "'contact' must be \"bounce\" or \"stop\", got " +
+               (text ? quote_for_message(text->get()) : type_name(contact->type())));
+    }
+    g.contact = text->get() == "stop" ? GroundPlane::Contact::stop : GroundPlane::Contact::bounce;
+  }
+  if (const toml::node* restitution = table->get("restitution")) {
+    if (g.contact == GroundPlane::Contact::stop)
+      fail(restitution->source(), "'restitution' applies to contact = \"bounce\" only");
+    g.restitution = number(*restitution, "restitution");
+    if (!(g.restitution > 0 && g.restitution <= 1)) {
+      fail(restitution->source(),
+           "'restitution' must be in (0, 1], got " + setting_text(g.restitution));
+    }
+  }
+  for (std::size_t i = 0; i < scene.particles.size(); ++i) {
+    const Particle& p = scene.particles[i];
+    if (p.pinned || p.position.z() > g.height) continue;
+    fail(node.source(), "particle " + std::to_string(i) +
+                            " starts at z = " + setting_text(p.position.z()) +
+                            ", not above the ground at height " + setting_text(g.height));
+  }
+  scene.ground = g;
+}
+
 SceneFile SceneReader::read(std::string_view text) {
   if (text.size() > limits_.max_bytes) {
     fail_at(1, 1,
@@ -400,7 +436,8 @@ SceneFile SceneReader::read(std::string_view text) {
   } catch (const toml::parse_error& e) {
     fail(e.source(), one_line(e.description()));
   }
-  check_keys(root, {"name", "t_end", "gravity", "drag", "builder", "particle", "spring"}, "");
+  check_keys(root, {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring"},
+             "");
 
   SceneFile out;
   out.name = std::filesystem::path(source_).stem().string();
@@ -428,6 +465,7 @@ SceneFile SceneReader::read(std::string_view text) {
   for (const PlannedBuilder& plan : plan_builders(root)) read_builder(plan, scene);
   for (const toml::table* t : tables(root, "particle")) read_particle(*t, scene);
   for (const toml::table* t : tables(root, "spring")) read_spring(*t, scene);
+  if (const toml::node* ground = root.get("ground")) read_ground(*ground, scene);
 
   if (scene.free_count() == 0) {
     fail_at(1, 1,

@@ -9,6 +9,31 @@
 namespace ordo {
 namespace {
 
+/// @brief The ground plane's events: for each free particle j (state y = [x; v], 3 numbers per
+/// particle in each half), z_j - height falling through 0; a bounce reflects v_z by the
+/// restitution and puts the particle on the plane, a stop ends the run.
+std::shared_ptr<const Events> ground_events(const Scene& scene) {
+  const GroundPlane g = *scene.ground;
+  const bool bounce = g.contact == GroundPlane::Contact::bounce;
+  auto ev = std::make_shared<Events>();
+  for (std::size_t i = 0; i < scene.particles.size(); ++i) {
+    if (!scene.particles[i].pinned)
+      ev->specs.push_back({"ground " + std::to_string(i), -1, !bounce, bounce});
+  }
+  const auto free = static_cast<Index>(ev->specs.size());
+  ev->values = [free, height = g.height](Real, ConstVectorRef y, VectorRef out) {
+    for (Index j = 0; j < free; ++j) out[j] = y[3 * j + 2] - height;
+  };
+  if (bounce) {
+    ev->reset = [free, g](std::size_t j, Real, VectorRef y) {
+      const auto k = static_cast<Index>(j);
+      y[3 * k + 2] = g.height;
+      y[3 * free + 3 * k + 2] *= -g.restitution;
+    };
+  }
+  return ev;
+}
+
 Problem scene_problem(const std::string& name, const std::shared_ptr<const Scene>& scene,
                       Real t_end) {
   auto sys = std::make_shared<MassSpringSystem>(*scene, name);
@@ -19,6 +44,7 @@ Problem scene_problem(const std::string& name, const std::shared_ptr<const Scene
   p.t_end = t_end;
   p.measure = ErrorMeasure::particle_position;
   p.system = std::move(sys);
+  if (scene->ground) p.events = ground_events(*scene);
   p.rebuild = [name, scene, t_end] { return scene_problem(name, scene, t_end); };
   return p;
 }

@@ -9,6 +9,7 @@
 // keeps its position and zero velocity.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,11 +36,22 @@ struct Spring {
   Real damping = 0;  ///< damping coefficient c, >= 0
 };
 
+/// @brief A horizontal ground plane z = height: each free particle that falls through it is an
+/// event ("ground <particle index>"): it bounces (its z velocity becomes -restitution times
+/// itself and z the plane's height) or it stops the run (a terminal event).
+struct GroundPlane {
+  enum class Contact { bounce, stop };
+  Real height = 0;
+  Contact contact = Contact::bounce;
+  Real restitution = 1;  ///< bounce only: in (0, 1]
+};
+
 struct Scene {
   std::vector<Particle> particles;
   std::vector<Spring> springs;
   Vector3 gravity{0.0, 0.0, -9.81};
-  Real drag = 0;  ///< linear drag coefficient c_drag, >= 0
+  Real drag = 0;                      ///< linear drag coefficient c_drag, >= 0
+  std::optional<GroundPlane> ground;  ///< none by default
 
   Index pinned_count() const;
   Index free_count() const;
@@ -50,7 +62,8 @@ struct Scene {
 ///         "spring 3: particle index 12 out of range (12 particles)"
 /// Checked: finite values everywhere; mass > 0; spring ends in range and distinct; k, rest,
 /// damping >= 0; the ends of every spring apart in the initial positions (else the direction u
-/// is undefined); drag >= 0; at least one free particle.
+/// is undefined); drag >= 0; at least one free particle; with a ground plane, a finite height,
+/// a restitution in (0, 1] and every free particle starting above the plane.
 std::string scene_defect(const Scene& scene);
 
 }  // namespace ordo
