@@ -67,8 +67,15 @@ if(ORDO_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DSTATUS=0 -DCSV=robertson.csv "-DCSV_HEADER=^t,A,B,C$"
             -P ${ordo_check} -- ${installed_ordo} run --system ${plugin} --problem robertson
                --method cvode-bdf --rtol 1e-6 --out robertson.csv)
+  # The plugin's event: A = 0.8 at t = 16.42 (measured with cvode-bdf at rtol 1e-8; the
+  # regex pins the first four digits).
+  add_test(NAME package.plugin.run_events
+    COMMAND ${CMAKE_COMMAND} -DSTATUS=0 -DFILES=events.csv
+            "-DSTDOUT=A=0\\.8 \\(falling\\) at t = 16\\.42"
+            -P ${ordo_check} -- ${installed_ordo} run --system ${plugin} --problem robertson
+               --method cvode-bdf --rtol 1e-8 --events events.csv)
   set_tests_properties(package.plugin.converge package.plugin.bench package.plugin.problems
-                       package.plugin.run_columns PROPERTIES
+                       package.plugin.run_columns package.plugin.run_events PROPERTIES
                        FIXTURES_REQUIRED ordo_example_plugin LABELS package TIMEOUT 300
                        WORKING_DIRECTORY ${plugin_dir})
 endif()
@@ -108,10 +115,10 @@ if(ORDO_BUILD_APPS)
     "^ordo converge: --system: '[^']*' has no ordo plugin entry point \\(ordo_plugin_entry; define it with ORDO_PLUGIN from <ordo/problems/plugin.hpp>\\)\n$"
     converge --system $<TARGET_FILE:ordo_test_no_entry> --methods rk4 --dt0 1e-2)
   plugin_check(other_version
-    "^ordo bench: --system: '[^']*' was built against ordo 0.0.1-other \\(plugin ABI 1\\); this is ordo ${PROJECT_VERSION} \\(plugin ABI 1\\): rebuild it\n$"
+    "^ordo bench: --system: '[^']*' was built against ordo 0.0.1-other \\(plugin ABI 2\\); this is ordo ${PROJECT_VERSION} \\(plugin ABI 2\\): rebuild it\n$"
     bench --system $<TARGET_FILE:ordo_test_other_version> --methods rk4)
   plugin_check(other_abi
-    "^ordo stability: --system: '[^']*' was built against ordo ${PROJECT_VERSION} \\(plugin ABI 999\\); this is ordo ${PROJECT_VERSION} \\(plugin ABI 1\\): rebuild it\n$"
+    "^ordo stability: --system: '[^']*' was built against ordo ${PROJECT_VERSION} \\(plugin ABI 999\\); this is ordo ${PROJECT_VERSION} \\(plugin ABI 2\\): rebuild it\n$"
     stability --system $<TARGET_FILE:ordo_test_other_abi> --methods rk4)
   plugin_check(problems_no_entry_point "^ordo problems: --system: .* has no ordo plugin entry point"
     problems --system $<TARGET_FILE:ordo_test_no_entry>)

@@ -88,6 +88,11 @@ ordo::Problem make_robertson(const ordo::ResolvedParams& p) {
   problem.t_end = 40;
   problem.default_atol = ordo::Vector{{1e-8, 1e-14, 1e-6}};
   problem.component_names = {"A", "B", "C"};
+  // An event, reported by `ordo run`: the moment a fifth of A has reacted (A falling through 0.8).
+  ordo::Events fifth_reacted;
+  fifth_reacted.specs = {{"A=0.8", -1, false, false}};
+  fifth_reacted.values = [](Real, ConstVectorRef y, VectorRef g) { g[0] = y[0] - 0.8; };
+  problem.events = std::make_shared<const ordo::Events>(std::move(fifth_reacted));
   return problem;
 }
 

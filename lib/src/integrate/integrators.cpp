@@ -145,7 +145,8 @@ Real FixedStepIntegrator::do_step(Real t_stop) {
 IntegrationStats FixedStepIntegrator::stats() const {
   IntegrationStats s;
   s.steps = steps_;
-  s.rhs_evals = stepper_->rhs_evals() + dense_.evaluations();
+  s.rhs_evals = stepper_->rhs_evals();
+  s.dense_output_evals = dense_.evaluations();
   stepper_->linear_stats(s);  // Jacobians and linear solves of implicit methods
   s.wall_s = wall_s_;
   return s;
@@ -307,7 +308,8 @@ IntegrationStats StepDoublingIntegrator::stats() const {
   IntegrationStats s;
   s.steps = steps_;
   s.failed_steps = failed_;
-  s.rhs_evals = stepper_->rhs_evals() + extra_evals_ + dense_.evaluations();
+  s.rhs_evals = stepper_->rhs_evals() + extra_evals_;
+  s.dense_output_evals = dense_.evaluations();
   stepper_->linear_stats(s);
   s.wall_s = wall_s_;
   return s;

@@ -65,6 +65,13 @@ void check_problem(const Problem& p, const std::string& where) {
   if (p.measure == ErrorMeasure::particle_position && n % 6 != 0)
     fail_system(where + ": the particle-position error measure needs 6 numbers per particle");
   check_component_names(p.component_names, n, where);
+  if (p.events) {
+    try {
+      p.events->validate();
+    } catch (const std::invalid_argument& e) {
+      fail_system(where + ": " + e.what());
+    }
+  }
 }
 
 Problem build_checked(const std::shared_ptr<const PluginSystem>& system,

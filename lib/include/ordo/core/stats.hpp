@@ -14,6 +14,10 @@ struct IntegrationStats {
   std::int64_t steps = 0;         ///< accepted steps
   std::int64_t failed_steps = 0;  ///< rejected steps (error test and convergence failures)
   std::int64_t rhs_evals = 0;     ///< evaluations of f (f_E + f_I counted once per stage pair)
+  /// Evaluations of f made only for the dense output (the hand-written methods' Hermite
+  /// interpolant, in steps where it was used), not included in rhs_evals: the method's own work
+  /// does not change with output times.
+  std::int64_t dense_output_evals = 0;
   std::int64_t jac_evals = 0;     ///< Jacobian evaluations (analytic or difference quotient)
   std::int64_t lin_setups = 0;    ///< linear-solver setups (factorisations for direct solvers)
   std::int64_t lin_solves = 0;    ///< linear solves (Newton iterations)

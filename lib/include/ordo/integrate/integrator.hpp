@@ -36,7 +36,8 @@ namespace ordo {
 /// - Dense output: after a step, interpolate(t) gives y(t) anywhere in [step_start(), time()]
 ///   without changing the step sequence, with local error O(h^{q+1}), q = dense_output_order().
 ///   Hand-written methods use the cubic Hermite interpolant of the step's end values and
-///   derivatives (two evaluations of f per step in which it is used, counted in rhs_evals);
+///   derivatives (two evaluations of f per step in which it is used, the end one reused by the
+///   next step: IntegrationStats::dense_output_evals, apart from rhs_evals);
 ///   SUNDIALS methods their own interpolants (CVodeGetDky, ARKStepGetDky, ERKStepGetDky).
 class Integrator {
  public:

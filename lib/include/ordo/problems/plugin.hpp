@@ -57,7 +57,7 @@ class PluginRegistry {
 
 /// The plugin interface's version: raised whenever PluginSystem, PluginRegistry, Problem,
 /// ParamSpec or OdeSystem change in a way that an already built plugin would misread.
-inline constexpr std::uint32_t plugin_abi_version = 1;
+inline constexpr std::uint32_t plugin_abi_version = 2;  // 2: Problem::events
 
 }  // namespace ordo
 

@@ -58,7 +58,8 @@ class HermiteInterpolant {
     y = (1 - th) * y0 + th * y1 +
         (th * (th - 1)) * ((1 - 2 * th) * (y1 - y0) + ((th - 1) * h) * f0_ + (th * h) * f1_);
   }
-  /// Evaluations of f made for the interpolant since the integrator's init().
+  /// Evaluations of f made for the interpolant since the integrator's init()
+  /// (IntegrationStats::dense_output_evals).
   std::int64_t evaluations() const { return evaluations_; }
   void reset_count() { evaluations_ = 0; }
 
