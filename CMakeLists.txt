@@ -72,6 +72,18 @@ endif()
 if(ORDO_BUILD_APPS OR ORDO_BUILD_TESTS OR ORDO_BUILD_VALIDATION)
   find_package(Boost 1.74 CONFIG REQUIRED COMPONENTS unit_test_framework program_options)
 endif()
+# VTK is optional: with it, `ordo run --vtk DIR` writes ParaView series (libvtk9-dev); without
+# it the flag is refused and its tests are skipped.
+set(ordo_vtk OFF)
+if(ORDO_BUILD_APPS OR ORDO_BUILD_TESTS)
+  find_package(VTK QUIET COMPONENTS CommonCore CommonDataModel CommonMisc IOXML)
+  if(VTK_FOUND)
+    set(ordo_vtk ON)
+  else()
+    message(STATUS "ordo: VTK not found: `ordo run --vtk` is refused, its tests are skipped "
+                   "(install libvtk9-dev)")
+  endif()
+endif()
 if(ORDO_BUILD_TESTS OR ORDO_BUILD_VALIDATION)
   enable_testing()
   include(OrdoTest)
@@ -89,4 +101,4 @@ endif()
 message(STATUS "ordo ${PROJECT_VERSION}: SUNDIALS ${SUNDIALS_VERSION}, Eigen ${Eigen3_VERSION}, "
                "KLU ${KLU_VERSION}, tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} "
                "validation=${ORDO_BUILD_VALIDATION} "
-               "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} sanitize=${ORDO_SANITIZE} tsan=${ORDO_TSAN}")
+               "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} vtk=${ordo_vtk} sanitize=${ORDO_SANITIZE} tsan=${ORDO_TSAN}")

@@ -41,7 +41,7 @@ step() {
 
 packages=(build-essential cmake libeigen3-dev libsundials-dev libsuitesparse-dev
           libboost-test-dev libboost-program-options-dev libtomlplusplus-dev nlohmann-json3-dev
-          libbenchmark-dev python3-matplotlib)
+          libbenchmark-dev python3-matplotlib libvtk9-dev)
 [ "$mode" = fuzz ] && packages+=(clang)
 
 missing=()

@@ -19,6 +19,11 @@ add_executable(ordo_cli
   cmd_methods.cpp
   cmd_problems.cpp
   cmd_run.cpp
+  scene_frame.cpp
+  scene_outputs.cpp
+  scene_snapshot.cpp
+  series_folder.cpp
+  vtk_series.cpp
   cmd_converge.cpp
   cmd_stability.cpp
   cmd_bench.cpp)
@@ -33,23 +38,28 @@ file(READ ${ordo_plot_script} ORDO_PLOT_CONVERGENCE_PY)
 configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_plot_script})
 target_sources(ordo_cli PRIVATE converge_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
-# `ordo bench`: its plotting script compiled in the same way, and the compile flags it reports.
-set(ordo_wp_script ${PROJECT_SOURCE_DIR}/validation/scripts/plot_work_precision.py)
-file(READ ${ordo_wp_script} ORDO_PLOT_WP_PY)
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plot_wp_script.cpp CONTENT
-  "#include \"converge_io.hpp\"\nnamespace ordo::cli {\nconst char* const \
-plot_work_precision_script = R\"ORDO_PY(@ORDO_PLOT_WP_PY@)ORDO_PY\";\n}\n" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_wp_script})
-# `ordo stability --plot`: the same for its script.
-set(ordo_stab_script ${PROJECT_SOURCE_DIR}/validation/scripts/plot_stability.py)
-file(READ ${ordo_stab_script} ORDO_PLOT_STAB_PY)
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plot_stab_script.cpp CONTENT
-  "#include \"converge_io.hpp\"\nnamespace ordo::cli {\nconst char* const \
-plot_stability_script = R\"ORDO_PY(@ORDO_PLOT_STAB_PY@)ORDO_PY\";\n}\n" @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_stab_script})
-target_sources(ordo_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/plot_stab_script.cpp)
+# ordo_compile_in_script(<script> <header> <symbol>): validation/scripts/<script> as the string
+# `const char* const ordo::cli::<symbol>` declared in <header>, compiled into the tool the same way.
+function(ordo_compile_in_script script header symbol)
+  set(path ${PROJECT_SOURCE_DIR}/validation/scripts/${script})
+  file(READ ${path} ORDO_SCRIPT_TEXT)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp CONTENT
+    "#include \"${header}\"\nnamespace ordo::cli {\nconst char* const \
+${symbol} = R\"ORDO_PY(@ORDO_SCRIPT_TEXT@)ORDO_PY\";\n}\n" @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
+  target_sources(ordo_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)
+endfunction()
+ordo_compile_in_script(plot_work_precision.py converge_io.hpp plot_work_precision_script)  # bench
+ordo_compile_in_script(plot_stability.py converge_io.hpp plot_stability_script)  # stability --plot
+ordo_compile_in_script(plot_scene.py scene_snapshot.hpp plot_scene_script)  # run --snapshot
+# `ordo run --vtk`: VTK's headers and libraries for vtk_series.cpp only, when found.
+if(ordo_vtk)
+  target_link_libraries(ordo_cli PRIVATE
+    VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
+  set_property(SOURCE vtk_series.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_VTK)
+endif()
+# `ordo bench` reports the compile flags.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" ordo_bt)
-target_sources(ordo_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/plot_wp_script.cpp)
 set_property(SOURCE cmd_bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   ORDO_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ordo_bt}}")
 target_include_directories(ordo_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -197,10 +207,43 @@ ordo_cli_check(atol_per_component_json STATUS 0 STDOUT "\"diverged\": false"
   ARGS run --problem harmonic --method cvode-bdf --atol 1e-8,1e-6 --nvector serial --format json)
 ordo_cli_check(every_zero STATUS 2 ${bad} STDERR "^ordo run: --every: must be >= 1 \\(got 0\\)\n$"
   ARGS ${ok_run} --every 0)
-ordo_cli_check(every_without_out STATUS 2 STDERR "^ordo run: --every: only with --out"
+ordo_cli_check(every_without_out STATUS 2 STDERR "^ordo run: --every: only with --out or --vtk"
   ARGS run --problem harmonic --method rk4 --dt 1e-2 --every 2)
 ordo_cli_check(max_steps_zero STATUS 2 ${bad} STDERR "^ordo run: --max-steps: must be >= 1"
   ARGS ${ok_run} --max-steps 0)
+# The scene outputs (--vtk, --snapshot; docs/cli.md "Scene outputs"): refused for a problem that
+# is not a scene and for bad times, before any work; written for a scene. The series itself is
+# read back with VTK's readers by tests/apps/test_vtk_series.cpp.
+set(cloth_run run --problem cloth --param N=4 --method rk4 --dt 1e-2 --t-end 0.05)
+ordo_cli_check(snapshot_not_a_scene STATUS 2 NO_FILES not_a_scene.png
+  STDERR "^ordo run: --snapshot: problem 'harmonic' is not a mass-point scene"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2 --snapshot not_a_scene.png)
+ordo_cli_check(snapshot_times_outside STATUS 2 NO_FILES outside.png
+  STDERR "^ordo run: --snapshot-times: time 0.06 is outside the run \\[0, 0.05\\]\n$"
+  ARGS ${cloth_run} --snapshot outside.png --snapshot-times 0,0.06)
+ordo_cli_check(snapshot_times_alone STATUS 2 STDERR "^ordo run: --snapshot-times: only with --snapshot"
+  ARGS ${cloth_run} --snapshot-times 0,0.05)
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE ordo_no_mpl
+  OUTPUT_QUIET ERROR_QUIET)
+if(ordo_no_mpl EQUAL 0)
+  ordo_cli_check(snapshot_png STATUS 0 FILES snapshot.png ARGS ${cloth_run} --snapshot snapshot.png)
+endif()
+if(ordo_vtk)
+  ordo_cli_check(vtk_not_a_scene STATUS 2 NO_FILES not_a_scene
+    STDERR "^ordo run: --vtk: problem 'harmonic' is not a mass-point scene"
+    ARGS run --problem harmonic --method rk4 --dt 1e-2 --vtk not_a_scene)
+  ordo_cli_check(vtk_series STATUS 0 FILES vtk_cloth/vtk_cloth.pvd,vtk_cloth/vtk_cloth_000005.vtp
+    NO_FILES vtk_cloth/vtk_cloth_000006.vtp ARGS ${cloth_run} --vtk vtk_cloth)
+  file(MAKE_DIRECTORY ${ordo_cli_work_dir}/vtk_foreign)
+  file(TOUCH ${ordo_cli_work_dir}/vtk_foreign/notes.txt)
+  ordo_cli_check(vtk_foreign_file STATUS 2 NO_FILES vtk_foreign/vtk_foreign.pvd
+    STDERR "^ordo run: --vtk: 'vtk_foreign' holds 'notes.txt', which is not part of a series"
+    ARGS ${cloth_run} --vtk vtk_foreign)
+else()
+  ordo_cli_check(vtk_without_vtk STATUS 2
+    STDERR "^ordo run: --vtk: ordo was built without VTK \\(install libvtk9-dev\\)\n$"
+    ARGS ${cloth_run} --vtk vtk_cloth)
+endif()
 ordo_cli_check(format_unknown STATUS 2 ${bad}
   STDERR "^ordo run: --format: must be table or json \\(got xml\\)\n$" ARGS ${ok_run} --format xml)
 ordo_cli_check(t_end_before_t0 STATUS 2 ${bad} STDERR "^ordo run: --t-end: must be > t0 = 0 \\(got -1\\)"

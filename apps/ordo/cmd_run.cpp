@@ -17,6 +17,7 @@
 #include "ordo/methods/registry.hpp"
 #include "problem_options.hpp"
 #include "run_summary.hpp"
+#include "scene_outputs.hpp"
 #include "trajectory_csv.hpp"
 
 namespace po = boost::program_options;
@@ -35,6 +36,7 @@ struct RunRequest {
   std::string t_end_text;
   std::optional<std::string> out;  ///< --out's path, when given
   std::int64_t every = 1;
+  SceneOutputFlags scene_outputs;  ///< --vtk, --snapshot, --snapshot-times
   Format format = Format::table;
 };
 
@@ -65,10 +67,11 @@ po::options_description run_options_description() {
       ("out", po::value<std::string>()->value_name("FILE.csv"),                         //
        "write the trajectory to FILE.csv, its metadata to FILE.csv.json")               //
       ("every", po::value<std::string>()->value_name("K"),                              //
-       "with --out: every K-th accepted step (default 1), plus first and last")         //
+       "with --out/--vtk: every K-th accepted step (default 1), plus first and last")   //
       ("format", po::value<std::string>()->value_name("table|json")->default_value("table"),
        "summary format")  //
       ("help", "print this help");
+  add_scene_output_options(options);
   add_method_options(options);
   return options;
 }
@@ -138,8 +141,9 @@ RunRequest read_request(const po::variables_map& vm) {
   if (const auto out = option_value(vm, "out")) {  // the path is checked by OutputPlan
     r.out = *out;
   }
+  r.scene_outputs = read_scene_output_flags(vm);
   if (const auto every = option_value(vm, "every")) {
-    if (!r.out) throw InputError("--every: only with --out");
+    if (!r.out && !r.scene_outputs.vtk) throw InputError("--every: only with --out or --vtk");
     r.every = parse_integer("--every", *every);
     if (r.every < 1) reject("--every", "must be >= 1", *every);
   }
@@ -157,18 +161,20 @@ void check_against_problem(const RunRequest& r, const Problem& problem) {
 }
 
 /// Checks for an interrupt after every step (throws ordo::Interrupted), and forwards to the CSV
-/// writer if there is one.
+/// writer and the scene outputs if there are any.
 class RunObserver final : public Observer {
  public:
-  explicit RunObserver(TrajectoryCsv* csv) : csv_(csv) {}
+  RunObserver(TrajectoryCsv* csv, SceneOutputs* scene) : csv_(csv), scene_(scene) {}
   bool observe(std::int64_t step, Real t, const Vector& y) override {
     throw_if_interrupted();
     if (csv_) csv_->observe(step, t, y);
+    if (scene_) scene_->observe(step, t, y);
     return true;
   }
 
  private:
   TrajectoryCsv* csv_;
+  SceneOutputs* scene_;
 };
 
 std::string utc_now() {
@@ -235,7 +241,8 @@ int cmd_run(const Invocation& invocation) {
                "           [--t-end T] [--max-steps N]\n"
                "           [--linsol L] [--ordering amd|colamd] [--table NAME] [--max-order K]\n"
                "           [--newton-tol TOL] [--newton-max-iterations N] ...\n"
-               "           [--out FILE.csv [--every K]] [--format table|json]",
+               "           [--out FILE.csv] [--vtk DIR] [--every K] [--format table|json]\n"
+               "           [--snapshot FILE.png [--snapshot-times T1,T2,...]]",
                "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
                "the work counters, the final error where the problem has an exact solution,\n"
                "and the energy drift E(t_end) - E(t0) where the system has an energy.",
@@ -253,6 +260,7 @@ int cmd_run(const Invocation& invocation) {
     csv_target = plan.add_output("--out", *request.out);
     meta_target = sidecar_target(plan, *csv_target);  // none for a device such as /dev/null
   }
+  SceneOutputPlan scene_plan = plan_scene_outputs(request.scene_outputs, plan);
 
   // 2. The problem and the integrator (the library validates parameters and options).
   Problem problem = build_problem(request.problem);
@@ -262,6 +270,9 @@ int cmd_run(const Invocation& invocation) {
     request.options.validate();
   }
   if (request.t_end) problem.t_end = *request.t_end;
+  std::optional<SceneOutputs> scene_outputs;  // refuses a problem that is not a scene
+  if (request.scene_outputs.any())
+    scene_outputs.emplace(std::move(scene_plan), problem, request.every);
   const std::unique_ptr<Integrator> integrator = make_integrator(info.name, request.options);
 
   // 3. Output files, written under temporary names until the run is over.
@@ -274,7 +285,8 @@ int cmd_run(const Invocation& invocation) {
   }
 
   // 4. The run.
-  RunObserver observer(csv ? &*csv : nullptr);  // an interrupt unwinds: no file is committed
+  // An interrupt unwinds: no file is committed.
+  RunObserver observer(csv ? &*csv : nullptr, scene_outputs ? &*scene_outputs : nullptr);
   integrator->init(*problem.system, problem.t0, problem.y0);
   const RunResult result = run_to(*integrator, problem.t_end, &observer, request.run_options);
 
@@ -299,6 +311,7 @@ int cmd_run(const Invocation& invocation) {
   }
 
   // 6. Commit the files, then report.
+  if (scene_outputs) scene_outputs->finish();
   if (csv) {
     csv->finish();
     const std::string meta =

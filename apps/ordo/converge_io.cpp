@@ -203,7 +203,7 @@ std::string format_trace(const std::vector<TraceRecord>& trace) {
   return out;
 }
 
-std::string find_plot_python() {
+std::string find_plot_python(const std::string& flag) {
   std::vector<std::string> candidates;  // $ORDO_PYTHON, when set, is the only one tried
   if (const char* env = std::getenv("ORDO_PYTHON"); env && *env)
     candidates.emplace_back(env);
@@ -214,8 +214,8 @@ std::string find_plot_python() {
     tried += (tried.empty() ? "" : ", ") + c;
     if (run_child({c, "-c", "import matplotlib"}).exited_ok) return c;
   }
-  throw std::runtime_error("--plot: no Python interpreter that imports matplotlib (tried " + tried +
-                           "); install python3-matplotlib or set ORDO_PYTHON");
+  throw std::runtime_error(flag + ": no Python interpreter that imports matplotlib (tried " +
+                           tried + "); install python3-matplotlib or set ORDO_PYTHON");
 }
 
 void draw_plot(const nlohmann::json& study, const OutputTarget& target, const std::string& python,

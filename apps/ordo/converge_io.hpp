@@ -64,8 +64,8 @@ extern const char* const plot_stability_script;
 /// @brief An interpreter that imports matplotlib: $ORDO_PYTHON if set (and then only it), else
 /// /usr/bin/python3 or python3 on PATH, the first that does. Called before the study, so a missing
 /// matplotlib is reported before any work.
-/// @throws std::runtime_error "--plot: no Python interpreter ... (tried ...)" when none does.
-std::string find_plot_python();
+/// @throws std::runtime_error "<flag>: no Python interpreter ... (tried ...)" when none does.
+std::string find_plot_python(const std::string& flag = "--plot");
 
 /// @brief Draws the plot of a study's JSON to target (checked by OutputPlan::add_output with
 /// plot_extensions) with python and script: into a temporary file next to it, renamed when the

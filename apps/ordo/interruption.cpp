@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -83,7 +84,10 @@ std::vector<pid_t> children() {
 [[noreturn]] void force_exit() {
   {
     std::lock_guard lock(registry_mutex);  // no rename can commit a file from now on
-    for (const auto& path : registry) std::remove(path.c_str());
+    for (const auto& path : registry) {    // a file, or a temporary folder with its files (--vtk)
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
     for (const pid_t pid : children()) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, nullptr, 0);

@@ -22,7 +22,8 @@ int interrupt_signal() noexcept;
 /// first (the command unwinding or the watchdog).
 void report_interrupt() noexcept;
 
-/// @brief Registers a temporary file for removal by the watchdog.
+/// @brief Registers a temporary file, or a temporary folder (removed with its contents), for
+/// removal by the watchdog.
 void register_temporary(const std::string& path);
 /// @brief Forgets a temporary file (removed or renamed by its owner).
 void unregister_temporary(const std::string& path) noexcept;

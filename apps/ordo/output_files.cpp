@@ -117,6 +117,16 @@ void OutputPlan::add_input(const std::string& flag, const std::string& path) {
   inputs_.push_back(identify(flag, path));
 }
 
+void OutputPlan::record_output(const std::string& flag, const std::string& path) {
+  const Named named = identify(flag, path);
+  for (const Named& in : inputs_)
+    if (same(named, in)) bad_output(flag, path, "is the input file of " + in.flag);
+  for (const Named& out : outputs_)
+    if (same(named, out) && !(named.device && out.device))
+      bad_output(flag, path, "is also the output of " + out.flag + " ('" + out.path + "')");
+  outputs_.push_back(named);
+}
+
 OutputTarget OutputPlan::add_output(const std::string& flag, const std::string& path,
                                     const std::vector<std::string_view>& extensions) {
   if (path.empty()) throw InputError(flag + ": must name a file (got an empty value)");
@@ -152,13 +162,30 @@ OutputTarget OutputPlan::add_output(const std::string& flag, const std::string& 
   } else {
     bad_output(flag, path, "cannot be written: " + std::string(std::strerror(errno)));
   }
-  const Named named = identify(flag, path);
-  for (const Named& in : inputs_)
-    if (same(named, in)) bad_output(flag, path, "is the input file of " + in.flag);
-  for (const Named& out : outputs_)
-    if (same(named, out) && !(named.device && out.device))
-      bad_output(flag, path, "is also the output of " + out.flag + " ('" + out.path + "')");
-  outputs_.push_back(named);
+  record_output(flag, path);
+  return target;
+}
+
+OutputTarget OutputPlan::add_output_folder(const std::string& flag, const std::string& path) {
+  if (path.empty()) throw InputError(flag + ": must name a folder (got an empty value)");
+  fs::path folder = normalised(path);
+  if (!folder.has_filename() && folder.has_parent_path()) folder = folder.parent_path();  // "d/"
+  OutputTarget target{flag, path, folder.string(), false, new_file_mode()};
+  fs::path given = path;  // for the messages, as the user wrote it
+  if (!given.has_filename() && given.has_parent_path()) given = given.parent_path();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode))
+      bad_output(
+          flag, path,
+          std::string(S_ISREG(st.st_mode) ? "is a file" : kind_of(st.st_mode)) + "; give a folder");
+    check_folder(flag, path, given / "probe");  // a file is created in the folder itself
+  } else if (errno == ENOENT) {
+    check_folder(flag, path, given);
+  } else {
+    bad_output(flag, path, "cannot be written: " + std::string(std::strerror(errno)));
+  }
+  record_output(flag, path);
   return target;
 }
 

@@ -42,6 +42,11 @@ class OutputPlan {
   void add_input(const std::string& flag, const std::string& path);
   OutputTarget add_output(const std::string& flag, const std::string& path,
                           const std::vector<std::string_view>& extensions = {});
+  /// @brief An output folder (--vtk DIR): an existing path must be a folder we can create files
+  /// in; a new one needs an existing, writable parent (the command creates it). It may name
+  /// neither an input nor an earlier output; what it may hold is the command's rule. The
+  /// target's write_path is the normalised absolute path. @throws InputError naming flag.
+  OutputTarget add_output_folder(const std::string& flag, const std::string& path);
 
  private:
   struct Named {
@@ -52,6 +57,9 @@ class OutputPlan {
   };
   static Named identify(const std::string& flag, const std::string& path);
   static bool same(const Named& a, const Named& b);
+  /// Rejects path when it names an input or an earlier output (two devices may match), then
+  /// records it as an output.
+  void record_output(const std::string& flag, const std::string& path);
   std::vector<Named> inputs_, outputs_;
 };
 
