@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@
 #include "problem_options.hpp"
 #include "run_output.hpp"
 #include "run_summary.hpp"
+#include "scene_outputs.hpp"
 #include "trajectory_csv.hpp"
 
 namespace po = boost::program_options;
@@ -40,6 +42,7 @@ struct RunRequest {
   std::optional<std::string> events;  ///< --events' path, when given
   OutputTimesRequest times;
   std::int64_t every = 1;
+  SceneOutputFlags scene_outputs;  ///< --vtk, --snapshot, --snapshot-times
   Format format = Format::table;
 };
 
@@ -55,32 +58,34 @@ po::options_description run_options_description() {
       "budget of accepted + failed steps (default " + std::to_string(defaults.max_steps) + ")";
   po::options_description options("Options", 100);
   add_problem_options(options);
-  options.add_options()                                                                      //
-      ("method", po::value<std::string>()->value_name("NAME"),                               //
-       "method from the registry (see `ordo methods`)")                                      //
-      ("dt", po::value<std::string>()->value_name("H"),                                      //
-       "fixed step size (fixed-step methods: required; adaptive: rejected)")                 //
-      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())                 //
-      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())                 //
-      ("atol-file", po::value<std::string>()->value_name("FILE"),                            //
-       "one absolute tolerance per component, from FILE (blank- or line-separated)")         //
-      ("t-end", po::value<std::string>()->value_name("T"),                                   //
-       "end time (default: the problem's)")                                                  //
-      ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())       //
-      ("out", po::value<std::string>()->value_name("FILE.csv"),                              //
-       "write the trajectory to FILE.csv, its metadata to FILE.csv.json")                    //
-      ("times", po::value<std::string>()->value_name("T0:T1:N|T1,T2,..|steps"),              //
-       "output times, from the dense output without changing the steps (default with "       //
-       "--out: 501 equally spaced times over the run; steps: every accepted step)")          //
-      ("times-file", po::value<std::string>()->value_name("FILE"),                           //
-       "output times read from FILE (blank-, comma- or line-separated, increasing)")         //
-      ("every", po::value<std::string>()->value_name("K"),                                   //
-       "with --out: every K-th accepted step (implies --times steps), plus first and last")  //
-      ("events", po::value<std::string>()->value_name("FILE.csv"),                           //
-       "write the events found (time, index, name, direction, state) to FILE.csv")           //
+  options.add_options()                                                                       //
+      ("method", po::value<std::string>()->value_name("NAME"),                                //
+       "method from the registry (see `ordo methods`)")                                       //
+      ("dt", po::value<std::string>()->value_name("H"),                                       //
+       "fixed step size (fixed-step methods: required; adaptive: rejected)")                  //
+      ("rtol", po::value<std::string>()->value_name("R"), rtol_help.c_str())                  //
+      ("atol", po::value<std::string>()->value_name("A"), atol_help.c_str())                  //
+      ("atol-file", po::value<std::string>()->value_name("FILE"),                             //
+       "one absolute tolerance per component, from FILE (blank- or line-separated)")          //
+      ("t-end", po::value<std::string>()->value_name("T"),                                    //
+       "end time (default: the problem's)")                                                   //
+      ("max-steps", po::value<std::string>()->value_name("N"), max_steps_help.c_str())        //
+      ("out", po::value<std::string>()->value_name("FILE.csv"),                               //
+       "write the trajectory to FILE.csv, its metadata to FILE.csv.json")                     //
+      ("times", po::value<std::string>()->value_name("T0:T1:N|T1,T2,..|steps"),               //
+       "output times, from the dense output without changing the steps (default with "        //
+       "--out: 501 equally spaced times over the run; steps: every accepted step)")           //
+      ("times-file", po::value<std::string>()->value_name("FILE"),                            //
+       "output times read from FILE (blank-, comma- or line-separated, increasing)")          //
+      ("every", po::value<std::string>()->value_name("K"),                                    //
+       "with --out/--vtk: every K-th accepted step (implies --times steps), plus first and "  //
+       "last")                                                                                //
+      ("events", po::value<std::string>()->value_name("FILE.csv"),                            //
+       "write the events found (time, index, name, direction, state) to FILE.csv")            //
       ("format", po::value<std::string>()->value_name("table|json")->default_value("table"),
        "summary format")  //
       ("help", "print this help");
+  add_scene_output_options(options);
   add_method_options(options);
   return options;
 }
@@ -151,8 +156,9 @@ RunRequest read_request(const po::variables_map& vm) {
     r.out = *out;
   }
   r.times = read_output_times(vm);
+  r.scene_outputs = read_scene_output_flags(vm);
   if (const auto every = option_value(vm, "every")) {
-    if (!r.out) throw InputError("--every: only with --out");
+    if (!r.out && !r.scene_outputs.vtk) throw InputError("--every: only with --out or --vtk");
     r.every = parse_integer("--every", *every);
     if (r.every < 1) reject("--every", "must be >= 1", *every);
     if (!r.times.every_step && (option_value(vm, "times") || option_value(vm, "times-file")))
@@ -184,20 +190,38 @@ std::int64_t expected_rows(const RunRequest& r, const Problem& problem) {
   return static_cast<std::int64_t>(std::min(steps, 9e18) / static_cast<double>(r.every)) + 2;
 }
 
-/// Checks for an interrupt after every step (throws ordo::Interrupted), and forwards to the CSV
-/// writer if there is one.
+/// Checks for an interrupt at every observed state (throws ordo::Interrupted), and forwards to
+/// the CSV writer and the scene outputs if there are any: the files see the file times (all
+/// states when there are none: every step), the snapshot every state (its times among them).
 class RunObserver final : public Observer {
  public:
-  explicit RunObserver(TrajectoryCsv* csv) : csv_(csv) {}
+  RunObserver(TrajectoryCsv* csv, SceneOutputs* scene, const std::vector<Real>& file_times)
+      : csv_(csv), scene_(scene), file_times_(file_times) {}
   bool observe(std::int64_t step, Real t, const Vector& y) override {
     throw_if_interrupted();
-    if (csv_) csv_->observe(step, t, y);
+    bool to_files = file_times_.empty();
+    if (!to_files && next_ < file_times_.size() && file_times_[next_] == t) {
+      to_files = true;
+      ++next_;
+    }
+    if (csv_ && to_files) csv_->observe(step, t, y);
+    if (scene_) scene_->observe(step, t, y, to_files);
     return true;
   }
 
  private:
   TrajectoryCsv* csv_;
+  SceneOutputs* scene_;
+  const std::vector<Real>& file_times_;
+  std::size_t next_ = 0;
 };
+
+/// The union of two increasing lists of times, increasing.
+std::vector<Real> merged_times(const std::vector<Real>& a, const std::vector<Real>& b) {
+  std::vector<Real> all;
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(all));
+  return all;
+}
 
 std::string utc_now() {
   const std::time_t now = std::time(nullptr);
@@ -259,18 +283,22 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
 int cmd_run(const Invocation& invocation) {
   const po::options_description options = run_options_description();
   if (wants_help(invocation.args)) {
-    print_help(std::cout,
-               "ordo run (--problem NAME [--param k=v ...] | --scene FILE | --system LIB.so ...) "
-               "--method M\n"
-               "           (--dt H | [--rtol R] [--atol A|A1,A2,...|--atol-file FILE])\n"
-               "           [--t-end T] [--max-steps N]\n"
-               "           [--linsol L] [--ordering amd|colamd] [--table NAME] [--max-order K]\n"
-               "           [--newton-tol TOL] [--newton-max-iterations N] ...\n"
-               "           [--out FILE.csv [--every K]] [--format table|json]",
-               "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
-               "the work counters, the final error where the problem has an exact solution,\n"
-               "and the energy drift E(t_end) - E(t0) where the system has an energy.",
-               options, help_epilogue());
+    print_help(
+        std::cout,
+        "ordo run (--problem NAME [--param k=v ...] | --scene FILE | --system LIB.so ...) "
+        "--method M\n"
+        "           (--dt H | [--rtol R] [--atol A|A1,A2,...|--atol-file FILE])\n"
+        "           [--t-end T] [--max-steps N]\n"
+        "           [--linsol L] [--ordering amd|colamd] [--table NAME] [--max-order K]\n"
+        "           [--newton-tol TOL] [--newton-max-iterations N] ...\n"
+        "           [--out FILE.csv] [--vtk DIR] [--times T0:T1:N|T1,T2,..|steps |\n"
+        "            --times-file FILE] [--every K] [--events FILE.csv]\n"
+        "           [--snapshot FILE.png [--snapshot-times T1,T2,...]] [--format table|json]",
+        "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
+        "the work counters, the final error where the problem has an exact solution,\n"
+        "the energy drift E(t_end) - E(t0) where the system has an energy, and the\n"
+        "events the problem declares (docs/output_and_events.md).",
+        options, help_epilogue());
     return exit_ok;
   }
 
@@ -285,6 +313,7 @@ int cmd_run(const Invocation& invocation) {
     meta_target = sidecar_target(plan, *csv_target);  // none for a device such as /dev/null
   }
   if (request.events) events_target = plan.add_output("--events", *request.events);
+  SceneOutputPlan scene_plan = plan_scene_outputs(request.scene_outputs, plan);
 
   // 2. The problem and the integrator (the library validates parameters and options).
   Problem problem = build_problem(request.problem);
@@ -294,9 +323,18 @@ int cmd_run(const Invocation& invocation) {
     request.options.validate();
   }
   if (request.t_end) problem.t_end = *request.t_end;
-  if (request.out || request.times.from || !request.times.listed.empty())
+  std::optional<SceneOutputs> scene_outputs;  // refuses a problem that is not a scene
+  if (request.scene_outputs.any())
+    scene_outputs.emplace(std::move(scene_plan), problem, request.every);
+  const bool writes_trajectory = request.out || request.scene_outputs.vtk;
+  if (writes_trajectory || request.times.from || !request.times.listed.empty())
     request.run_options.output_times =
         resolve_output_times(request.times, problem.t0, problem.t_end);
+  // The snapshot's times join the run's output times; only the requested ones reach the files.
+  std::vector<Real> file_times = request.run_options.output_times;
+  if (scene_outputs)
+    request.run_options.output_times =
+        merged_times(request.run_options.output_times, scene_outputs->snapshot_times());
   request.run_options.events = problem.events.get();
   const std::unique_ptr<Integrator> integrator = make_integrator(info.name, request.options);
   if (request.out) {
@@ -315,7 +353,9 @@ int cmd_run(const Invocation& invocation) {
   }
 
   // 4. The run.
-  RunObserver observer(csv ? &*csv : nullptr);  // an interrupt unwinds: no file is committed
+  // An interrupt unwinds: no file is committed.
+  RunObserver observer(csv ? &*csv : nullptr, scene_outputs ? &*scene_outputs : nullptr,
+                       file_times);
   integrator->init(*problem.system, problem.t0, problem.y0);
   const RunResult result = run_to(*integrator, problem.t_end, &observer, request.run_options);
 
@@ -345,6 +385,7 @@ int cmd_run(const Invocation& invocation) {
     write_events_csv(events_file.get(), result.events, problem, state_columns(problem));
     events_file.commit();
   }
+  if (scene_outputs) scene_outputs->finish();
   if (csv) {
     csv->finish();
     const std::string meta =
