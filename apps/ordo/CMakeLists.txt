@@ -152,6 +152,31 @@ ordo_cli_check(run_out_particle_columns STATUS 0 CSV particles.csv
   ARGS run --problem membrane --param N=4 --method cvode-bdf --linsol klu --t-end 0.05
        --out particles.csv)
 
+# Invariants beyond the energy: a free scene's momenta in run's summary; the drifts and where the
+# output times came from in converge; a drift as bench's accuracy axis, refused when absent.
+ordo_cli_check(run_scene_invariants STATUS 0
+  JSON_KEYS ${summary_keys},momentum_drift,angular_momentum_drift
+  STDOUT "\"momentum_drift\": [0-9.]+e-1[4-6]"
+  ARGS run --scene apps/ordo/samples/free_spinner.toml --method verlet --dt 1e-3 --format json)
+ordo_cli_check(converge_output_at STATUS 0
+  STDOUT "^method,expected_order,observed_order,constant,verdict,output_source,.*,energy_drift_max,angular_momentum_drift_max,excluded\nrk4,[^\n]*,step-ends,.*\ncvode-bdf,[^\n]*,interpolation,"
+  ARGS converge --problem kepler --methods rk4,cvode-bdf --dt0 1e-2 --levels 2 --format csv)
+ordo_cli_check(converge_output_at_bad STATUS 2
+  STDERR "^ordo converge: --output-at: must be interpolate or stop \\(got end\\)\n$"
+  ARGS converge --problem kepler --methods cvode-bdf --output-at end)
+ordo_cli_check(converge_output_at_fixed_only STATUS 2
+  STDERR "^ordo converge: --output-at: no adaptive method in --methods"
+  ARGS converge --problem kepler --methods rk4 --dt0 1e-2 --output-at stop)
+ordo_cli_check(bench_accuracy_energy STATUS 0 STDOUT "\"accuracy\": \"energy\""
+  ARGS bench --problem kepler --methods verlet,rk4 --dts 1e-2,5e-3 --repeat 1 --warmup 0
+       --accuracy energy --format json)
+ordo_cli_check(bench_accuracy_missing_invariant STATUS 2
+  STDERR "^ordo bench: --accuracy: invariant:momentum: kepler has no invariant 'momentum' \\(it has angular_momentum\\)\n$"
+  ARGS bench --problem kepler --methods rk4 --dts 1e-2,5e-3 --accuracy invariant:momentum)
+ordo_cli_check(bench_accuracy_bad STATUS 2
+  STDERR "^ordo bench: --accuracy: must be error, energy or invariant:NAME \\(got drift\\)\n$"
+  ARGS bench --problem kepler --methods rk4 --dts 1e-2,5e-3 --accuracy drift)
+
 # Status 2: bad input, one line naming the flag, nothing written.
 set(bad NO_FILES bad.csv,bad.csv.json,bad.csv.tmp,bad.csv.json.tmp)
 set(ok_run run --problem harmonic --method rk4 --dt 1e-2 --out bad.csv)

@@ -78,6 +78,9 @@ po::options_description bench_options_description() {
       ("reference-linsol", text("NAME"), "reference linear solver (default: the method's)")   //
       ("norm", text("NAME"), "max, wrms or position (default: position for scenes, max)")     //
       ("target-error", text("E"), "the error of the `cheapest` answer (default: mid-range)")  //
+      ("accuracy", text("error|energy|invariant:NAME"),
+       "the accuracy axis: the final error (default), or the largest drift of the energy or of "
+       "an invariant over the output times (max |H - H0|)")  //
       ("sweep", po::value<std::vector<std::string>>()->value_name("KEY=LO:HI:N"),
        "repeatable: one diagram per point of the grid of log-spaced parameter values")  //
       ("sweep-errors", text("LIST"),
@@ -159,7 +162,9 @@ BenchRequest read_request(const po::variables_map& vm) {
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
     s.target_error = parse_positive("--target-error", *v);
-  r.plot = option_value(vm, "plot");  // the path is checked by OutputPlan
+  if (const auto v = option_value(vm, "accuracy"))
+    s.accuracy = AccuracyAxis::parse(*v);  // checked against the problem before any run
+  r.plot = option_value(vm, "plot");       // the path is checked by OutputPlan
   if (const auto v = option_value(vm, "sweep-errors")) {
     if (!sweep) throw InputError("--sweep-errors: only with --sweep");
     r.crossover.target_errors.clear();
@@ -169,6 +174,9 @@ BenchRequest read_request(const po::variables_map& vm) {
   if (sweep) {
     if (s.target_error) throw InputError("--target-error: not with --sweep (use --sweep-errors)");
     if (r.plot) throw InputError("--plot: not with --sweep (one diagram per grid point)");
+    if (s.accuracy.kind != AccuracyAxis::Kind::error)
+      throw InputError("--accuracy: not with --sweep (the crossover answers are by error)");
+    s.output_times = 0;  // no drift runs: nothing of the crossover reads them
     if (s.reference.kind == ReferenceKind::file)
       throw InputError("--reference: a file holds the reference of one problem; not with --sweep");
   }
@@ -206,6 +214,13 @@ nlohmann::json machine_json(const BenchRequest& request, const WorkPrecisionResu
 }
 
 /// The study's own parts of the JSON: methods, omitted, pareto, cheapest.
+/// A point's largest drifts over the output times: energy_drift_max and <name>_drift_max.
+void add_drifts(nlohmann::json& j, const WorkPrecisionResult& r, const WorkPrecisionPoint& p) {
+  j["energy_drift_max"] = json_number(p.energy_drift_max);
+  for (std::size_t i = 0; i < r.invariants.size(); ++i)
+    j[r.invariants[i] + "_drift_max"] = json_number(p.invariant_drift_max[i]);
+}
+
 nlohmann::json study_json(const WorkPrecisionResult& r) {
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& m : r.methods) {
@@ -229,7 +244,9 @@ nlohmann::json study_json(const WorkPrecisionResult& r) {
                 {"lin_solves", p.lin_solves},
                 {"steps", p.steps},
                 {"peak_rss_kb",
-                 p.peak_rss_kb < 0 ? nlohmann::json(nullptr) : nlohmann::json(p.peak_rss_kb)}});
+                 p.peak_rss_kb < 0 ? nlohmann::json(nullptr) : nlohmann::json(p.peak_rss_kb)},
+                {"accuracy", json_number(p.accuracy)}});
+      add_drifts(j, r, p);
       points.push_back(std::move(j));
     }
     methods.push_back({{"method", m.method},
@@ -245,6 +262,7 @@ nlohmann::json study_json(const WorkPrecisionResult& r) {
     return nlohmann::json{{"method", r.methods[ref.method].method},
                           {"setting", p.setting()},
                           {"error", json_number(p.error)},
+                          {"accuracy", json_number(p.accuracy)},
                           {"median_s", p.median_s}};
   };
   nlohmann::json pareto = nlohmann::json::array();
@@ -262,9 +280,9 @@ nlohmann::json study_json(const WorkPrecisionResult& r) {
     }
     for (const char* k : {"method", "setting", "median_s"}) cheapest[k] = j[k];
   }
-  return {{"methods", std::move(methods)},
-          {"omitted", std::move(omitted)},
-          {"pareto", std::move(pareto)},
+  return {{"accuracy", to_string(r.accuracy)}, {"invariants", r.invariants},
+          {"output_times", r.output_times},    {"methods", std::move(methods)},
+          {"omitted", std::move(omitted)},     {"pareto", std::move(pareto)},
           {"cheapest", std::move(cheapest)}};
 }
 
@@ -309,6 +327,12 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
       << "; SUNDIALS " << mj["sundials_version"].get<std::string>() << "\n"
       << "timing     median of " << r.repeat << " after " << r.warmup
       << " warm-up(s); peak_rss: " << r.peak_rss_method << "\n";
+  if (r.output_times > 0)
+    out << "drifts     largest over " << r.output_times
+        << " output times, from one more untimed run per setting (dense output)\n";
+  if (r.accuracy.kind != AccuracyAxis::Kind::error)
+    out << "accuracy   " << to_string(r.accuracy)
+        << ": the Pareto front and the cheapest answer are by its largest drift\n";
   for (const auto& m : r.methods) {
     out << '\n' << m.method << ":";
     for (const auto& [k, v] : m.settings) out << ' ' << k << '=' << v << ';';
@@ -316,13 +340,24 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
         << "error" << std::setw(6) << "scd" << std::setw(11) << "median_s" << std::setw(11)
         << "min_s" << std::setw(11) << "max_s" << std::setw(5) << "runs" << std::setw(9) << "steps"
         << std::setw(10) << "rhs" << std::setw(7) << "jac" << std::setw(9) << "solves"
-        << "peak_kb\n";
-    for (const auto& p : m.points)
+        << std::setw(10) << "peak_kb";
+    if (r.output_times > 0) out << std::setw(11) << "E drift";
+    for (const auto& name : r.invariants)
+      out << std::setw(std::max<int>(11, static_cast<int>(name.size()) + 6)) << name + " max";
+    out << '\n';
+    for (const auto& p : m.points) {
       out << "  " << std::setw(11) << e3(m.adaptive ? p.rtol : p.h) << std::setw(11) << e3(p.error)
           << std::setw(6) << scd_text(p.errors.scd) << std::setw(11) << e3(p.median_s)
           << std::setw(11) << e3(p.min_s) << std::setw(11) << e3(p.max_s) << std::setw(5)
           << p.times_s.size() << std::setw(9) << p.steps << std::setw(10) << p.rhs_evals
-          << std::setw(7) << p.jac_evals << std::setw(9) << p.lin_solves << p.peak_rss_kb << '\n';
+          << std::setw(7) << p.jac_evals << std::setw(9) << p.lin_solves << std::setw(10)
+          << p.peak_rss_kb;
+      if (r.output_times > 0) out << std::setw(11) << e3(p.energy_drift_max);
+      for (std::size_t i = 0; i < r.invariants.size(); ++i)
+        out << std::setw(std::max<int>(11, static_cast<int>(r.invariants[i].size()) + 6))
+            << e3(p.invariant_drift_max[i]);
+      out << '\n';
+    }
   }
   out << "\nomitted    " << (r.omitted.empty() ? "none" : "") << '\n';
   for (const auto& o : r.omitted)
@@ -337,7 +372,9 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
 
 void print_csv(std::ostream& out, const WorkPrecisionResult& r) {
   out << "method,setting,error,scd,median_s,min_s,max_s,runs,rhs_evals,jac_evals,lin_solves,steps,"
-         "peak_rss_kb,pareto\n";
+         "peak_rss_kb,pareto,energy_drift_max";
+  for (const auto& name : r.invariants) out << ',' << name << "_drift_max";
+  out << ",accuracy\n";
   const auto g = csv_number;
   for (std::size_t mi = 0; mi < r.methods.size(); ++mi)
     for (std::size_t pi = 0; pi < r.methods[mi].points.size(); ++pi) {
@@ -349,7 +386,9 @@ void print_csv(std::ostream& out, const WorkPrecisionResult& r) {
           << ',' << p.times_s.size() << ',' << p.rhs_evals << ',' << p.jac_evals << ','
           << p.lin_solves << ',' << p.steps << ','
           << (p.peak_rss_kb < 0 ? std::string() : std::to_string(p.peak_rss_kb)) << ','
-          << (front ? 1 : 0) << '\n';
+          << (front ? 1 : 0) << ',' << g(p.energy_drift_max);
+      for (Real d : p.invariant_drift_max) out << ',' << g(d);
+      out << ',' << g(p.accuracy) << '\n';
     }
 }
 

@@ -5,6 +5,7 @@
 // trace and saved reference. The numerics are all the library's.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,12 +71,15 @@ po::options_description converge_options_description() {
       ("norm", text("NAME"),
        "fitted measure: max, wrms, max-times, position (default: position for scenes, max)")   //
       ("order-tol", text("D"), "verdict pass when |observed - expected| <= D (default 0.15)")  //
-      ("format", text("table|json|csv")->default_value("table"), "output format")              //
-      ("plot", text("FILE"), "draw error vs h and vs work into FILE.png|.svg|.pdf")            //
-      ("trace", text("FILE.csv"), "write every step of one run: t, h, error estimate, ...")    //
-      ("trace-method", text("M"), "the traced method (default: the first)")                    //
-      ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")       //
-      ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")      //
+      ("output-at", text("interpolate|stop"),
+       "adaptive methods: states at the output times (max-times, drifts) from the dense output, "
+       "the steps unchanged (default), or by stopping there")                                //
+      ("format", text("table|json|csv")->default_value("table"), "output format")            //
+      ("plot", text("FILE"), "draw error vs h and vs work into FILE.png|.svg|.pdf")          //
+      ("trace", text("FILE.csv"), "write every step of one run: t, h, error estimate, ...")  //
+      ("trace-method", text("M"), "the traced method (default: the first)")                  //
+      ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")     //
+      ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")    //
       ("help", "print this help");
   add_jobs_option(o, "threads for the runs and the reference's two runs");
   add_method_options(o);
@@ -220,6 +224,18 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   }
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "order-tol")) s.order_tol = parse_positive("--order-tol", *v);
+  if (const auto v = option_value(vm, "output-at")) {
+    if (*v == "interpolate")
+      s.output_at = OutputAt::interpolate;
+    else if (*v == "stop")
+      s.output_at = OutputAt::stop;
+    else
+      reject("--output-at", "must be interpolate or stop", *v);
+    if (!mix.adaptive)
+      throw InputError(
+          "--output-at: no adaptive method in --methods (fixed-step runs give their "
+          "output times at step ends)");
+  }
   s.jobs = read_jobs(vm);
   read_outputs(vm, levels, r);
   read_method_options(vm, s.method_options);
@@ -227,36 +243,39 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   return r;
 }
 
-nlohmann::json point_json(const ConvergencePoint& p) {
+nlohmann::json point_json(const ConvergencePoint& p, const std::vector<std::string>& invariants) {
   auto opt = [](const std::string& s) {
     return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s);
   };
-  return {{"h", json_number(p.h)},
-          {"requested_h", json_number(p.requested_h)},
-          {"tolerance", json_number(p.tolerance)},
-          {"error", json_number(p.error)},
-          {"errors",
-           {{"max", json_number(p.errors.max)},
-            {"wrms", json_number(p.errors.wrms)},
-            {"scd", json_number(p.errors.scd)},
-            {"max-times", json_number(p.errors.max_times)},
-            {"position", json_number(p.errors.position)}}},
-          {"local_slope", json_number(p.local_slope)},
-          {"steps", p.steps},
-          {"failed_steps", p.failed_steps},
-          {"rhs_evals", p.rhs_evals},
-          {"wall_s", p.wall_s},
-          {"energy_drift", json_number(p.energy_drift)},
-          {"energy_drift_max", json_number(p.energy_drift_max)},
-          {"tolerance_ratio", json_number(p.tolerance_ratio)},
-          {"excluded", opt(p.excluded)}};
+  nlohmann::json j = {{"h", json_number(p.h)},
+                      {"requested_h", json_number(p.requested_h)},
+                      {"tolerance", json_number(p.tolerance)},
+                      {"error", json_number(p.error)},
+                      {"errors",
+                       {{"max", json_number(p.errors.max)},
+                        {"wrms", json_number(p.errors.wrms)},
+                        {"scd", json_number(p.errors.scd)},
+                        {"max-times", json_number(p.errors.max_times)},
+                        {"position", json_number(p.errors.position)}}},
+                      {"local_slope", json_number(p.local_slope)},
+                      {"steps", p.steps},
+                      {"failed_steps", p.failed_steps},
+                      {"rhs_evals", p.rhs_evals},
+                      {"wall_s", p.wall_s},
+                      {"energy_drift", json_number(p.energy_drift)},
+                      {"energy_drift_max", json_number(p.energy_drift_max)},
+                      {"tolerance_ratio", json_number(p.tolerance_ratio)},
+                      {"excluded", opt(p.excluded)}};
+  for (std::size_t i = 0; i < invariants.size(); ++i)
+    j[invariants[i] + "_drift_max"] = json_number(p.invariant_drift_max[i]);
+  return j;
 }
 
 nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& m : r.methods) {
     nlohmann::json points = nlohmann::json::array();
-    for (const auto& p : m.points) points.push_back(point_json(p));
+    for (const auto& p : m.points) points.push_back(point_json(p, r.invariants));
     methods.push_back({{"method", m.method},
                        {"adaptive", m.adaptive},
                        {"expected_order", m.expected_order},
@@ -267,6 +286,7 @@ nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
                        {"fitted_points", m.fitted_points},
                        {"self_convergence_order", json_number(m.self_convergence_order)},
                        {"tolerance_slope", json_number(m.tolerance_slope)},
+                       {"output_source", std::string(to_string(m.output_source))},
                        {"points", std::move(points)}});
   }
   nlohmann::json params = nlohmann::json::object();
@@ -287,6 +307,7 @@ nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
           {"error", std::string(to_string(r.error))},
           {"error_floor", json_number(r.error_floor)},
           {"ill_conditioned", r.ill_conditioned},
+          {"invariants", r.invariants},
           {"warnings", r.warnings},
           {"methods", std::move(methods)}};
 }
@@ -296,6 +317,24 @@ std::string sci(double x, int digits = 3) {
 }
 
 std::string fixed2(double x) { return std::isfinite(x) ? format_fixed(x, 2) : "-"; }
+
+/// Where the states at the output times came from, for the table.
+const char* output_source_text(OutputSource source) {
+  switch (source) {
+    case OutputSource::step_ends:
+      return "step ends (fixed steps on the grid)";
+    case OutputSource::interpolation:
+      return "interpolated (dense output; the steps of a run without output times)";
+    case OutputSource::stopping:
+      return "stopped there (run to each; the steps differ from a plain run's)";
+    case OutputSource::none:
+      break;
+  }
+  return "none";
+}
+
+/// The column width of an invariant's largest drift: its name and " max", or a number.
+int drift_width(const std::string& name) { return std::max(11, static_cast<int>(name.size()) + 6); }
 
 void print_table(std::ostream& out, const ConvergenceResult& r) {
   out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
@@ -309,19 +348,25 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
     out << '\n'
         << m.method << " (expected order " << m.expected_order << "): " << to_string(m.verdict)
         << " - " << m.note << '\n';
+    if (m.output_source != OutputSource::none)
+      out << "  output times: " << output_source_text(m.output_source) << '\n';
     out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
     if (m.adaptive) out << std::setw(10) << "rtol";
     out << std::setw(11) << "error" << std::setw(6) << "scd" << std::setw(7) << "slope"
         << std::setw(9) << "steps" << std::setw(10) << "rhs" << std::setw(10) << "wall_s"
-        << std::setw(11) << "E drift"
-        << "excluded\n";
+        << std::setw(11) << "E drift";
+    for (const auto& name : r.invariants) out << std::setw(drift_width(name)) << name + " max";
+    out << "excluded\n";
     for (const auto& p : m.points) {
       out << "  " << std::setw(11) << sci(p.h, 3);
       if (m.adaptive) out << std::setw(10) << sci(p.tolerance, 1);
       out << std::setw(11) << sci(p.error, 3) << std::setw(6) << scd_text(p.errors.scd)
           << std::setw(7) << fixed2(p.local_slope) << std::setw(9) << p.steps << std::setw(10)
           << p.rhs_evals << std::setw(10) << sci(p.wall_s, 1) << std::setw(11)
-          << sci(p.energy_drift, 2) << (p.excluded.empty() ? "-" : p.excluded) << '\n';
+          << sci(p.energy_drift, 2);
+      for (std::size_t i = 0; i < r.invariants.size(); ++i)
+        out << std::setw(drift_width(r.invariants[i])) << sci(p.invariant_drift_max[i], 2);
+      out << (p.excluded.empty() ? "-" : p.excluded) << '\n';
     }
   }
   out << "\nOrder table\n";
@@ -346,18 +391,23 @@ std::string csv_field(const std::string& s) {
 
 void print_csv(std::ostream& out, const ConvergenceResult& r) {
   const auto g = csv_number;
-  out << "method,expected_order,observed_order,constant,verdict,h,tolerance,error,error_max,"
-         "error_wrms,error_scd,error_max_times,error_position,local_slope,steps,failed_steps,"
-         "rhs_evals,"
-         "wall_s,energy_drift,excluded\n";
+  out << "method,expected_order,observed_order,constant,verdict,output_source,h,tolerance,error,"
+         "error_max,error_wrms,error_scd,error_max_times,error_position,local_slope,steps,"
+         "failed_steps,rhs_evals,wall_s,energy_drift,energy_drift_max";
+  for (const auto& name : r.invariants) out << ',' << name << "_drift_max";
+  out << ",excluded\n";
   for (const auto& m : r.methods)
-    for (const auto& p : m.points)
+    for (const auto& p : m.points) {
       out << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
-          << g(m.constant) << ',' << to_string(m.verdict) << ',' << g(p.h) << ',' << g(p.tolerance)
-          << ',' << g(p.error) << ',' << g(p.errors.max) << ',' << g(p.errors.wrms) << ','
-          << g(p.errors.scd) << ',' << g(p.errors.max_times) << ',' << g(p.errors.position) << ','
-          << g(p.local_slope) << ',' << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals
-          << ',' << g(p.wall_s) << ',' << g(p.energy_drift) << ',' << csv_field(p.excluded) << '\n';
+          << g(m.constant) << ',' << to_string(m.verdict) << ',' << to_string(m.output_source)
+          << ',' << g(p.h) << ',' << g(p.tolerance) << ',' << g(p.error) << ',' << g(p.errors.max)
+          << ',' << g(p.errors.wrms) << ',' << g(p.errors.scd) << ',' << g(p.errors.max_times)
+          << ',' << g(p.errors.position) << ',' << g(p.local_slope) << ',' << p.steps << ','
+          << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s) << ',' << g(p.energy_drift)
+          << ',' << g(p.energy_drift_max);
+      for (Real d : p.invariant_drift_max) out << ',' << g(d);
+      out << ',' << csv_field(p.excluded) << '\n';
+    }
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and after the first second.
@@ -397,7 +447,8 @@ int cmd_converge(const Invocation& invocation) {
         "--methods a,b,c\n"
         "              (--dt0 H [--levels K] [--refine R] | --dts h1,h2,...) [--rtol0 R]\n"
         "              [--reference analytic|sundials|richardson|FILE] [--error global|local]\n"
-        "              [--norm NAME] [--format table|json|csv] [--plot FILE.png] [--jobs J]",
+        "              [--norm NAME] [--output-at interpolate|stop] [--format table|json|csv]\n"
+        "              [--plot FILE.png] [--jobs J]",
         "Measures the order of convergence of each method: a sweep of steps (fixed-step\n"
         "methods) or tolerances (adaptive ones) against one reference, a least-squares fit of\n"
         "log(error) over log(h) on the asymptotic range only (round-off and pre-asymptotic\n"

@@ -238,7 +238,8 @@ int cmd_run(const Invocation& invocation) {
                "           [--out FILE.csv [--every K]] [--format table|json]",
                "Integrates one problem with one method from t0 to t_end and prints a summary:\n"
                "the work counters, the final error where the problem has an exact solution,\n"
-               "and the energy drift E(t_end) - E(t0) where the system has an energy.",
+               "the energy drift E(t_end) - E(t0) where the system has an energy, and the\n"
+               "drift |I(t_end) - I(t0)| of each invariant the problem declares (momenta).",
                options, help_epilogue());
     return exit_ok;
   }
@@ -286,6 +287,8 @@ int cmd_run(const Invocation& invocation) {
   summary.t_end = result.t;
   summary.diverged = result.diverged;
   summary.params = problem.params;
+  summary.invariant_drifts =
+      invariant_drifts(problem, result.t, result.diverged ? nullptr : &integrator->state());
   if (!result.diverged) {
     const Vector& y_end = integrator->state();
     if (problem.exact) {

@@ -14,3 +14,4 @@ target_include_directories(studies_test_isolated_run PRIVATE ${PROJECT_SOURCE_DI
 # tsan preset runs it under ThreadSanitizer).
 ordo_add_test(FOLDER threads SOURCE test_threads.cpp TIMEOUT 300)
 ordo_add_test(FOLDER studies SOURCE test_study_tolerances.cpp)
+ordo_add_test(FOLDER studies SOURCE test_invariants.cpp)

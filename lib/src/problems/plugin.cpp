@@ -65,6 +65,8 @@ void check_problem(const Problem& p, const std::string& where) {
   if (p.measure == ErrorMeasure::particle_position && n % 6 != 0)
     fail_system(where + ": the particle-position error measure needs 6 numbers per particle");
   check_component_names(p.component_names, n, where);
+  if (const std::string defect = invariants_defect(p); !defect.empty())
+    fail_system(where + ": " + defect);
 }
 
 Problem build_checked(const std::shared_ptr<const PluginSystem>& system,

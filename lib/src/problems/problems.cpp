@@ -71,7 +71,12 @@ Problem make_bouncing_ball(const ResolvedParams& p) {
   return problem;
 }
 Problem make_kepler(const ResolvedParams& p) {
-  return wrap("kepler", std::make_shared<KeplerProblem>(p.at("e")), 2.5, p);
+  Problem problem = wrap("kepler", std::make_shared<KeplerProblem>(p.at("e")), 2.5, p);
+  // L = q1 p2 - q2 p1 = sqrt(1 - e^2): the force is central (problems.md).
+  problem.invariants = {{"angular_momentum", 1, [](Real, ConstVectorRef y, VectorRef value) {
+                           value[0] = KeplerProblem::angular_momentum(y);
+                         }}};
+  return problem;
 }
 Problem make_stiff_decay(const ResolvedParams& p) {
   return wrap("stiff-decay", std::make_shared<StiffDecay>(p.at("lambda")), 1.0, p);

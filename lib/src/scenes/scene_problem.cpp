@@ -1,13 +1,47 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A Problem around a mass-spring scene, rebuildable: the scene is kept (immutable, shared), and
-// Problem::rebuild builds a new MassSpringSystem from it.
+// Problem::rebuild builds a new MassSpringSystem from it. A free scene (no pin, no gravity, no
+// drag) declares its momentum and angular momentum as invariants.
 #include <memory>
 #include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "ordo/scenes/mass_spring.hpp"
 
 namespace ordo {
 namespace {
+
+/// True when nothing but the springs acts: no pinned particle, no gravity, no drag.
+bool is_free_scene(const Scene& scene) {
+  return scene.pinned_count() == 0 && scene.gravity.isZero(0) && scene.drag == 0;
+}
+
+/// @brief momentum = sum_i m_i v_i and angular_momentum = sum_i x_i x m_i v_i (about the
+/// origin) on y = [x; v] of n particles, all free. Springs conserve both: their forces are
+/// equal and opposite along the line of the two ends, the damping included (docs/problems.md).
+std::vector<Invariant> momentum_invariants(const Scene& scene) {
+  auto mass = std::make_shared<std::vector<Real>>();
+  for (const Particle& p : scene.particles) mass->push_back(p.mass);
+  const auto n = static_cast<Index>(mass->size());
+  auto momentum = [mass, n](Real, ConstVectorRef y, VectorRef value) {
+    Vector3 sum = Vector3::Zero();
+    for (Index i = 0; i < n; ++i)
+      sum += (*mass)[static_cast<std::size_t>(i)] * y.segment<3>(3 * (n + i));
+    value = sum;
+  };
+  auto angular = [mass, n](Real, ConstVectorRef y, VectorRef value) {
+    Vector3 sum = Vector3::Zero();
+    for (Index i = 0; i < n; ++i) {
+      const Vector3 x = y.segment<3>(3 * i);
+      const Vector3 v = y.segment<3>(3 * (n + i));
+      sum += (*mass)[static_cast<std::size_t>(i)] * x.cross(v);
+    }
+    value = sum;
+  };
+  return {{"momentum", 3, std::move(momentum)}, {"angular_momentum", 3, std::move(angular)}};
+}
 
 Problem scene_problem(const std::string& name, const std::shared_ptr<const Scene>& scene,
                       Real t_end) {
@@ -19,6 +53,7 @@ Problem scene_problem(const std::string& name, const std::shared_ptr<const Scene
   p.t_end = t_end;
   p.measure = ErrorMeasure::particle_position;
   p.system = std::move(sys);
+  if (is_free_scene(*scene)) p.invariants = momentum_invariants(*scene);
   p.rebuild = [name, scene, t_end] { return scene_problem(name, scene, t_end); };
   return p;
 }

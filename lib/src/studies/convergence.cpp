@@ -17,6 +17,7 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "studies/drift_tracker.hpp"
 #include "studies/order_fit.hpp"
 #include "studies/study_setup.hpp"
 #include "studies/worker_pool.hpp"
@@ -65,6 +66,22 @@ bool starts_with(const std::string& s, const char* prefix) { return s.rfind(pref
 }  // namespace
 
 std::string_view to_string(ErrorKind kind) { return kind == ErrorKind::local ? "local" : "global"; }
+
+std::string_view to_string(OutputAt at) { return at == OutputAt::stop ? "stop" : "interpolate"; }
+
+std::string_view to_string(OutputSource source) {
+  switch (source) {
+    case OutputSource::none:
+      return "none";
+    case OutputSource::step_ends:
+      return "step-ends";
+    case OutputSource::interpolation:
+      return "interpolation";
+    case OutputSource::stopping:
+      return "stopping";
+  }
+  return "unknown";
+}
 
 void ConvergenceOptions::validate() const {
   detail::validate_sweep_fields(detail::sweep_fields(*this));
@@ -131,7 +148,18 @@ std::vector<std::int64_t> output_steps(std::int64_t n, int k) {
   return idx;
 }
 
-/// Records errors and energy at output times, and the trace of a traced run.
+/// The output times of an adaptive run: k equally spaced, the last exactly t_end.
+std::vector<Real> adaptive_output_times(Real t0, Real t_end, int k) {
+  std::vector<Real> times;
+  for (int j = 1; j <= k; ++j) times.push_back(j == k ? t_end : t0 + (t_end - t0) * j / k);
+  return times;
+}
+
+/// Records errors, energy and invariant drifts at output times, and the trace of a traced run.
+/// The states at the output times come from the run loop (record() at step ends or stops) or,
+/// for record_times, from the dense output of the step that covers each: the observer sees
+/// every step (the trace needs them), so it interpolates itself rather than through
+/// RunOptions::output_times, with the same Integrator::interpolate() and the same steps.
 class StudyObserver final : public Observer {
  public:
   StudyObserver(const Problem& problem, const ReferenceSolution* reference, Integrator& integrator,
@@ -140,12 +168,12 @@ class StudyObserver final : public Observer {
         reference_(reference),
         integrator_(integrator),
         trace_(trace),
-        y_ref_(problem.system->size()) {}
+        y_ref_(problem.system->size()),
+        y_out_(problem.system->size()),
+        drifts_(problem) {}
   std::vector<std::int64_t> record_steps;  ///< fixed step: record after these step counts
-  std::size_t next = 0;
-  Real e0 = nan;
+  std::vector<Real> record_times;          ///< adaptive, interpolating: record at these times
   Real max_error = nan;
-  Real max_drift = nan;
 
   bool observe(std::int64_t step, Real t, const Vector& y) override {
     if (trace_ && step > 0) {
@@ -154,9 +182,18 @@ class StudyObserver final : public Observer {
       failed_prev_ = failed;
     }
     t_prev_ = t;
-    if (next < record_steps.size() && step == record_steps[next]) {
-      ++next;
+    if (next_step_ < record_steps.size() && step == record_steps[next_step_]) {
+      ++next_step_;
       record(t, y);
+    }
+    while (next_time_ < record_times.size() && record_times[next_time_] <= t) {
+      const Real t_j = record_times[next_time_++];
+      if (t_j == t) {
+        record(t, y);
+      } else {
+        integrator_.interpolate(t_j, y_out_);
+        record(t_j, y_out_);
+      }
     }
     return true;
   }
@@ -165,11 +202,10 @@ class StudyObserver final : public Observer {
       const Real e = measure_error(problem_, y, y_ref_);
       max_error = std::isnan(max_error) ? e : std::max(max_error, e);
     }
-    if (problem_.system->has_energy()) {
-      const Real d = std::abs(problem_.system->energy(t, y) - e0);
-      max_drift = std::isnan(max_drift) ? d : std::max(max_drift, d);
-    }
+    drifts_.update(t, y);
   }
+  /// The largest energy and invariant drifts over the recorded times.
+  const detail::DriftTracker& drifts() const { return drifts_; }
   void reset_time(Real t) { t_prev_ = t; }
 
  private:
@@ -177,7 +213,9 @@ class StudyObserver final : public Observer {
   const ReferenceSolution* reference_;
   Integrator& integrator_;
   std::vector<TraceRecord>* trace_;
-  Vector y_ref_;
+  Vector y_ref_, y_out_;
+  detail::DriftTracker drifts_;
+  std::size_t next_step_ = 0, next_time_ = 0;
   Real t_prev_ = 0;
   std::int64_t failed_prev_ = 0;
 };
@@ -321,7 +359,7 @@ void Study::plan_runs() {
 
 std::vector<Real> Study::reference_times() const {
   std::vector<Real> times;
-  const Real t0 = problem_.t0, span = problem_.t_end - problem_.t0;
+  const Real t0 = problem_.t0;
   if (options_.error == ErrorKind::local) {
     times.push_back(local_start_);
     for (const Run& r : runs_) times.push_back(local_start_ + r.h);
@@ -337,9 +375,8 @@ std::vector<Real> Study::reference_times() const {
       times.push_back(i == r.n ? problem_.t_end : t0 + static_cast<Real>(i) * r.h);
   }
   if (any_adaptive)
-    for (int j = 1; j <= options_.output_times; ++j)
-      times.push_back(j == options_.output_times ? problem_.t_end
-                                                 : t0 + span * j / options_.output_times);
+    for (Real t : adaptive_output_times(t0, problem_.t_end, options_.output_times))
+      times.push_back(t);
   times.push_back(problem_.t_end);
   return times;
 }
@@ -418,6 +455,7 @@ RunOutput Study::execute_local(const Run& run, const Worker& w) const {
   p.errors = final_errors(w.problem, out.y_end, y_ref, floors_);
   if (w.problem.system->has_energy())
     p.energy_drift = w.problem.system->energy(t1, out.y_end) - w.problem.system->energy(t1, y_ref);
+  p.invariant_drift_max.assign(w.problem.invariants.size(), nan);
   return out;
 }
 
@@ -446,19 +484,19 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
     });
   StudyObserver obs(w.problem, has_ref ? &w.reference() : nullptr, *integrator,
                     doubling ? nullptr : trace);
-  obs.e0 =
-      w.problem.system->has_energy() ? w.problem.system->energy(w.problem.t0, w.problem.y0) : nan;
   integrator->init(*w.problem.system, w.problem.t0, w.problem.y0);
   obs.reset_time(w.problem.t0);
   RunResult rr;
+  p.invariant_drift_max.assign(w.problem.invariants.size(), nan);
   try {
-    if (run.adaptive) {
-      const Real span = w.problem.t_end - w.problem.t0;
-      for (int j = 1; j <= options_.output_times && !rr.diverged; ++j) {
-        const Real t_j = j == options_.output_times
-                             ? w.problem.t_end
-                             : w.problem.t0 + span * j / options_.output_times;
-        rr = run_to(*integrator, t_j, &obs);
+    const std::vector<Real> times =
+        adaptive_output_times(w.problem.t0, w.problem.t_end, options_.output_times);
+    if (run.adaptive && options_.output_at == OutputAt::interpolate) {
+      obs.record_times = times;  // the last, t_end, is a step end
+      rr = run_to(*integrator, w.problem.t_end, &obs);
+    } else if (run.adaptive) {
+      for (std::size_t j = 0; j < times.size() && !rr.diverged; ++j) {
+        rr = run_to(*integrator, times[j], &obs);
         if (!rr.diverged) obs.record(integrator->time(), integrator->state());
       }
     } else {
@@ -492,9 +530,10 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
     p.errors.max_times = obs.max_error;
   }
   if (w.problem.system->has_energy()) {
-    p.energy_drift = w.problem.system->energy(w.problem.t_end, out.y_end) - obs.e0;
-    p.energy_drift_max = obs.max_drift;
+    p.energy_drift = w.problem.system->energy(w.problem.t_end, out.y_end) - obs.drifts().e0();
+    p.energy_drift_max = obs.drifts().energy_max();
   }
+  p.invariant_drift_max = obs.drifts().invariant_max();
   return out;
 }
 
@@ -714,6 +753,7 @@ void Study::describe_result() {
   result_.t_end = problem_.t_end;
   result_.error_floor = machine_floor_;
   result_.reference_accuracy = reference_.accuracy();
+  for (const Invariant& inv : problem_.invariants) result_.invariants.push_back(inv.name);
 }
 
 /// The points of one method, coarse to fine, with their fitted measure.
@@ -722,6 +762,10 @@ MethodConvergence Study::collect(std::size_t mi) {
   m.method = infos_[mi]->name;
   m.adaptive = infos_[mi]->adaptive;
   m.expected_order = infos_[mi]->order + (options_.error == ErrorKind::local ? 1 : 0);
+  if (options_.error == ErrorKind::global)
+    m.output_source = !m.adaptive                            ? OutputSource::step_ends
+                      : options_.output_at == OutputAt::stop ? OutputSource::stopping
+                                                             : OutputSource::interpolation;
   std::vector<std::size_t> runs;
   for (std::size_t i = 0; i < runs_.size(); ++i)
     if (runs_[i].method == mi) runs.push_back(i);

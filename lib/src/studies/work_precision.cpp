@@ -11,9 +11,11 @@
 
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
+#include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/stability.hpp"
+#include "studies/drift_tracker.hpp"
 #include "studies/isolated_run.hpp"
 #include "studies/study_setup.hpp"
 #include "studies/work_precision_steps.hpp"
@@ -35,6 +37,8 @@ struct Measurement {
   std::vector<double> times;
   IntegrationStats stats;
   ErrorMeasures errors;
+  Real energy_drift_max = nan;
+  std::vector<double> invariant_drift_max;
   long peak_rss_kb = -1;
 };
 
@@ -47,7 +51,38 @@ struct Context {
   int warmup, repeat;
   double budget_s;
   const std::function<double()>& clock;
+  int output_times;  ///< of the drift run; 0: none (no energy, no invariants)
 };
+
+/// Records the energy and invariant drifts at the output times of a run.
+class DriftObserver final : public Observer {
+ public:
+  explicit DriftObserver(const Problem& problem) : drifts_(problem) {}
+  bool observe(std::int64_t, Real t, const Vector& y) override {
+    drifts_.update(t, y);
+    return true;
+  }
+  const detail::DriftTracker& drifts() const { return drifts_; }
+
+ private:
+  detail::DriftTracker drifts_;
+};
+
+/// The untimed drift run of a setting: the largest energy and invariant drifts over the output
+/// times, from the dense output (RunOptions::output_times: the steps of the timed runs).
+void measure_drifts(const Context& c, const Setting& s, Measurement& m) {
+  const Problem& p = c.problem;
+  RunOptions run;
+  for (int j = 1; j <= c.output_times; ++j)
+    run.output_times.push_back(j == c.output_times ? p.t_end
+                                                   : p.t0 + (p.t_end - p.t0) * j / c.output_times);
+  const std::unique_ptr<Integrator> integrator = make_integrator(s.method, s.options);
+  integrator->init(*p.system, p.t0, p.y0);
+  DriftObserver observer(p);
+  run_to(*integrator, p.t_end, &observer, run);
+  m.energy_drift_max = observer.drifts().energy_max();
+  m.invariant_drift_max = observer.drifts().invariant_max();
+}
 
 /// warmup + repeat runs; the first one is checked and measured after its timed region.
 Measurement measure(const Context& c, const Setting& s) {
@@ -88,6 +123,7 @@ Measurement measure(const Context& c, const Setting& s) {
       else
         m.times.push_back(stop - start);
     }
+    if (c.output_times > 0) measure_drifts(c, s, m);  // after the timed runs, untimed
   } catch (const std::exception& e) {
     m.ok = false;
     m.reason = std::string("the solver failed: ") + e.what();
@@ -105,9 +141,10 @@ void write(detail::MessageWriter& out, const Measurement& m) {
   for (std::int64_t c :
        {st.steps, st.failed_steps, st.rhs_evals, st.jac_evals, st.lin_setups, st.lin_solves})
     out.put(c);
-  for (double e :
-       {m.errors.max, m.errors.wrms, m.errors.scd, m.errors.max_times, m.errors.position})
+  for (double e : {m.errors.max, m.errors.wrms, m.errors.scd, m.errors.max_times, m.errors.position,
+                   m.energy_drift_max})
     out.put(e);
+  out.put(m.invariant_drift_max);
 }
 
 /// The Measurement write() sent, read back in its order.
@@ -121,9 +158,10 @@ Measurement read_measurement(detail::MessageReader& in) {
   for (std::int64_t* c :
        {&st.steps, &st.failed_steps, &st.rhs_evals, &st.jac_evals, &st.lin_setups, &st.lin_solves})
     *c = in.get_int();
-  for (Real* e :
-       {&m.errors.max, &m.errors.wrms, &m.errors.scd, &m.errors.max_times, &m.errors.position})
+  for (Real* e : {&m.errors.max, &m.errors.wrms, &m.errors.scd, &m.errors.max_times,
+                  &m.errors.position, &m.energy_drift_max})
     *e = in.get_double();
+  m.invariant_drift_max = in.get_doubles();
   return m;
 }
 
@@ -242,7 +280,39 @@ WorkPrecisionResult empty_result(const detail::StudySetup& setup,
   result.repeat = options.repeat;
   result.warmup = options.warmup;
   result.isolated = options.isolate;
+  result.accuracy = options.accuracy;
+  for (const Invariant& inv : setup.problem.invariants) result.invariants.push_back(inv.name);
+  const bool drifts = setup.problem.system->has_energy() || !setup.problem.invariants.empty();
+  result.output_times = drifts ? options.output_times : 0;
   return result;
+}
+
+/// @brief Throws OptionError on "accuracy" when the axis needs a drift the problem lacks.
+void check_accuracy(const AccuracyAxis& axis, const Problem& problem) {
+  if (axis.kind == AccuracyAxis::Kind::energy && !problem.system->has_energy())
+    throw OptionError("accuracy", "energy: " + problem.name + " has no energy");
+  if (axis.kind != AccuracyAxis::Kind::invariant || find_invariant(problem, axis.invariant) >= 0)
+    return;
+  std::string names;
+  for (const Invariant& inv : problem.invariants) names += (names.empty() ? "" : ", ") + inv.name;
+  throw OptionError("accuracy", "invariant:" + axis.invariant + ": " + problem.name +
+                                    " has no invariant '" + axis.invariant + "' (" +
+                                    (names.empty() ? "it declares none" : "it has " + names) + ")");
+}
+
+/// The value on the accuracy axis of a measured point.
+Real accuracy_of(const WorkPrecisionPoint& p, const AccuracyAxis& axis,
+                 const std::vector<std::string>& invariants) {
+  switch (axis.kind) {
+    case AccuracyAxis::Kind::error:
+      return p.error;
+    case AccuracyAxis::Kind::energy:
+      return p.energy_drift_max;
+    case AccuracyAxis::Kind::invariant:
+      for (std::size_t i = 0; i < invariants.size() && i < p.invariant_drift_max.size(); ++i)
+        if (invariants[i] == axis.invariant) return p.invariant_drift_max[i];
+  }
+  return nan;
 }
 
 // ------------------------------------------------------------------------- 2. the reference
@@ -293,10 +363,15 @@ WorkPrecisionPoint setting_point(const Setting& s, bool adaptive) {
   return p;
 }
 
-/// The measurement into its point: errors, the selected one, times and counters.
-void record(const Measurement& meas, ErrorNorm norm, WorkPrecisionPoint& p) {
+/// The measurement into its point: errors, the selected one, drifts, the accuracy, times and
+/// counters.
+void record(const Measurement& meas, const WorkPrecisionResult& result, WorkPrecisionPoint& p) {
   p.errors = meas.errors;
-  p.error = p.errors.get(norm);
+  p.error = p.errors.get(result.norm);
+  p.energy_drift_max = meas.energy_drift_max;
+  p.invariant_drift_max = meas.invariant_drift_max;
+  p.invariant_drift_max.resize(result.invariants.size(), nan);
+  p.accuracy = accuracy_of(p, result.accuracy, result.invariants);
   p.times_s = meas.times;
   p.median_s = median(meas.times);
   p.min_s = *std::min_element(meas.times.begin(), meas.times.end());
@@ -354,7 +429,7 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
         budget_exhausted = budget_exhausted || (m.adaptive && meas.over_budget);
         continue;
       }
-      record(meas, result.norm, p);
+      record(meas, result, p);
       if (const std::string why = rejection(p, m.adaptive, result.scale, options.tolerance_margin);
           !why.empty())
         result.omitted.push_back({m.method, p.setting(), why});
@@ -409,6 +484,9 @@ void WorkPrecisionOptions::validate() const {
   if (!(budget_s > 0)) throw OptionError("budget_s", "must be > 0");
   if (!(tolerance_margin > 1)) throw OptionError("tolerance_margin", "must be > 1");
   if (max_steps < 1) throw OptionError("max_steps", "must be >= 1");
+  if (output_times < 0) throw OptionError("output_times", "must be >= 0");
+  if (output_times == 0 && accuracy.kind != AccuracyAxis::Kind::error)
+    throw OptionError("accuracy", to_string(accuracy) + " needs output times (output_times >= 1)");
   if (norm && *norm == ErrorNorm::max_times)
     throw OptionError("norm",
                       "max-times is not possible in a benchmark (it needs the reference inside "
@@ -425,8 +503,41 @@ std::string WorkPrecisionPoint::setting() const {
   return std::isfinite(rtol) ? "rtol=" + format_number(rtol, 6) : "dt=" + format_number(h, 6);
 }
 
+AccuracyAxis AccuracyAxis::parse(const std::string& text) {
+  AccuracyAxis axis;
+  if (text == "error") return axis;
+  if (text == "energy") {
+    axis.kind = Kind::energy;
+    return axis;
+  }
+  const std::string prefix = "invariant:";
+  if (text.rfind(prefix, 0) == 0 && text.size() > prefix.size()) {
+    axis.kind = Kind::invariant;
+    axis.invariant = text.substr(prefix.size());
+    return axis;
+  }
+  throw OptionError("accuracy", "must be error, energy or invariant:NAME (got " + text + ")");
+}
+
+std::string to_string(const AccuracyAxis& axis) {
+  switch (axis.kind) {
+    case AccuracyAxis::Kind::error:
+      return "error";
+    case AccuracyAxis::Kind::energy:
+      return "energy";
+    case AccuracyAxis::Kind::invariant:
+      return "invariant:" + axis.invariant;
+  }
+  return "error";
+}
+
 std::string WorkPrecisionResult::cheapest_sentence() const {
-  std::string s = "to reach error " + format_number(target_error, digits) + " on " + problem + ", ";
+  const std::string what = accuracy.kind == AccuracyAxis::Kind::error ? "error"
+                           : accuracy.kind == AccuracyAxis::Kind::energy
+                               ? "energy drift"
+                               : accuracy.invariant + " drift";
+  std::string s =
+      "to reach " + what + " " + format_number(target_error, digits) + " on " + problem + ", ";
   if (cheapest.empty()) return s + "no method reaches it with the settings tried";
   for (std::size_t i = 0; i < cheapest.size(); ++i) {
     const auto& m = methods[cheapest[i].method];
@@ -503,7 +614,7 @@ std::vector<Cost> point_costs(const WorkPrecisionResult& result, std::vector<Poi
   for (std::size_t mi = 0; mi < result.methods.size(); ++mi)
     for (std::size_t pi = 0; pi < result.methods[mi].points.size(); ++pi) {
       const auto& p = result.methods[mi].points[pi];
-      costs.push_back({p.error, p.median_s, mi});
+      costs.push_back({p.accuracy, p.median_s, mi});
       if (refs) refs->push_back({mi, pi});
     }
   return costs;
@@ -563,6 +674,7 @@ PreparedWorkPrecision prepare_work_precision(const Problem& problem,
   options.validate();
   require_rebuild(problem, jobs);
   StudySetup setup = setup_study(problem, sweep_fields(options), file_reference, false);
+  check_accuracy(options.accuracy, setup.problem);
   PreparedWorkPrecision w{setup.problem, {}, empty_result(setup, options), {}, {}};
   w.floors = error_floors(options.atol_ratio, options.atol_ratios, w.problem.y0.size());
   w.plan = plan_settings(setup.methods, w.problem, options, w.floors, jobs);
@@ -580,7 +692,7 @@ WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
         .count();
   };
   const Context context{w.problem,      &w.y_ref,         &w.floors, options.warmup,
-                        options.repeat, options.budget_s, clock};
+                        options.repeat, options.budget_s, clock,     w.result.output_times};
   const bool hwm_reset = measure_all(context, w.plan, options, w.result);
   w.result.peak_rss_method = peak_rss_method(options.isolate, hwm_reset);
   report(options, w.result);

@@ -21,6 +21,19 @@ enum class ErrorMeasure {
   particle_position  ///< largest Euclidean distance of a free particle's position (scenes)
 };
 
+/// @brief A quantity the exact flow conserves besides the energy, e.g. a momentum.
+///
+/// Its drift at (t, y) is |I(t, y) - I(t0, y0)| (2-norm over its components); `ordo run`
+/// reports it at t_end ("<name>_drift"), the studies its largest value over their output times
+/// ("<name>_drift_max"), and the bench may use that as its accuracy axis.
+struct Invariant {
+  std::string name{};  ///< letters, digits, - _ . (a JSON key and CSV column stem): "momentum"
+  Index size = 1;      ///< number of components of the value (>= 1)
+  /// value = I(t, y), value.size() == size. Called from several threads at once by the studies:
+  /// it must not write to shared state (capture constants, compute into value).
+  std::function<void(Real t, ConstVectorRef y, VectorRef value)> value{};
+};
+
 /// Parameters as given by the user: key -> value text ("N" -> "32").
 using ParamMap = std::map<std::string, std::string>;
 
@@ -47,7 +60,40 @@ struct Problem {
   /// stop it, resetting ones (a bounce) restart it (RunOptions::events). Built by the factory
   /// with the system, so a rebuild has its own.
   std::shared_ptr<const Events> events;
+  /// @brief Invariants beyond the energy (empty: none), in report order, names unique. Declared
+  /// only where the problem conserves them: the scenes with no pinned particle, no gravity and
+  /// no drag (momentum, angular_momentum), kepler (angular_momentum).
+  std::vector<Invariant> invariants;
 };
+
+/// @brief The drifts |I(t, y) - I(t0, y0)| of a problem's invariants, I(t0, y0) computed once,
+/// and their largest values over the states seen. One per thread (it keeps workspace).
+class InvariantDrifts {
+ public:
+  InvariantDrifts() = default;
+  /// @param[in] invariants must outlive this object
+  InvariantDrifts(const std::vector<Invariant>& invariants, Real t0, ConstVectorRef y0);
+  /// Number of invariants.
+  std::size_t size() const { return initial_.size(); }
+  /// @brief The drift of every invariant at (t, y), in declaration order; max() is raised to
+  /// them. Non-finite states give NaN drifts (max() ignores them).
+  const std::vector<Real>& update(Real t, ConstVectorRef y);
+  /// Per invariant the largest drift over update() calls (NaN before any).
+  const std::vector<Real>& max() const { return max_; }
+
+ private:
+  const std::vector<Invariant>* invariants_ = nullptr;
+  std::vector<Vector> initial_, value_;
+  std::vector<Real> current_, max_;
+};
+
+/// @brief The first defect of a problem's invariants ("" when none): an empty or unusable name,
+/// a name given twice or "energy", size < 1, no value function, or a value at (t0, y0) that is
+/// not finite.
+std::string invariants_defect(const Problem& problem);
+
+/// @brief The index of the invariant called name in problem.invariants, or -1.
+Index find_invariant(const Problem& problem, const std::string& name);
 
 /// @brief The error of y against y_ref under the problem's measure.
 Real measure_error(const Problem& problem, ConstVectorRef y, ConstVectorRef y_ref);

@@ -34,6 +34,29 @@ struct TraceRecord {
   std::int64_t rejected_before = 0;  ///< rejected attempts reported only as counts (SUNDIALS)
 };
 
+/// @brief How adaptive runs give their states at the output times (ErrorNorm::max_times, the
+/// drifts over the output times).
+enum class OutputAt {
+  /// From the dense output (Integrator::interpolate()) within the step that covers each time:
+  /// the steps are those of a run without output times.
+  interpolate,
+  /// By stopping there (run_to each output time): every output time is a step end, and the
+  /// steps differ from those of a plain run.
+  stop
+};
+/// "interpolate" or "stop" (the CLI's words).
+std::string_view to_string(OutputAt at);
+
+/// @brief Where a method's states at the output times came from, as its report says.
+enum class OutputSource {
+  none,           ///< no output times (local errors)
+  step_ends,      ///< fixed-step runs: the output times are grid points, reached by steps
+  interpolation,  ///< adaptive runs with OutputAt::interpolate
+  stopping        ///< adaptive runs with OutputAt::stop
+};
+/// "none", "step-ends", "interpolation", "stopping".
+std::string_view to_string(OutputSource source);
+
 /// @brief The verdict on one method's fitted order.
 enum class Verdict {
   pass,            ///< |observed - expected| <= order_tol
@@ -63,9 +86,14 @@ struct ConvergenceOptions {
   /// and atol per run.
   IntegratorOptions method_options;
   ErrorKind error = ErrorKind::global;
-  std::optional<ErrorNorm> norm;    ///< the fitted measure; default: default_norm(problem)
-  Real order_tol = 0.15;            ///< verdict pass when |observed - expected| <= order_tol
-  int output_times = 10;            ///< number of output times for ErrorNorm::max_times (>= 1)
+  std::optional<ErrorNorm> norm;  ///< the fitted measure; default: default_norm(problem)
+  Real order_tol = 0.15;          ///< verdict pass when |observed - expected| <= order_tol
+  /// Number of output times (>= 1), equally spaced, the last at t_end: ErrorNorm::max_times
+  /// and the largest drifts (energy, invariants) are taken over them. Fixed-step runs use the
+  /// nearest grid points.
+  int output_times = 10;
+  /// How adaptive runs give the states at the output times (fixed-step runs: at step ends).
+  OutputAt output_at = OutputAt::interpolate;
   std::optional<Real> local_start;  ///< start of the local-error steps; default t0 + (t_end-t0)/3
   /// Threads for the runs and the reference's two runs, each thread on its own instance of the
   /// system (Problem::rebuild); results do not depend on it (wall_s aside).
@@ -96,7 +124,10 @@ struct ConvergencePoint {
   double wall_s = 0;
   Real energy_drift = ErrorMeasures::none;      ///< E(t_end) - E(t0), NaN without an energy
   Real energy_drift_max = ErrorMeasures::none;  ///< max |E(t) - E(t0)| over the output times
-  Real tolerance_ratio = ErrorMeasures::none;   ///< error / (rtol scale + largest atol) (adaptive)
+  /// Per invariant of the problem (ConvergenceResult::invariants), max |I(t) - I(t0)| over the
+  /// output times (NaN for local errors or a failed run).
+  std::vector<Real> invariant_drift_max;
+  Real tolerance_ratio = ErrorMeasures::none;  ///< error / (rtol scale + largest atol) (adaptive)
   bool diverged = false;
   std::string excluded;  ///< empty: used in the fit; otherwise the reason it was left out
   Real local_slope = ErrorMeasures::none;  ///< slope to the next coarser point (NaN for the first)
@@ -112,6 +143,8 @@ struct MethodConvergence {
   Verdict verdict = Verdict::no_fit;
   std::string note;                      ///< why, in one sentence
   std::vector<ConvergencePoint> points;  ///< coarse to fine
+  /// Where the states at the output times came from (the errors in max_times, the drifts).
+  OutputSource output_source = OutputSource::none;
   int fitted_points = 0;
   Real self_convergence_order = ErrorMeasures::none;  ///< richardson: p from the finest three
   Real tolerance_slope = ErrorMeasures::none;  ///< adaptive: slope of log error over log rtol
@@ -133,6 +166,7 @@ struct ConvergenceResult {
   ErrorMeasures reference_accuracy;  ///< estimated error of the reference
   bool ill_conditioned = false;
   std::vector<std::string> warnings;
+  std::vector<std::string> invariants;  ///< the problem's invariants (Problem::invariants)
   std::vector<MethodConvergence> methods;
   ReferenceSolution reference_solution;  ///< what was compared with (for --save-reference)
   std::vector<TraceRecord> trace;        ///< the traced run's steps

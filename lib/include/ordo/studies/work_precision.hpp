@@ -19,6 +19,21 @@
 
 namespace ordo {
 
+/// @brief The accuracy axis of a work-precision diagram: the final-time error, or the largest
+/// drift of the energy or of one invariant over the output times (symplectic-method studies
+/// plot max |H - H0|).
+struct AccuracyAxis {
+  enum class Kind { error, energy, invariant };
+  Kind kind = Kind::error;
+  std::string invariant{};  ///< Kind::invariant: its name (Problem::invariants)
+
+  /// @brief Parses "error", "energy" or "invariant:NAME".
+  /// @throws OptionError on "accuracy" for anything else
+  static AccuracyAxis parse(const std::string& text);
+};
+/// "error", "energy" or "invariant:NAME" (what parse() reads).
+std::string to_string(const AccuracyAxis& axis);
+
 /// @brief What a work-precision study does.
 struct WorkPrecisionOptions {
   std::vector<std::string> methods;  ///< registry names, in report order
@@ -29,6 +44,15 @@ struct WorkPrecisionOptions {
   std::optional<Real> t_end;      ///< replaces the problem's t_end
   ReferenceOptions reference;     ///< analytic, sundials or file (not richardson)
   std::optional<ErrorNorm> norm;  ///< final-time measure; default: default_norm(problem)
+  /// The diagram's accuracy axis (WorkPrecisionPoint::accuracy): the Pareto front, the target and
+  /// the cheapest points use it. A drift needs the problem's energy or that invariant
+  /// (OptionError on "accuracy" before any run).
+  AccuracyAxis accuracy;
+  /// Output times (equally spaced, the last at t_end) of the untimed drift run: a problem with
+  /// an energy or invariants is run once more per setting with RunOptions::output_times, outside
+  /// the timed region, for the largest drifts over these times. 0: no drift run (drifts NaN;
+  /// only with the error as the accuracy axis).
+  int output_times = 10;
   /// Method options shared by the methods (linear solver, ordering, Newton, table, max order);
   /// each method takes the fields it has (options_for()); h, rtol, atol and max_steps are the
   /// study's.
@@ -58,7 +82,8 @@ struct WorkPrecisionOptions {
   /// @throws OptionError naming the first bad field: "methods", "steps", "tolerances" (each in
   ///         (0, 1)), "atol_ratio", "t_end", "reference.*", "repeat", "warmup", "target_error",
   ///         "budget_s", "tolerance_margin", "max_steps", "jobs" (in [1, 256]), "norm" (not
-  ///         max_times), "reference" (not richardson).
+  ///         max_times), "reference" (not richardson), "output_times" (>= 0), "accuracy" (a drift
+  ///         with output_times 0).
   void validate() const;
   /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
@@ -70,7 +95,13 @@ struct WorkPrecisionPoint {
   Real rtol = ErrorMeasures::none;   ///< adaptive: the relative tolerance
   Real atol = ErrorMeasures::none;   ///< adaptive: the absolute tolerance (the largest component's)
   ErrorMeasures errors;              ///< every final-time measure
-  Real error = ErrorMeasures::none;  ///< the selected measure
+  Real error = ErrorMeasures::none;  ///< the selected final-time measure (errors.get(norm))
+  /// max |E(t) - E(t0)| over the output times (NaN without an energy), from the untimed run
+  Real energy_drift_max = ErrorMeasures::none;
+  /// Per invariant (WorkPrecisionResult::invariants) max |I(t) - I(t0)| over the output times
+  std::vector<Real> invariant_drift_max;
+  /// The value on the accuracy axis (WorkPrecisionOptions::accuracy): error by default
+  Real accuracy = ErrorMeasures::none;
   double median_s = 0, min_s = 0, max_s = 0;
   std::vector<double> times_s;  ///< the timed runs (repeat, or 1 over the budget), in run order
   std::int64_t steps = 0, failed_steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0,
@@ -114,6 +145,9 @@ struct WorkPrecisionResult {
   std::string problem;
   Real t0 = 0, t_end = 1;
   ErrorNorm norm = ErrorNorm::max;
+  AccuracyAxis accuracy;                ///< the axis of pareto, target_error and cheapest
+  std::vector<std::string> invariants;  ///< the problem's invariants (Problem::invariants)
+  int output_times = 0;                 ///< of the drift runs (0: no drift run, none to measure)
   ReferenceKind reference = ReferenceKind::analytic;
   std::string reference_description;
   ErrorMeasures reference_accuracy;
@@ -123,15 +157,16 @@ struct WorkPrecisionResult {
   std::string peak_rss_method;  ///< how peak_rss_kb was measured
   std::vector<MethodWorkPrecision> methods;
   std::vector<OmittedSetting> omitted;
-  std::vector<PointRef> pareto;  ///< by increasing median time (so decreasing error)
-  Real target_error = ErrorMeasures::none;
+  std::vector<PointRef> pareto;  ///< by increasing median time (so decreasing accuracy value)
+  Real target_error = ErrorMeasures::none;  ///< on the accuracy axis
   std::vector<PointRef> cheapest;  ///< per method its cheapest point reaching target_error, by time
   std::vector<std::string> warnings;
 
   const WorkPrecisionPoint& at(const PointRef& r) const {
     return methods[r.method].points[r.point];
   }
-  /// "to reach error E on P, the cheapest method is M at setting S, taking T s; the next is ...".
+  /// "to reach error E on P, the cheapest method is M at setting S, taking T s; the next is ...";
+  /// "energy drift E" or "<name> drift E" on those accuracy axes.
   std::string cheapest_sentence() const;
 };
 
@@ -146,7 +181,7 @@ std::vector<std::size_t> pareto_front(const std::vector<Cost>& points);
 /// the answer sorted by time. Groups that never reach the target are absent.
 std::vector<std::size_t> cheapest_points(const std::vector<Cost>& points, Real target);
 
-/// @brief The (error, median time, method) of every kept point of a study, in method then point
+/// @brief The (accuracy, median time, method) of every kept point of a study, in method then point
 /// order; refs (when given) receives the point each cost belongs to.
 std::vector<Cost> point_costs(const WorkPrecisionResult& result,
                               std::vector<PointRef>* refs = nullptr);
@@ -178,6 +213,9 @@ std::vector<Real> default_tolerances();
 /// - the timed region of one run is make_integrator(), init() and advance_to(t_end): no
 ///   observer, no output, no error computation; the error, the divergence check and the counters
 ///   are read after it from the first run of the setting (runs are deterministic);
+/// - for a problem with an energy or invariants, one more untimed run per setting, with
+///   RunOptions::output_times (the same steps), gives the largest drifts over the output times;
+/// - a point is kept or omitted by its error (below), whatever the accuracy axis;
 /// - each setting runs warmup + repeat times; median_s, min_s and max_s are over the repeat
 ///   timed runs; a first run of budget_s or more is the setting's only (timed) run;
 /// - a setting whose run fails (SolverError, exhausted step budget), diverges (non-finite state
