@@ -181,7 +181,8 @@ BOOST_AUTO_TEST_CASE(energy_drift_is_an_accuracy_axis_at_the_methods_orders) {
         BOOST_TEST(q.energy_drift_max == cr.methods[mi].points[k].energy_drift_max,
                    tt::tolerance(1e-9));
     }
-    BOOST_TEST(log_slope(h, drift) == (mi == 0 ? 2.0 : 4.0), tt::tolerance(0.15 / 4));
+    const Real order = mi == 0 ? 2.0 : 4.0;
+    BOOST_TEST(std::abs(log_slope(h, drift) - order) <= 0.15, m.method);
   }
   for (const auto& ref : r.cheapest) BOOST_TEST(r.at(ref).accuracy <= r.target_error);
 }

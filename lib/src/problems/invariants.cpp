@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <stdexcept>
 
 #include "ordo/problems/problem.hpp"
 #include "problems/plain_name.hpp"
@@ -43,7 +44,11 @@ std::string invariants_defect(const Problem& problem) {
     if (!inv.value) return where + "no value function";
     if (problem.y0.size() == 0) continue;
     Vector value(inv.size);
-    inv.value(problem.t0, problem.y0, value);
+    try {
+      inv.value(problem.t0, problem.y0, value);
+    } catch (const std::exception& e) {
+      return where + "its value at (t0, y0) failed: " + e.what();
+    }
     if (!value.allFinite()) return where + "its value at (t0, y0) is not finite";
   }
   return {};

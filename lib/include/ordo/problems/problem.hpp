@@ -88,8 +88,8 @@ class InvariantDrifts {
 };
 
 /// @brief The first defect of a problem's invariants ("" when none): an empty or unusable name,
-/// a name given twice or "energy", size < 1, no value function, or a value at (t0, y0) that is
-/// not finite.
+/// a name given twice or "energy", size < 1, no value function, or a value at (t0, y0) that
+/// throws or is not finite. Plugin problems are checked with it when built.
 std::string invariants_defect(const Problem& problem);
 
 /// @brief The index of the invariant called name in problem.invariants, or -1.
