@@ -72,6 +72,8 @@ void check_problem(const Problem& p, const std::string& where) {
       fail_system(where + ": " + e.what());
     }
   }
+  if (const std::string defect = invariants_defect(p); !defect.empty())
+    fail_system(where + ": " + defect);
 }
 
 Problem build_checked(const std::shared_ptr<const PluginSystem>& system,
