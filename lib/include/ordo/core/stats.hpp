@@ -18,9 +18,9 @@ struct IntegrationStats {
   /// interpolant, in steps where it was used), not included in rhs_evals: the method's own work
   /// does not change with output times.
   std::int64_t dense_output_evals = 0;
-  std::int64_t jac_evals = 0;     ///< Jacobian evaluations (analytic or difference quotient)
-  std::int64_t lin_setups = 0;    ///< linear-solver setups (factorisations for direct solvers)
-  std::int64_t lin_solves = 0;    ///< linear solves (Newton iterations)
+  std::int64_t jac_evals = 0;   ///< Jacobian evaluations (analytic or difference quotient)
+  std::int64_t lin_setups = 0;  ///< linear-solver setups (factorisations for direct solvers)
+  std::int64_t lin_solves = 0;  ///< linear solves (Newton iterations)
   // Linear-solver detail where the integrator knows it (0 otherwise):
   std::int64_t factorizations = 0;   ///< numeric LU factorisations (KLU, reduced-klu)
   std::int64_t lin_iters = 0;        ///< inner iterations of iterative solvers (CG, GMRES)
