@@ -52,6 +52,7 @@ nlohmann::json methods_json() {
                     {"kind", std::string(to_string(info.kind))},
                     {"adaptive", info.adaptive},
                     {"order", info.order},
+                    {"dense_output_order", info.dense_output_order},
                     {"stages", info.stages},
                     {"fsal", info.fsal},
                     {"needs_second_order", info.needs_second_order},
@@ -65,12 +66,13 @@ nlohmann::json methods_json() {
 
 void print_methods_table(std::ostream& out) {
   std::vector<std::vector<std::string>> rows = {
-      {"name", "provider", "kind", "step", "order", "needs", "linsols", "description"}};
+      {"name", "provider", "kind", "step", "order", "dense", "needs", "linsols", "description"}};
   for (const MethodInfo& info : methods()) {
     const auto n = needs(info);
     rows.push_back({info.name, std::string(to_string(info.provider)),
                     std::string(to_string(info.kind)), info.adaptive ? "adaptive" : "fixed",
-                    std::to_string(info.order), n.empty() ? "-" : join(n, ","),
+                    std::to_string(info.order), std::to_string(info.dense_output_order),
+                    n.empty() ? "-" : join(n, ","),
                     info.linsols.empty() ? "-" : join(linsol_names(info), ","), info.description});
   }
   std::vector<std::size_t> width(rows.front().size(), 0);

@@ -89,6 +89,21 @@ BOOST_AUTO_TEST_CASE(hand_written_methods_interpolate_at_their_declared_order) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(the_table_declares_each_integrators_dense_output_order) {
+  // MethodInfo::dense_output_order is what an integrator made from the table reports: at most
+  // the method's order, at least 1.
+  for (const ordo::MethodInfo& info : ordo::methods()) {
+    ordo::IntegratorOptions options;
+    if (!info.adaptive) options.h = 0.1;
+    BOOST_TEST_CONTEXT(info.name) {
+      BOOST_TEST(info.dense_output_order ==
+                 ordo::make_integrator(info.name, options)->dense_output_order());
+      BOOST_TEST(info.dense_output_order >= 1);
+      BOOST_TEST(info.dense_output_order <= info.order);
+    }
+  }
+}
+
 BOOST_AUTO_TEST_CASE(output_times_leave_the_steps_unchanged_rk4_kepler) {
   // The acceptance case: kepler, rk4, h = 1e-3, 101 times over [0, 2.5].
   const ordo::Problem p = ordo::make_problem("kepler");

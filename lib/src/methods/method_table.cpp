@@ -178,8 +178,12 @@ MethodInfo info_of(const MethodEntry& e) {
     info.takes_table = e.takes_table;
     info.takes_max_order = e.takes_max_order;
     info.sundials_options = e.sundials_options;
+    info.dense_output_order = e.integrator(IntegratorOptions{})->dense_output_order();
     return info;
   }
+  // The fixed-step and the step-doubling integrator interpolate alike (cubic Hermite).
+  info.dense_output_order =
+      FixedStepIntegrator(e.stepper(IntegratorOptions{}), 1.0).dense_output_order();
   const std::unique_ptr<Stepper> s = e.stepper(IntegratorOptions{});
   info.provider = Provider::ordo;
   info.adaptive = e.control == Control::step_doubling;

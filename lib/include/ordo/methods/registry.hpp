@@ -36,6 +36,10 @@ struct MethodInfo {
   int order = 0;          ///< global order (the largest order for variable-order methods)
   int stages = 0;         ///< hand-written: f evaluations per step (explicit) or stages; else 0
   bool fsal = false;      ///< hand-written: first same as last
+  /// The order of its dense output with default options (Integrator::dense_output_order()):
+  /// min(p, 3) for the hand-written methods' Hermite interpolant, CVODE's largest order,
+  /// ARKODE's interpolant degree for its default table.
+  int dense_output_order = 0;
   bool needs_second_order = false;    ///< needs y = [x; v] structure (symplectic methods)
   bool needs_split = false;           ///< needs f = f_E + f_I (IMEX)
   bool needs_jacobian = false;        ///< needs an analytic Jacobian (hand-written implicit)
