@@ -47,7 +47,10 @@ struct Crossing {
 class EventLocator {
  public:
   EventLocator(const Events& events, Index n)
-      : events_(events), g_(static_cast<Index>(events.size())), y_(n) {}
+      : events_(events),
+        g_(static_cast<Index>(events.size())),
+        g_end_(static_cast<Index>(events.size())),
+        y_(n) {}
 
   /// Signs at the start of the run, or after a reset at (t, y).
   void start(Real t, ConstVectorRef y) {
@@ -63,12 +66,11 @@ class EventLocator {
   /// the step's end.
   std::vector<Crossing> crossings(Integrator& integrator) {
     const Real t_a = integrator.step_start(), t_b = integrator.time();
-    events_.values(t_b, integrator.state(), g_);
-    const Vector g_b = g_;
+    events_.values(t_b, integrator.state(), g_end_);
     std::vector<Crossing> found;
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const int before = last_sign_[i];
-      const int after = sign_of(g_b[static_cast<Index>(i)]);
+      const int after = sign_of(g_end_[static_cast<Index>(i)]);
       if (before == 0 || after == before) {
         if (after != 0) last_sign_[i] = after;
         continue;
@@ -110,7 +112,7 @@ class EventLocator {
   }
 
   const Events& events_;
-  Vector g_, y_;
+  Vector g_, g_end_, y_;  // g at any time (root finding), g at the step's end; a state
   std::vector<int> last_sign_;
 };
 
