@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The `ordo` command-line tool (target ordo_cli, executable `ordo`) and its smoke tests: every
-# "Sample runs:" line of main.cpp is a test, plus checks of exit statuses, messages and files
-# (label apps).
+# The `ordo` command-line tool (target ordo_cli, executable `ordo`, on the library ordo_tool of
+# its sources) and its smoke tests: every "Sample runs:" line of main.cpp is a test, plus checks
+# of exit statuses, messages and files (label apps).
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(ordo_cli
-  main.cpp
+# The tool's sources but main.cpp, as a library: the executable and the tests of tests/apps link
+# it, so each file is compiled once.
+add_library(ordo_tool STATIC
   cli.cpp
   jobs_option.cpp
   method_options.cpp
@@ -28,9 +29,11 @@ add_executable(ordo_cli
   cmd_converge.cpp
   cmd_stability.cpp
   cmd_bench.cpp)
+target_link_libraries(ordo_tool PUBLIC
+  ordo::ordo Boost::program_options nlohmann_json::nlohmann_json PRIVATE ordo_warnings)
+add_executable(ordo_cli main.cpp)
 set_target_properties(ordo_cli PROPERTIES OUTPUT_NAME ordo)
-target_link_libraries(ordo_cli PRIVATE
-  ordo::ordo Boost::program_options nlohmann_json::nlohmann_json ordo_warnings)
+target_link_libraries(ordo_cli PRIVATE ordo_tool ordo_warnings)
 
 # `ordo converge`: its files, and the plotting script compiled in (so --plot works wherever the
 # tool runs, installed or not); editing the script re-runs the configure step.
@@ -38,7 +41,7 @@ set(ordo_plot_script ${PROJECT_SOURCE_DIR}/validation/scripts/plot_convergence.p
 file(READ ${ordo_plot_script} ORDO_PLOT_CONVERGENCE_PY)
 configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ordo_plot_script})
-target_sources(ordo_cli PRIVATE converge_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
+target_sources(ordo_tool PRIVATE converge_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
 # ordo_compile_in_script(<script> <header> <symbol>): validation/scripts/<script> as the string
 # `const char* const ordo::cli::<symbol>` declared in <header>, compiled into the tool the same way.
 function(ordo_compile_in_script script header symbol)
@@ -48,14 +51,14 @@ function(ordo_compile_in_script script header symbol)
     "#include \"${header}\"\nnamespace ordo::cli {\nconst char* const \
 ${symbol} = R\"ORDO_PY(@ORDO_SCRIPT_TEXT@)ORDO_PY\";\n}\n" @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
-  target_sources(ordo_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)
+  target_sources(ordo_tool PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)
 endfunction()
 ordo_compile_in_script(plot_work_precision.py converge_io.hpp plot_work_precision_script)  # bench
 ordo_compile_in_script(plot_stability.py converge_io.hpp plot_stability_script)  # stability --plot
 ordo_compile_in_script(plot_scene.py scene_snapshot.hpp plot_scene_script)  # run --snapshot
 # `ordo run --vtk`: VTK's headers and libraries for vtk_series.cpp only, when found.
 if(ordo_vtk)
-  target_link_libraries(ordo_cli PRIVATE
+  target_link_libraries(ordo_tool PRIVATE
     VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
   set_property(SOURCE vtk_series.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_VTK)
 endif()
@@ -63,7 +66,7 @@ endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" ordo_bt)
 set_property(SOURCE cmd_bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   ORDO_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ordo_bt}}")
-target_include_directories(ordo_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(ordo_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Build information for --version and the metadata sidecars, on the one file that uses it so a
 # new git description recompiles only that file. git describe is read at configure time (and
