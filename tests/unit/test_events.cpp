@@ -156,4 +156,23 @@ BOOST_AUTO_TEST_CASE(more_events_than_the_limit_stop_the_run_with_an_error) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(an_event_function_that_is_not_finite_stops_the_run) {
+  // A NaN has no sign: read as zero it would be a root at every step. Both paths refuse it.
+  const ordo::Problem p = ordo::make_problem("harmonic");
+  ordo::Events ev = zero_crossings(false);
+  ev.values = [](Real t, ordo::ConstVectorRef y, ordo::VectorRef g) {
+    g[0] = t > 1 ? std::nan("") : y[0];
+  };
+  for (const char* method : {"rk4", "cvode-bdf"}) {
+    auto integrator = ordo::make_integrator(method, options_for(method, 1e-2, 1e-8));
+    integrator->init(*p.system, p.t0, p.y0);
+    ordo::RunOptions run;
+    run.events = &ev;
+    BOOST_CHECK_EXCEPTION(ordo::run_to(*integrator, p.t_end, nullptr, run), ordo::SolverError,
+                          [](const ordo::SolverError& e) {
+                            return std::string(e.what()).find("event 'x=0'") != std::string::npos;
+                          });
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()

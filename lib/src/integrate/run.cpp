@@ -29,6 +29,17 @@ Index first_diverged(const Vector& y, Real bound) {
 
 int sign_of(Real v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
+/// Throws SolverError when an event function's value at t is not finite (its sign would mean
+/// nothing: a NaN would read as a root at every step).
+void check_event_values(const Events& events, ConstVectorRef g, Real t) {
+  for (Index i = 0; i < g.size(); ++i) {
+    if (std::isfinite(g[i])) continue;
+    throw SolverError("event '" + events.specs[static_cast<std::size_t>(i)].name + "' is " +
+                      (std::isnan(g[i]) ? std::string("NaN") : format_number(g[i], 6)) +
+                      " at t = " + format_number(t, 6) + " (event functions must be finite)");
+  }
+}
+
 /// A crossing located within the last step.
 struct Crossing {
   Real t;
@@ -55,6 +66,7 @@ class EventLocator {
   /// Signs at the start of the run, or after a reset at (t, y).
   void start(Real t, ConstVectorRef y) {
     events_.values(t, y, g_);
+    check_event_values(events_, g_, t);
     last_sign_.resize(events_.size(), 0);
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const int s = sign_of(g_[static_cast<Index>(i)]);
@@ -67,6 +79,7 @@ class EventLocator {
   std::vector<Crossing> crossings(Integrator& integrator) {
     const Real t_a = integrator.step_start(), t_b = integrator.time();
     events_.values(t_b, integrator.state(), g_end_);
+    check_event_values(events_, g_end_, t_b);
     std::vector<Crossing> found;
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const int before = last_sign_[i];
@@ -94,6 +107,7 @@ class EventLocator {
   Real value(Integrator& integrator, std::size_t i, Real t) {
     integrator.interpolate(t, y_);
     events_.values(t, y_, g_);
+    check_event_values(events_, g_, t);
     return g_[static_cast<Index>(i)];
   }
 

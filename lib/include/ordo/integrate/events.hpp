@@ -27,7 +27,8 @@ struct EventSpec {
 ///
 /// Contract:
 /// - values(t, y, g) writes g_i(t, y) for every spec; it must not allocate and must be
-///   continuous in t along a solution (a root is located from a sign change).
+///   continuous in t along a solution (a root is located from a sign change). A value that is
+///   not finite stops the run with SolverError naming the event.
 /// - reset(i, t, y) overwrites y, the state at event i, by the state the run continues from
 ///   (needed when some spec has resets).
 /// - The functions are called by one thread at a time; a Problem's rebuild gives each worker

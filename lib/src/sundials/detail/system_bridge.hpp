@@ -55,6 +55,12 @@ struct SystemBridge {
       check_callback_time(t);
       const auto n = static_cast<Index>(self->events->size());
       self->events->values(t, as_const_eigen(y), Eigen::Map<Vector>(gout, n));
+      for (Index i = 0; i < n; ++i) {
+        if (std::isfinite(gout[i])) continue;
+        throw SolverError("event '" + self->events->specs[static_cast<std::size_t>(i)].name +
+                          "' is not finite at t = " + format_number(t, 6) +
+                          " (event functions must be finite)");
+      }
     });
   }
   /// ARKRhsFn for the explicit part f_E of an IMEX split.
