@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE events
 #include <boost/test/unit_test.hpp>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,13 +30,26 @@ ordo::IntegratorOptions options_for(const std::string& method, Real h, Real rtol
   return o;
 }
 
+/// A run of method over [t0, t_end] with the events ev (and the limit max_events).
+struct EventRun {
+  std::unique_ptr<ordo::Integrator> integrator;
+  ordo::RunResult result;
+};
+EventRun run_events(const ordo::Problem& p, const ordo::Events& ev, const std::string& method,
+                    Real h, Real rtol, Real t_end,
+                    std::int64_t max_events = ordo::RunOptions{}.max_events) {
+  EventRun r{ordo::make_integrator(method, options_for(method, h, rtol)), {}};
+  r.integrator->init(*p.system, p.t0, p.y0);
+  ordo::RunOptions run;
+  run.events = &ev;
+  run.max_events = max_events;
+  r.result = ordo::run_to(*r.integrator, t_end, nullptr, run);
+  return r;
+}
+
 ordo::RunResult run_with_events(const ordo::Problem& p, const std::string& method, Real h,
                                 Real rtol, Real t_end) {
-  auto integrator = ordo::make_integrator(method, options_for(method, h, rtol));
-  integrator->init(*p.system, p.t0, p.y0);
-  ordo::RunOptions run;
-  run.events = p.events.get();
-  return ordo::run_to(*integrator, t_end, nullptr, run);
+  return run_events(p, *p.events, method, h, rtol, t_end).result;
 }
 
 /// An event at x = 0 of harmonic (x = cos t): falling at pi/2, rising at 3 pi/2, ...
@@ -101,11 +115,9 @@ BOOST_AUTO_TEST_CASE(a_terminal_event_stops_the_run_there) {
   const ordo::Problem p = ordo::make_problem("harmonic");
   const ordo::Events ev = zero_crossings(true);
   for (const char* method : {"rk4", "cvode-bdf"}) {
-    auto integrator = ordo::make_integrator(method, options_for(method, 1e-3, 1e-10));
-    integrator->init(*p.system, p.t0, p.y0);
-    ordo::RunOptions run;
-    run.events = &ev;
-    const ordo::RunResult r = ordo::run_to(*integrator, p.t_end, nullptr, run);
+    const EventRun run = run_events(p, ev, method, 1e-3, 1e-10, p.t_end);
+    const ordo::RunResult& r = run.result;
+    const ordo::Integrator* integrator = run.integrator.get();
     BOOST_TEST_CONTEXT(method) {
       BOOST_TEST_REQUIRE(r.events.size() == 1u);
       BOOST_TEST(r.stopped_by_event);
@@ -123,11 +135,7 @@ BOOST_AUTO_TEST_CASE(directions_filter_the_crossings) {
     ordo::Events ev = zero_crossings(false);
     ev.specs[0].direction = direction;
     for (const char* method : {"rk4", "cvode-adams"}) {
-      auto integrator = ordo::make_integrator(method, options_for(method, 1e-2, 1e-9));
-      integrator->init(*p.system, p.t0, p.y0);
-      ordo::RunOptions run;
-      run.events = &ev;
-      const ordo::RunResult r = ordo::run_to(*integrator, p.t_end, nullptr, run);
+      const ordo::RunResult r = run_events(p, ev, method, 1e-2, 1e-9, p.t_end).result;
       const std::size_t expected = direction == 0 ? 3 : (direction < 0 ? 2 : 1);
       BOOST_TEST_CONTEXT(method << ", direction " << direction) {
         BOOST_TEST_REQUIRE(r.events.size() == expected);
@@ -146,14 +154,8 @@ BOOST_AUTO_TEST_CASE(more_events_than_the_limit_stop_the_run_with_an_error) {
   // harmonic has 3 zero crossings on [0, 10]: a limit of 2 is exceeded at the third.
   const ordo::Problem p = ordo::make_problem("harmonic");
   const ordo::Events ev = zero_crossings(false);
-  for (const char* method : {"rk4", "cvode-bdf"}) {
-    auto integrator = ordo::make_integrator(method, options_for(method, 1e-2, 1e-8));
-    integrator->init(*p.system, p.t0, p.y0);
-    ordo::RunOptions run;
-    run.events = &ev;
-    run.max_events = 2;
-    BOOST_CHECK_THROW(ordo::run_to(*integrator, p.t_end, nullptr, run), ordo::SolverError);
-  }
+  for (const char* method : {"rk4", "cvode-bdf"})
+    BOOST_CHECK_THROW(run_events(p, ev, method, 1e-2, 1e-8, p.t_end, 2), ordo::SolverError);
 }
 
 BOOST_AUTO_TEST_CASE(an_event_function_that_is_not_finite_stops_the_run) {
@@ -164,11 +166,7 @@ BOOST_AUTO_TEST_CASE(an_event_function_that_is_not_finite_stops_the_run) {
     g[0] = t > 1 ? std::nan("") : y[0];
   };
   for (const char* method : {"rk4", "cvode-bdf"}) {
-    auto integrator = ordo::make_integrator(method, options_for(method, 1e-2, 1e-8));
-    integrator->init(*p.system, p.t0, p.y0);
-    ordo::RunOptions run;
-    run.events = &ev;
-    BOOST_CHECK_EXCEPTION(ordo::run_to(*integrator, p.t_end, nullptr, run), ordo::SolverError,
+    BOOST_CHECK_EXCEPTION(run_events(p, ev, method, 1e-2, 1e-8, p.t_end), ordo::SolverError,
                           [](const ordo::SolverError& e) {
                             return std::string(e.what()).find("event 'x=0'") != std::string::npos;
                           });

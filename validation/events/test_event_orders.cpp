@@ -96,8 +96,8 @@ BOOST_AUTO_TEST_CASE(interpolated_states_and_event_times_converge_at_the_method_
       BOOST_TEST_REQUIRE(fine.event_count == 3u);
       const Real outputs = std::log2(coarse.outputs / fine.outputs) / 2;
       const Real events = std::log2(coarse.events / fine.events) / 2;
-      BOOST_TEST_MESSAGE(name << ": expected " << expected << ", outputs " << outputs
-                              << ", events " << events);
+      BOOST_TEST_MESSAGE(name << ": expected " << expected << ", outputs " << outputs << ", events "
+                              << events);
       BOOST_TEST(std::abs(outputs - expected) < 0.15, "outputs: observed "
                                                           << outputs << " (" << coarse.outputs
                                                           << " -> " << fine.outputs << ")");
