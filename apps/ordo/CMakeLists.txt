@@ -11,6 +11,7 @@ add_library(ordo_tool STATIC
   jobs_option.cpp
   method_options.cpp
   build_info.cpp
+  provenance.cpp
   problem_options.cpp
   run_summary.cpp
   run_output.cpp
@@ -62,9 +63,9 @@ if(ordo_vtk)
     VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
   set_property(SOURCE vtk_series.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_VTK)
 endif()
-# `ordo bench` reports the compile flags.
+# The provenance block of every result reports the compile flags.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" ordo_bt)
-set_property(SOURCE cmd_bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+set_property(SOURCE provenance.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   ORDO_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ordo_bt}}")
 target_include_directories(ordo_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -116,7 +117,8 @@ endforeach()
 #                [NO_FILES a,b] [CSV f] [CSV_HEADER re] [JSON_FILE f] [JSON_FILE_KEYS a,b]
 #                ARGS <ordo arguments...>): see check_cli.cmake.
 function(ordo_cli_check name)
-  set(keys STATUS STDOUT STDERR JSON_KEYS FILES NO_FILES CSV CSV_HEADER JSON_FILE JSON_FILE_KEYS)
+  set(keys STATUS STDOUT STDERR JSON_KEYS FILES NO_FILES CSV CSV_HEADER JSON_FILE JSON_FILE_KEYS
+           PROVENANCE PROVENANCE_METHODS)
   cmake_parse_arguments(arg "" "${keys}" "ARGS" ${ARGN})
   set(defs "")
   foreach(key IN LISTS keys)
@@ -133,9 +135,8 @@ endfunction()
 
 set(summary_keys "method,problem,steps,failed_steps,rhs_evals,dense_output_evals,jac_evals,lin_setups,lin_solves")
 string(APPEND summary_keys ",factorizations,lin_iters,lin_fallbacks,matrix_nonzeros,factor_nonzeros")
-string(APPEND summary_keys ",wall_s,t_end,error,energy_drift,diverged,params")
-set(sidecar_keys "ordo_version,git_describe,compiler,build_type,sundials_version,eigen_version")
-string(APPEND sidecar_keys ",command_line,argv,method,integrator_options,problem,summary")
+string(APPEND summary_keys ",wall_s,t_end,error,energy_drift,diverged,params,provenance")
+set(sidecar_keys "provenance,method,integrator_options,problem,summary")
 
 # Status 0, with the documented output.
 ordo_cli_check(version STATUS 0 STDOUT "^ordo [0-9]+\\.[0-9]+\\.[0-9]+\n$" ARGS --version)
@@ -165,6 +166,23 @@ ordo_cli_check(run_out_particle_columns STATUS 0 CSV particles.csv
   CSV_HEADER "^t,x5,y5,z5,x6,y6,z6,x9,y9,z9,x10,y10,z10,vx5,vy5,vz5,.*,vz10$"
   ARGS run --problem membrane --param N=4 --method cvode-bdf --linsol klu --t-end 0.05
        --out particles.csv)
+
+# The provenance block of every command's JSON and of run's sidecar (docs/cli.md, "Provenance").
+ordo_cli_check(provenance_run STATUS 0 PROVENANCE stdout PROVENANCE_METHODS cvode-bdf
+  ARGS run --problem rope --param N=4 --method cvode-bdf --t-end 0.05 --format json)
+ordo_cli_check(provenance_run_sidecar STATUS 0 PROVENANCE prov.csv.json
+  PROVENANCE_METHODS implicit-euler
+  ARGS run --problem rope --param N=4 --method implicit-euler --dt 1e-3 --t-end 0.01 --out prov.csv)
+ordo_cli_check(provenance_converge STATUS 0 PROVENANCE stdout PROVENANCE_METHODS rk4,cvode-bdf
+  ARGS converge --problem harmonic --methods rk4,cvode-bdf --dt0 1e-2 --levels 2 --format json)
+ordo_cli_check(provenance_bench STATUS 0 PROVENANCE stdout PROVENANCE_METHODS rk4,arkode-dirk
+  ARGS bench --problem rope --param N=4 --methods rk4,arkode-dirk --t-end 0.05 --dts 1e-3
+       --tols 1e-4 --repeat 1 --warmup 0 --format json)
+ordo_cli_check(provenance_bench_sweep STATUS 0 PROVENANCE stdout PROVENANCE_METHODS rk4
+  ARGS bench --problem harmonic --methods rk4 --dts 1e-2,5e-3 --repeat 1 --warmup 0
+       --sweep k=1:4:2 --format json)
+ordo_cli_check(provenance_stability STATUS 0 PROVENANCE stdout PROVENANCE_METHODS rk4,cvode-bdf
+  ARGS stability --problem harmonic --methods rk4,cvode-bdf --format json)
 
 # Invariants beyond the energy: a free scene's momenta in run's summary; the drifts and where the
 # output times came from in converge; a drift as bench's accuracy axis, refused when absent.
@@ -401,7 +419,7 @@ ordo_cli_check(diverged_json STATUS 3 STDOUT "\"diverged\": true" JSON_KEYS ${su
 set(crossover_args bench --problem harmonic --methods euler,rk4 --dts 1e-2,5e-3
                    --sweep k=1:9:3 --repeat 1 --warmup 0)
 ordo_cli_check(bench_sweep_json STATUS 0
-  JSON_KEYS problem,sweeps,target_errors,machine,grid,crossover
+  JSON_KEYS problem,sweeps,target_errors,machine,provenance,grid,crossover
   STDOUT "\"answers\": .\n +{\n +\"cheapest\": {\n +\"error\": [0-9.e+-]+,\n +\"kind\": \"explicit\",\n +\"median_s\": [0-9.e+-]+,\n +\"method\": \"rk4\""
   ARGS ${crossover_args} --format json)
 ordo_cli_check(bench_sweep_csv STATUS 0

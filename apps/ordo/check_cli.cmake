@@ -3,7 +3,8 @@
 #
 #   cmake -DSTATUS=<n> [-DSTDOUT=<regex>] [-DSTDERR=<regex>] [-DJSON_KEYS=k1,k2,...]
 #         [-DFILES=f1,f2,...] [-DNO_FILES=f1,f2,...] [-DCSV=<file> -DCSV_HEADER=<regex>]
-#         [-DJSON_FILE=<file> -DJSON_FILE_KEYS=k1,k2,...] -P check_cli.cmake -- <ordo> <args...>
+#         [-DJSON_FILE=<file> -DJSON_FILE_KEYS=k1,k2,...]
+#         [-DPROVENANCE=stdout|<file> -DPROVENANCE_METHODS=m1,m2,...] -P check_cli.cmake -- <ordo> <args...>
 #
 # - STATUS: the exit status required; when it is not 0, stderr must be exactly one line.
 # - JSON_KEYS: stdout must be a JSON object with exactly these keys.
@@ -11,6 +12,8 @@
 # - CSV: every line has the header's number of fields and no nan/inf; the header matches
 #   CSV_HEADER; at least two data rows (initial and final state).
 # - JSON_FILE: must parse, and contain at least the keys JSON_FILE_KEYS.
+# - PROVENANCE: stdout's or the file's provenance block has every key, one settings entry per
+#   method of PROVENANCE_METHODS, and no unresolved linear solver.
 
 cmake_minimum_required(VERSION 3.23)
 
@@ -28,7 +31,7 @@ if(NOT command)
   message(FATAL_ERROR "check_cli.cmake: no command after --")
 endif()
 
-foreach(var FILES NO_FILES JSON_KEYS JSON_FILE_KEYS)
+foreach(var FILES NO_FILES JSON_KEYS JSON_FILE_KEYS PROVENANCE_METHODS)
   if(DEFINED ${var})
     string(REPLACE "," ";" ${var} "${${var}}")
   endif()
@@ -127,5 +130,47 @@ if(DEFINED JSON_FILE)
     if(NOT key IN_LIST got)
       message(FATAL_ERROR "${JSON_FILE}: no key '${key}' (keys: ${got})")
     endif()
+  endforeach()
+endif()
+
+# The provenance block (docs/cli.md, "Provenance") of stdout or of a JSON file: every key present
+# and not empty, one entry per method in PROVENANCE_METHODS order, and a resolved linear solver.
+if(DEFINED PROVENANCE)
+  if(PROVENANCE STREQUAL "stdout")
+    set(text "${out}")
+  else()
+    file(READ "${PROVENANCE}" text)
+  endif()
+  string(JSON block ERROR_VARIABLE json_error GET "${text}" provenance)
+  if(json_error)
+    message(FATAL_ERROR "${PROVENANCE}: no provenance block: ${json_error}\n${context}")
+  endif()
+  foreach(path "ordo;version" "ordo;git_describe" "build;compiler" "build;build_type"
+               "build;cxx_flags" "libraries;sundials" "libraries;eigen" "libraries;klu"
+               "libraries;tomlplusplus" "libraries;boost" "libraries;nlohmann_json" "machine;cpu"
+               "machine;cores" "machine;host" "command_line" "argv" "created_utc")
+    string(JSON value ERROR_VARIABLE json_error GET "${block}" ${path})
+    if(json_error OR "${value}" STREQUAL "")
+      message(FATAL_ERROR "${PROVENANCE}: provenance.${path} missing or empty\n${context}")
+    endif()
+  endforeach()
+  string(JSON n LENGTH "${block}" methods)
+  list(LENGTH PROVENANCE_METHODS want)
+  if(NOT n EQUAL want)
+    message(FATAL_ERROR "${PROVENANCE}: ${n} methods in provenance, expected ${want}\n${context}")
+  endif()
+  set(i 0)
+  foreach(method IN LISTS PROVENANCE_METHODS)
+    string(JSON name GET "${block}" methods ${i} method)
+    string(JSON n_settings LENGTH "${block}" methods ${i} settings)
+    if(NOT name STREQUAL method OR n_settings EQUAL 0)
+      message(FATAL_ERROR "${PROVENANCE}: methods[${i}] is '${name}' with ${n_settings} settings, "
+                          "expected '${method}' with its settings\n${context}")
+    endif()
+    string(JSON linsol ERROR_VARIABLE no_linsol GET "${block}" methods ${i} settings linsol)
+    if(NOT no_linsol AND (linsol STREQUAL "" OR linsol STREQUAL "automatic"))
+      message(FATAL_ERROR "${PROVENANCE}: ${method}'s linsol is '${linsol}', not the solver used")
+    endif()
+    math(EXPR i "${i} + 1")
   endforeach()
 endif()

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Runs one `ordo` study with --jobs 1 and with --jobs J and requires the same JSON report apart
 # from what measures time: the members wall_s, median_s, min_s, max_s, times_s, peak_rss_kb,
-# the machine block (it holds the command line and --jobs), and bench's pareto and cheapest
+# the machine and provenance blocks (they hold the command line, with --jobs, and the time), and
+# bench's pareto and cheapest
 # (ranked by median time). Every other number must be identical.
 #
 #   cmake -DJOBS=<J> -P check_jobs.cmake -- <ordo> <study arguments... --format json>
@@ -22,7 +23,7 @@ if(NOT command OR NOT JOBS)
   message(FATAL_ERROR "check_jobs.cmake: usage: cmake -DJOBS=J -P check_jobs.cmake -- <command>")
 endif()
 
-set(timing_members wall_s median_s min_s max_s times_s peak_rss_kb machine pareto cheapest)
+set(timing_members wall_s median_s min_s max_s times_s peak_rss_kb machine provenance pareto cheapest)
 
 # strip_timing(<json> <out-var>): the JSON value without the timing members, at any depth.
 function(strip_timing json out)

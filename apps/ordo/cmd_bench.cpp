@@ -31,11 +31,8 @@
 #include "ordo/studies/crossover.hpp"
 #include "ordo/studies/work_precision.hpp"
 #include "problem_options.hpp"
+#include "provenance.hpp"
 #include "trajectory_csv.hpp"
-
-#ifndef ORDO_CXX_FLAGS
-#define ORDO_CXX_FLAGS "unknown"
-#endif
 
 namespace po = boost::program_options;
 
@@ -187,17 +184,10 @@ BenchRequest read_request(const po::variables_map& vm) {
 /// The machine and the timing protocol, for the report.
 nlohmann::json machine_json(const BenchRequest& request, const WorkPrecisionResult& r,
                             const std::vector<std::string>& argv) {
-  std::string cpu = "unknown";
-  std::ifstream info("/proc/cpuinfo");
-  for (std::string line; std::getline(info, line);)
-    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
   nlohmann::json m = build_info();
-  m["cpu"] = cpu;
+  m["cpu"] = cpu_model();
   m["cores"] = std::thread::hardware_concurrency();
-  m["cxx_flags"] = ORDO_CXX_FLAGS;
+  m["cxx_flags"] = cxx_flags();
   m["command_line"] = shell_join(argv);
   m["timing"] = {{"clock", "std::chrono::steady_clock"},
                  {"timed_region", "make_integrator + init + advance_to(t_end)"},
@@ -304,6 +294,14 @@ nlohmann::json problem_json(const WorkPrecisionResult& r, const Problem& problem
           {"norm", std::string(to_string(r.norm))}};
 }
 
+/// The methods' settings as the study recorded them (every setting the initialised integrator
+/// reports), for the provenance block.
+nlohmann::json provenance_methods(const WorkPrecisionResult& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& m : r.methods) out.push_back(method_settings_json(m.method, m.settings));
+  return out;
+}
+
 nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult& r,
                           const Problem& problem, const std::vector<std::string>& argv) {
   nlohmann::json j = study_json(r);
@@ -311,6 +309,7 @@ nlohmann::json bench_json(const BenchRequest& request, const WorkPrecisionResult
   j["problem"]["scale"] = r.scale;
   j["reference"] = reference_json(r);
   j["machine"] = machine_json(request, r, argv);
+  j["provenance"] = provenance_json(argv, provenance_methods(r));
   return j;
 }
 
@@ -444,6 +443,7 @@ nlohmann::json crossover_json(const BenchRequest& request, const CrossoverResult
           {"sweeps", std::move(sweeps)},
           {"target_errors", x.target_errors},
           {"machine", std::move(machine)},
+          {"provenance", provenance_json(argv, provenance_methods(first))},
           {"grid", std::move(grid)},
           {"crossover", std::move(lines)}};
 }

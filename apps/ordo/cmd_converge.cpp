@@ -27,6 +27,7 @@
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/convergence.hpp"
 #include "problem_options.hpp"
+#include "provenance.hpp"
 #include "trajectory_csv.hpp"
 
 namespace po = boost::program_options;
@@ -505,7 +506,10 @@ int cmd_converge(const Invocation& invocation) {
     std::fputs(text.c_str(), reference_out->get());
     reference_out->commit();
   }
-  const nlohmann::json json = study_json(result, problem);
+  nlohmann::json json = study_json(result, problem);
+  json["provenance"] = provenance_json(
+      invocation.argv,
+      study_method_settings(request.study.methods, request.study.method_options, problem));
   switch (request.format) {
     case Format::json:
       std::cout << json.dump(2) << '\n';

@@ -4,14 +4,12 @@
 // is validated before any work; the numerics are all the library's.
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <iostream>
 #include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "build_info.hpp"
 #include "commands.hpp"
 #include "method_options.hpp"
 #include "ordo/core/errors.hpp"
@@ -19,6 +17,7 @@
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "problem_options.hpp"
+#include "provenance.hpp"
 #include "run_output.hpp"
 #include "run_summary.hpp"
 #include "scene_outputs.hpp"
@@ -223,25 +222,20 @@ std::vector<Real> merged_times(const std::vector<Real>& a, const std::vector<Rea
   return all;
 }
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  char buf[32] = "";
-  if (gmtime_r(&now, &tm)) std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
+/// The linear solver the integrator reports it uses ("none" for a method without one).
+std::string resolved_linsol(const nlohmann::json& provenance) {
+  const nlohmann::json& settings = provenance["methods"][0]["settings"];
+  return settings.contains("linsol") ? settings["linsol"].get<std::string>() : "none";
 }
 
-nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const Problem& problem,
-                        const RunSummary& summary, const RunResult& result, std::int64_t rows) {
+nlohmann::json metadata(const RunRequest& r, const Problem& problem, const RunSummary& summary,
+                        const RunResult& result, std::int64_t rows, nlohmann::json provenance) {
   const IntegratorOptions& o = r.options;
-  nlohmann::json meta = build_info();
+  nlohmann::json meta;
   nlohmann::json overrides = nlohmann::json::object();
   for (const auto& [key, value] : r.problem.params) overrides[key] = value;
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [key, value] : problem.params) params[key] = json_number(value);
-  meta["created_utc"] = utc_now();
-  meta["command_line"] = shell_join(invocation.argv);
-  meta["argv"] = invocation.argv;
   meta["csv"] = {{"file", r.out.value_or("")},
                  {"columns", problem.system->size() + 1},
                  {"rows", rows},
@@ -258,6 +252,7 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
                                 {"atol", json_number(o.atol)},   {"h_init", json_number(o.h_init)},
                                 {"h_max", json_number(o.h_max)}, {"max_steps", o.max_steps}};
   meta["integrator_options"].update(method_options_json(o));
+  meta["integrator_options"]["linsol"] = resolved_linsol(provenance);
   meta["run_options"] = {{"divergence_factor", json_number(r.run_options.divergence_factor)}};
   meta["problem"] = {{"name", problem.name},
                      {"source", !r.problem.scene.empty()    ? "scene"
@@ -275,6 +270,7 @@ nlohmann::json metadata(const Invocation& invocation, const RunRequest& r, const
   meta["summary"] = to_json(summary);
   meta["message"] =
       result.message.empty() ? nlohmann::json(nullptr) : nlohmann::json(result.message);
+  meta["provenance"] = std::move(provenance);
   return meta;
 }
 
@@ -383,6 +379,9 @@ int cmd_run(const Invocation& invocation) {
   }
 
   // 6. Commit the files, then report.
+  nlohmann::json provenance = provenance_json(
+      invocation.argv,
+      nlohmann::json::array({method_settings_json(info.name, integrator->settings())}));
   if (events_target) {
     AtomicFile events_file(*events_target);
     write_events_csv(events_file.get(), result.events, problem, state_columns(problem));
@@ -392,7 +391,7 @@ int cmd_run(const Invocation& invocation) {
   if (csv) {
     csv->finish();
     const std::string meta =
-        metadata(invocation, request, problem, summary, result, csv->rows()).dump(2) + "\n";
+        metadata(request, problem, summary, result, csv->rows(), provenance).dump(2) + "\n";
     if (meta_file) std::fputs(meta.c_str(), meta_file->get());
     csv_file->commit();
     if (meta_file) meta_file->commit();
@@ -400,6 +399,7 @@ int cmd_run(const Invocation& invocation) {
   if (request.format == Format::json) {
     nlohmann::json json = to_json(summary);
     if (problem.events) json["events"] = events_json(result.events, problem);
+    json["provenance"] = std::move(provenance);
     std::cout << json.dump(2) << '\n';
   } else {
     print_table(std::cout, summary);

@@ -24,6 +24,7 @@
 #include "ordo/studies/stability.hpp"
 #include "output_files.hpp"
 #include "problem_options.hpp"
+#include "provenance.hpp"
 
 namespace po = boost::program_options;
 using nlohmann::json;
@@ -376,7 +377,10 @@ int cmd_stability(const Invocation& invocation) {
     sweep.push_back({sweep_problems[i].first, results[slot[i]]});
 
   // 3. The report, then the plot.
-  const json report = report_json(base_problem.name, request, base, sweep);
+  json report = report_json(base_problem.name, request, base, sweep);
+  report["provenance"] = provenance_json(
+      invocation.argv,
+      study_method_settings(request.methods, request.options.method_options, base_problem));
   if (request.format == Format::json)
     std::cout << report.dump(2) << '\n';
   else if (request.format == Format::csv)

@@ -19,6 +19,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkVersionMacros.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
@@ -45,6 +46,7 @@ void copy_columns(const Eigen::Matrix3Xd& m, vtkDoubleArray* array) {
 }  // namespace
 
 bool built_with_vtk() { return true; }
+std::string vtk_version() { return VTK_VERSION; }
 void require_vtk(const std::string&) {}
 
 struct VtkSeries::Impl {
@@ -163,6 +165,7 @@ const std::vector<Real>& VtkSeries::times() const { return impl_->times; }
 namespace ordo::cli {
 
 bool built_with_vtk() { return false; }
+std::string vtk_version() { return {}; }
 
 void require_vtk(const std::string& flag) {
   throw InputError(flag + ": ordo was built without VTK (install libvtk9-dev)");

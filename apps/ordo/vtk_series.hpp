@@ -19,6 +19,9 @@ namespace ordo::cli {
 /// @brief Whether this build of the tool writes VTK files.
 bool built_with_vtk();
 
+/// @brief VTK's version ("9.1.0"), empty when built without VTK.
+std::string vtk_version();
+
 /// @throws InputError "<flag>: ordo was built without VTK (install libvtk9-dev)" if it was.
 void require_vtk(const std::string& flag);
 

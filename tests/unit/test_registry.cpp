@@ -235,4 +235,33 @@ BOOST_AUTO_TEST_CASE(linsol_and_ordering_are_checked_for_the_implicit_methods) {
              "newton.max_contraction");
 }
 
+// The provenance of a study records the settings a method really runs with: the linear solver
+// resolved for the system (reduced-klu on a second-order scene with a Jacobian, dense for the
+// one-component stiff-decay), an explicitly chosen one as given, nothing for explicit methods,
+// and never the swept h, rtol or atol.
+BOOST_AUTO_TEST_CASE(method_settings_report_the_resolved_linear_solver) {
+  const ordo::Problem rope = ordo::make_problem("rope", {{"N", "4"}});
+  const ordo::Problem decay = ordo::make_problem("stiff-decay");
+  const auto settings = [](const std::string& method, const ordo::Problem& p,
+                           const ordo::IntegratorOptions& shared = {}) {
+    std::map<std::string, std::string> out;
+    for (auto& [k, v] :
+         ordo::method_settings(ordo::method_info(method), shared, *p.system, p.t0, p.y0))
+      out[k] = v;
+    return out;
+  };
+  BOOST_TEST(settings("cvode-bdf", rope).at("linsol") == "reduced-klu");
+  BOOST_TEST(settings("implicit-euler", rope).at("linsol") == "reduced-klu");
+  BOOST_TEST(settings("cvode-bdf", decay).at("linsol") == "dense");
+  ordo::IntegratorOptions dense;
+  dense.linsol = ordo::LinearSolver::dense;
+  BOOST_TEST(settings("arkode-dirk", rope, dense).at("linsol") == "dense");
+  const auto rk4 = settings("rk4", rope);
+  BOOST_TEST(rk4.count("linsol") == 0u);
+  BOOST_TEST(rk4.at("method") == "rk4");
+  for (const auto& method : {"rk4", "cvode-bdf", "implicit-euler"})
+    for (const char* swept : {"h", "rtol", "atol"})
+      BOOST_TEST(settings(method, rope).count(swept) == 0u, method << " reports " << swept);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

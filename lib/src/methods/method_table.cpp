@@ -377,6 +377,20 @@ IntegratorOptions options_for(const MethodInfo& info, const IntegratorOptions& o
   return o;
 }
 
+std::vector<std::pair<std::string, std::string>> method_settings(const MethodInfo& info,
+                                                                 const IntegratorOptions& shared,
+                                                                 const OdeSystem& sys, Real t0,
+                                                                 ConstVectorRef y0) {
+  IntegratorOptions o = options_for(info, shared);
+  if (!info.adaptive && !(o.h > 0)) o.h = 1;  // any step: the study chooses it per run
+  const std::unique_ptr<Integrator> integrator = make_integrator(info.name, o);
+  integrator->init(sys, t0, y0);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (auto& [key, value] : integrator->settings())
+    if (key != "h" && key != "rtol" && key != "atol") out.emplace_back(key, value);
+  return out;
+}
+
 std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& names,
                                              const OdeSystem& sys,
                                              const IntegratorOptions& shared) {

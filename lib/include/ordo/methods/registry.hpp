@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ordo/integrate/integrator.hpp"
@@ -88,6 +89,17 @@ IntegratorOptions options_for(const MethodInfo& info, const IntegratorOptions& o
 ///         (applies_to()); on the field for options no method takes or a method rejects.
 std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& names,
                                              const OdeSystem& sys, const IntegratorOptions& shared);
+
+/// @brief Every setting one method of a study runs with on a system, as its integrator reports
+/// them (Integrator::settings()) once made from options_for(info, shared) and initialised at
+/// (t0, y0): the linear solver and KLU ordering as resolved for the system, never "automatic".
+/// The quantities a study sets per run (h, rtol, atol) are left out; a fixed-step method is made
+/// with shared.h, or h = 1 when that is unset, only to be initialised.
+/// @throws OptionError as make_integrator(); SolverError when the method cannot start on sys
+std::vector<std::pair<std::string, std::string>> method_settings(const MethodInfo& info,
+                                                                 const IntegratorOptions& shared,
+                                                                 const OdeSystem& sys, Real t0,
+                                                                 ConstVectorRef y0);
 
 /// @brief Creates an integrator for a method of the table.
 /// @throws OptionError for an unknown method or options it cannot use (check_options()).
