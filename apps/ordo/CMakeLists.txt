@@ -396,16 +396,33 @@ ordo_cli_check(diverged STATUS 3 STDERR "^ordo run: diverged at t = .*, step [0-
 ordo_cli_check(diverged_json STATUS 3 STDOUT "\"diverged\": true" JSON_KEYS ${summary_keys}
   ARGS run --problem stiff-decay --method euler --dt 1e-2 --format json)
 
+# The cheapest answer's confirmation (docs/bench.md, "Ties"): the JSON keys of the verdict; with
+# no confirmation rounds two methods at the target are a tie by rule, in the sentence; bad flags.
+set(tie_args bench --problem kepler --methods arkode-erk,cvode-adams --tols 1e-6,1e-7
+             --target-error 1e-6 --repeat 1 --warmup 0)
+ordo_cli_check(bench_cheapest_tie_json STATUS 0
+  STDOUT "\"stopped\": \"(separated|round budget spent|time budget spent)\".*\"ci_s\": .*\"tie\": (true|false),\n +\"tied\": ."
+  ARGS ${tie_args} --format json)
+ordo_cli_check(bench_cheapest_tie_without_rounds STATUS 0
+  STDOUT "\ncheapest   to reach error 1e-06 on kepler, tie between (arkode-erk|cvode-adams) at rtol=1e-0[67] \\([^)]+ s\\) and (arkode-erk|cvode-adams) at rtol=1e-0[67] \\([^)]+ s\\): not separated by more than 5% after 0 interleaved rounds"
+  ARGS ${tie_args} --tie-rounds 0)
+ordo_cli_check(bench_tie_margin_bad STATUS 2
+  STDERR "^ordo bench: --tie-margin: must be in \\[0, 1\\] \\(got 2\\)\n$"
+  ARGS ${tie_args} --tie-margin 2)
+ordo_cli_check(bench_tie_rounds_bad STATUS 2
+  STDERR "^ordo bench: --tie-rounds: must be an integer in \\[0, 100000\\] \\(got -1\\)\n$"
+  ARGS ${tie_args} --tie-rounds -1)
+
 # `ordo bench --sweep`: the JSON shape of docs/bench.md, the CSV header, the crossover line, and
 # bad sweep flags as one line naming the flag, status 2.
 set(crossover_args bench --problem harmonic --methods euler,rk4 --dts 1e-2,5e-3
                    --sweep k=1:9:3 --repeat 1 --warmup 0)
 ordo_cli_check(bench_sweep_json STATUS 0
   JSON_KEYS problem,sweeps,target_errors,machine,grid,crossover
-  STDOUT "\"answers\": .\n +{\n +\"cheapest\": {\n +\"error\": [0-9.e+-]+,\n +\"kind\": \"explicit\",\n +\"median_s\": [0-9.e+-]+,\n +\"method\": \"rk4\""
+  STDOUT "\"answers\": .\n +{\n +\"cheapest\": {\n +\"confirmed\": (null|{[^}]*}),\n +\"error\": [0-9.e+-]+,\n +\"kind\": \"explicit\",\n +\"median_s\": [0-9.e+-]+,\n +\"method\": \"rk4\""
   ARGS ${crossover_args} --format json)
 ordo_cli_check(bench_sweep_csv STATUS 0
-  STDOUT "^k,target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,runner_up_kind,runner_up_error,runner_up_median_s,over_budget\n1,0.0001,rk4,dt=0.0"
+  STDOUT "^k,target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,runner_up_kind,runner_up_error,runner_up_median_s,over_budget,tie\n1,0.0001,rk4,dt=0.0"
   ARGS ${crossover_args} --format csv)
 ordo_cli_check(bench_sweep_table STATUS 0
   STDOUT "\ncrossover  along k:\n  error <= 1.000e-04: explicit at every k \\(k=1 E, k=3 E, k=9 E\\)\n"

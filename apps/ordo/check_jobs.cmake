@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Runs one `ordo` study with --jobs 1 and with --jobs J and requires the same JSON report apart
 # from what measures time: the members wall_s, median_s, min_s, max_s, times_s, peak_rss_kb,
-# the machine block (it holds the command line and --jobs), and bench's pareto and cheapest
-# (ranked by median time). Every other number must be identical.
+# the machine block (it holds the command line and --jobs), and bench's pareto, cheapest and the
+# crossover answers' runner_up, tie and tied (ranked or decided by time). Every other number must
+# be identical.
 #
 #   cmake -DJOBS=<J> -P check_jobs.cmake -- <ordo> <study arguments... --format json>
 
@@ -22,7 +23,8 @@ if(NOT command OR NOT JOBS)
   message(FATAL_ERROR "check_jobs.cmake: usage: cmake -DJOBS=J -P check_jobs.cmake -- <command>")
 endif()
 
-set(timing_members wall_s median_s min_s max_s times_s peak_rss_kb machine pareto cheapest)
+set(timing_members wall_s median_s min_s max_s times_s peak_rss_kb machine pareto cheapest
+    runner_up tie tied)
 
 # strip_timing(<json> <out-var>): the JSON value without the timing members, at any depth.
 function(strip_timing json out)

@@ -78,6 +78,13 @@ po::options_description bench_options_description() {
       ("reference-linsol", text("NAME"), "reference linear solver (default: the method's)")   //
       ("norm", text("NAME"), "max, wrms or position (default: position for scenes, max)")     //
       ("target-error", text("E"), "the error of the `cheapest` answer (default: mid-range)")  //
+      ("tie-rounds", text("N"),
+       "confirmation of the cheapest: interleaved rounds of the close contenders at most "
+       "(default 128; 0: none, a tie)")                                                        //
+      ("tie-budget", text("S"), "wall-time budget of one confirmation, seconds (default 10)")  //
+      ("tie-margin", text("F"),
+       "differences under this fraction are a tie even when the intervals separate "
+       "(default 0.05)")  //
       ("accuracy", text("error|energy|invariant:NAME"),
        "the accuracy axis: the final error (default), or the largest drift of the energy or of "
        "an invariant over the output times (max |H - H0|)")  //
@@ -162,6 +169,15 @@ BenchRequest read_request(const po::variables_map& vm) {
   if (const auto v = option_value(vm, "norm")) s.norm = parse_error_norm(*v);
   if (const auto v = option_value(vm, "target-error"))
     s.target_error = parse_positive("--target-error", *v);
+  if (const auto v = option_value(vm, "tie-rounds"))
+    s.ties.max_rounds = parse_integer_in("--tie-rounds", *v, 0, 100000);
+  if (const auto v = option_value(vm, "tie-budget"))
+    s.ties.budget_s = parse_positive("--tie-budget", *v);
+  if (const auto v = option_value(vm, "tie-margin")) {
+    s.ties.margin = parse_real("--tie-margin", *v);
+    if (!(s.ties.margin >= 0 && s.ties.margin <= 1))
+      reject("--tie-margin", "must be in [0, 1]", *v);
+  }
   if (const auto v = option_value(vm, "accuracy"))
     s.accuracy = AccuracyAxis::parse(*v);  // checked against the problem before any run
   r.plot = option_value(vm, "plot");       // the path is checked by OutputPlan
@@ -221,6 +237,55 @@ void add_drifts(nlohmann::json& j, const WorkPrecisionResult& r, const WorkPreci
     j[r.invariants[i] + "_drift_max"] = json_number(p.invariant_drift_max[i]);
 }
 
+/// A median interval of the confirmation runs: {"median_s", "ci_s": [lo, hi], "coverage",
+/// "runs"} (the bounds null when the runs are too few for one), or null when not confirmed.
+nlohmann::json interval_json(const MedianInterval* m) {
+  if (!m) return nullptr;
+  return {{"median_s", json_number(m->median)},
+          {"ci_s", {json_number(m->lo), json_number(m->hi)}},
+          {"coverage", json_number(m->coverage)},
+          {"runs", m->runs}};
+}
+
+/// The cheapest answer (docs/bench.md, "Ties"): the first method, its tie, the confirmation, and
+/// the others ranked in "next"; each with its study median and its confirmed interval.
+nlohmann::json cheapest_json(const WorkPrecisionResult& r) {
+  const CheapestAnswer& a = r.answers.front();
+  nlohmann::json tied = nlohmann::json::array();
+  for (std::size_t k = 0; k < a.tied; ++k) tied.push_back(r.methods[a.ranked[k].method].method);
+  nlohmann::json c = {{"target_error", json_number(r.target_error)},
+                      {"method", nullptr},
+                      {"setting", nullptr},
+                      {"median_s", nullptr},
+                      {"confirmed", nullptr},
+                      {"tie", a.tie()},
+                      {"tied", std::move(tied)},
+                      {"confirmation",
+                       {{"contenders", a.contenders()},
+                        {"rounds", a.rounds},
+                        {"seconds", a.seconds},
+                        {"stopped", std::string(to_string(a.stop))},
+                        {"level", a.level},
+                        {"margin", a.margin}}},
+                      {"next", nlohmann::json::array()}};
+  for (std::size_t k = 0; k < a.ranked.size(); ++k) {
+    const WorkPrecisionPoint& p = r.at(a.ranked[k]);
+    nlohmann::json j = {
+        {"method", r.methods[a.ranked[k].method].method},
+        {"setting", p.setting()},
+        {"error", json_number(p.error)},
+        {"accuracy", json_number(p.accuracy)},
+        {"median_s", p.median_s},
+        {"confirmed", interval_json(k < a.contenders() ? &a.intervals[k] : nullptr)}};
+    if (k > 0) {
+      c["next"].push_back(std::move(j));
+      continue;
+    }
+    for (const char* key : {"method", "setting", "median_s", "confirmed"}) c[key] = j[key];
+  }
+  return c;
+}
+
 nlohmann::json study_json(const WorkPrecisionResult& r) {
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& m : r.methods) {
@@ -267,23 +332,10 @@ nlohmann::json study_json(const WorkPrecisionResult& r) {
   };
   nlohmann::json pareto = nlohmann::json::array();
   for (const auto& ref : r.pareto) pareto.push_back(ref_json(ref));
-  nlohmann::json cheapest = {{"target_error", json_number(r.target_error)},
-                             {"method", nullptr},
-                             {"setting", nullptr},
-                             {"median_s", nullptr},
-                             {"next", nlohmann::json::array()}};
-  for (std::size_t i = 0; i < r.cheapest.size(); ++i) {
-    nlohmann::json j = ref_json(r.cheapest[i]);
-    if (i > 0) {
-      cheapest["next"].push_back(std::move(j));
-      continue;
-    }
-    for (const char* k : {"method", "setting", "median_s"}) cheapest[k] = j[k];
-  }
   return {{"accuracy", to_string(r.accuracy)}, {"invariants", r.invariants},
           {"output_times", r.output_times},    {"methods", std::move(methods)},
           {"omitted", std::move(omitted)},     {"pareto", std::move(pareto)},
-          {"cheapest", std::move(cheapest)}};
+          {"cheapest", cheapest_json(r)}};
 }
 
 nlohmann::json reference_json(const WorkPrecisionResult& r) {
@@ -400,7 +452,8 @@ nlohmann::json choice_json(const std::optional<CrossoverChoice>& c) {
           {"setting", c->setting},
           {"kind", std::string(to_string(c->kind))},
           {"error", json_number(c->error)},
-          {"median_s", c->median_s}};
+          {"median_s", c->median_s},
+          {"confirmed", interval_json(c->confirmed.runs > 0 ? &c->confirmed : nullptr)}};
 }
 
 nlohmann::json crossover_json(const BenchRequest& request, const CrossoverResult& x,
@@ -419,7 +472,9 @@ nlohmann::json crossover_json(const BenchRequest& request, const CrossoverResult
     for (const auto& a : p.answers)
       answers.push_back({{"target_error", a.target_error},
                          {"cheapest", choice_json(a.cheapest)},
-                         {"runner_up", choice_json(a.runner_up)}});
+                         {"runner_up", choice_json(a.runner_up)},
+                         {"tie", a.tie()},
+                         {"tied", a.tied_methods}});
     j.update({{"params", std::move(params)},
               {"scale", p.study.scale},
               {"reference", reference_json(p.study)},
@@ -489,9 +544,16 @@ void print_crossover_table(std::ostream& out, const nlohmann::json& j, const Ben
       out << "| " << std::setw(28) << choice_text(a.cheapest) << std::setw(11)
           << (a.cheapest ? e3(a.cheapest->median_s) : "-") << std::setw(10)
           << (a.cheapest ? std::string(to_string(a.cheapest->kind)) : "-") << std::setw(14)
-          << (a.runner_up ? a.runner_up->method : "-");
+          << (a.runner_up ? (a.tie() ? "= " : "") + a.runner_up->method : std::string("-"));
     out << "| " << p.over_budget << '\n';
   }
+  bool any_tie = false;
+  for (const auto& p : x.points)
+    for (const auto& a : p.answers) any_tie = any_tie || a.tie();
+  if (any_tie)
+    out << "\n= runner-up tied with the cheapest: their median intervals do not separate by more "
+           "than\n  the margin after the confirmation runs (docs/bench.md, \"Ties\"); "
+           "in the crossover lines\n  '=' marks a tie of an explicit and an implicit method\n";
   out << "\ncrossover  along " << x.sweeps.front().key << ":\n";
   for (const auto& l : x.lines) {
     out << "  error <= " << e3(l.target_error);
@@ -515,7 +577,7 @@ void print_crossover_csv(std::ostream& out, const CrossoverResult& x) {
   const auto g = csv_number;
   for (const auto& s : x.sweeps) out << s.key << ',';
   out << "target_error,method,setting,kind,error,median_s,runner_up,runner_up_setting,"
-         "runner_up_kind,runner_up_error,runner_up_median_s,over_budget\n";
+         "runner_up_kind,runner_up_error,runner_up_median_s,over_budget,tie\n";
   auto fields = [&](const std::optional<CrossoverChoice>& c) {
     if (!c) return std::string(",,,,");
     return c->method + ',' + c->setting + ',' + std::string(to_string(c->kind)) + ',' +
@@ -525,7 +587,7 @@ void print_crossover_csv(std::ostream& out, const CrossoverResult& x) {
     for (const auto& a : p.answers) {
       for (Real v : p.values) out << format_param_value(v) << ',';
       out << format_param_value(a.target_error) << ',' << fields(a.cheapest) << ','
-          << fields(a.runner_up) << ',' << p.over_budget << '\n';
+          << fields(a.runner_up) << ',' << p.over_budget << ',' << (a.tie() ? 1 : 0) << '\n';
     }
 }
 
@@ -580,15 +642,17 @@ int cmd_bench(const Invocation& invocation) {
         "--methods a,b,c\n"
         "           [--dts h1,h2,...] [--tols 1e-2:1e-10:9] [--repeat R] [--warmup W]\n"
         "           [--max-order K] [--max-steps N] [--reference KIND|FILE] [--target-error E]\n"
+        "           [--tie-rounds N] [--tie-budget S] [--tie-margin F]\n"
         "           [--sweep KEY=LO:HI:N ... [--sweep-errors 1e-4,1e-6]]\n"
         "           [--format table|json|csv] [--plot FILE.png] [--jobs J]",
         "Work-precision diagram: each method at a sweep of steps (fixed-step methods) or\n"
         "tolerances (adaptive ones), its error against one reference (as `ordo converge`\n"
         "measures it) and its cost: median wall time of R runs after W warm-ups, counters and\n"
         "peak memory, each setting measured in its own process. Then the Pareto front and the\n"
-        "cheapest method reaching a target error. With --sweep, one diagram per point of a\n"
-        "parameter grid and, per point and target error, the cheapest method and the runner-up,\n"
-        "explicit or implicit. See docs/bench.md.",
+        "cheapest method reaching a target error: its close contenders are timed again,\n"
+        "interleaved, until their medians' confidence intervals separate, or they are a tie.\n"
+        "With --sweep, one diagram per point of a parameter grid and, per point and target\n"
+        "error, the cheapest method and the runner-up, explicit or implicit. See docs/bench.md.",
         options, "Exit status: 0 done, 1 solver or other failure, 2 bad input, 130 interrupted.\n");
     return exit_ok;
   }

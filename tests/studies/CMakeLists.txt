@@ -5,6 +5,7 @@ ordo_add_test(FOLDER studies SOURCE test_convergence.cpp)
 ordo_add_test(FOLDER studies SOURCE test_reference_solution.cpp)
 ordo_add_test(FOLDER studies SOURCE test_error_norms.cpp)
 ordo_add_test(FOLDER studies SOURCE test_work_precision.cpp)
+ordo_add_test(FOLDER studies SOURCE test_work_precision_ties.cpp)
 ordo_add_test(FOLDER studies SOURCE test_crossover.cpp)
 ordo_add_test(FOLDER studies SOURCE test_study_setup.cpp)
 # Private parts of the library: their headers are under lib/src.

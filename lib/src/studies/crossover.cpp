@@ -4,6 +4,7 @@
 // lines along the first sweep where explicit methods give way to implicit ones.
 #include "ordo/studies/crossover.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ordo/core/errors.hpp"
@@ -15,19 +16,23 @@
 namespace ordo {
 namespace {
 
-CrossoverChoice choice(const WorkPrecisionResult& study, const PointRef& ref) {
+/// ranked[k] of the answer as a choice, with its confirmed interval when it is a contender.
+CrossoverChoice choice(const WorkPrecisionResult& study, const CheapestAnswer& a, std::size_t k) {
+  const PointRef& ref = a.ranked[k];
   CrossoverChoice c;
   c.method = study.methods[ref.method].method;
   c.setting = study.at(ref).setting();
   c.kind = method_info(c.method).kind;
   c.error = study.at(ref).error;
   c.median_s = study.at(ref).median_s;
+  if (k < a.contenders()) c.confirmed = a.intervals[k];
   return c;
 }
 
-/// 'E' explicit, 'I' implicit or IMEX, '-' no method reaches the target.
+/// 'E' explicit, 'I' implicit or IMEX, '-' no method reaches the target, '=' a tie of both kinds.
 char kind_letter(const CrossoverAnswer& a) {
   if (!a.cheapest) return '-';
+  if (a.kinds_tied) return '=';
   return a.cheapest->kind == MethodKind::explicit_method ? 'E' : 'I';
 }
 
@@ -59,9 +64,20 @@ bool CrossoverOptions::is_valid(std::string* why) const {
 CrossoverAnswer crossover_answer(const WorkPrecisionResult& study, Real target_error) {
   CrossoverAnswer a;
   a.target_error = target_error;
-  const std::vector<PointRef> cheapest = cheapest_at(study, target_error);
-  if (!cheapest.empty()) a.cheapest = choice(study, cheapest[0]);
-  if (cheapest.size() > 1) a.runner_up = choice(study, cheapest[1]);
+  const auto confirmed =
+      std::find_if(study.answers.begin(), study.answers.end(),
+                   [&](const CheapestAnswer& c) { return c.target_error == target_error; });
+  const CheapestAnswer answer = confirmed != study.answers.end()
+                                    ? *confirmed
+                                    : detail::unconfirmed_answer(study, target_error, 2);
+  if (!answer.ranked.empty()) a.cheapest = choice(study, answer, 0);
+  if (answer.ranked.size() > 1) a.runner_up = choice(study, answer, 1);
+  a.tied = answer.tied;
+  for (std::size_t k = 0; k < answer.tied; ++k) {
+    a.tied_methods.push_back(study.methods[answer.ranked[k].method].method);
+    const bool explicit_k = method_info(a.tied_methods.back()).kind == MethodKind::explicit_method;
+    a.kinds_tied = a.kinds_tied || explicit_k != (a.cheapest->kind == MethodKind::explicit_method);
+  }
   return a;
 }
 
@@ -86,19 +102,24 @@ std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result) {
         letters += letter;
         sequence += (i ? ", " : "") + key + "=" + format_param_value(axis[i]) + " " + letter;
       }
-      // The letters of the points with an answer: E...EI...I is a crossover.
+      // The letters of the points with a one-kind answer: E...EI...I is a crossover.
       std::string reached;
       std::vector<std::size_t> where;
       for (std::size_t i = 0; i < letters.size(); ++i)
-        if (letters[i] != '-') {
+        if (letters[i] != '-' && letters[i] != '=') {
           reached += letters[i];
           where.push_back(i);
         }
-      const bool gaps = reached.size() < letters.size();
-      const std::string at_every = " at every " + key + (gaps ? " where a method reaches it" : "");
+      const bool gaps = letters.find('-') != std::string::npos;
+      const bool ties = letters.find('=') != std::string::npos;
+      const std::string at_every =
+          " at every " + key + (gaps ? " where a method reaches it" : "") +
+          (ties ? (gaps ? " and" : " where") + std::string(" no kinds tie") : "");
       const std::size_t first_i = reached.find('I');
       if (reached.empty()) {
-        line.summary = "no method reaches it";
+        line.summary = ties ? "explicit and implicit tie at every " + key +
+                                  (gaps ? " where a method reaches it" : "")
+                            : "no method reaches it";
       } else if (first_i == std::string::npos) {
         line.summary = "explicit" + at_every;
       } else if (first_i == 0 && reached.find('E') == std::string::npos) {
@@ -163,6 +184,8 @@ CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
   result.target_errors = options.target_errors;
   WorkPrecisionOptions study = options.study;
   study.target_error = options.target_errors.front();
+  const std::vector<Real> more_targets(options.target_errors.begin() + 1,
+                                       options.target_errors.end());
   // Every point prepared first (threads), then timed point by point on this thread alone.
   std::vector<detail::PreparedWorkPrecision> prepared = prepare_points(grid, study, options);
   for (std::size_t i = 0; i < grid.size(); ++i) {
@@ -170,7 +193,7 @@ CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
     point.values = grid[i].values;
     point.params = grid[i].params;
     try {
-      point.study = detail::measure_work_precision(std::move(prepared[i]), study);
+      point.study = detail::measure_work_precision(std::move(prepared[i]), study, more_targets);
     } catch (const InputError& e) {
       if (i == 0) throw;
       rethrow_at(e, options, point.values);

@@ -84,6 +84,23 @@ void measure_drifts(const Context& c, const Setting& s, Measurement& m) {
   m.invariant_drift_max = observer.drifts().invariant_max();
 }
 
+/// One run of a setting to t_end, the timed region (make_integrator, init, advance_to): the
+/// caller reads the clock around it and destroys the integrator after. On a SolverError,
+/// *over_budget (when given) says whether the run exhausted the step budget.
+std::unique_ptr<Integrator> run_once(const Context& c, const Setting& s, bool* over_budget) {
+  const Problem& p = c.problem;
+  std::unique_ptr<Integrator> integrator = make_integrator(s.method, s.options);
+  integrator->init(*p.system, p.t0, p.y0);
+  try {
+    integrator->advance_to(p.t_end);
+  } catch (const SolverError&) {
+    const IntegrationStats st = integrator->stats();
+    if (over_budget) *over_budget = st.steps + st.failed_steps >= s.options.max_steps;
+    throw;
+  }
+  return integrator;
+}
+
 /// warmup + repeat runs; the first one is checked and measured after its timed region.
 Measurement measure(const Context& c, const Setting& s) {
   Measurement m;
@@ -93,15 +110,7 @@ Measurement measure(const Context& c, const Setting& s) {
     int warmups_left = c.warmup;
     for (int r = 0; static_cast<int>(m.times.size()) < c.repeat; ++r) {
       const double start = c.clock();
-      const std::unique_ptr<Integrator> integrator = make_integrator(s.method, s.options);
-      integrator->init(*p.system, p.t0, p.y0);
-      try {
-        integrator->advance_to(p.t_end);
-      } catch (const SolverError&) {
-        const IntegrationStats st = integrator->stats();
-        m.over_budget = st.steps + st.failed_steps >= s.options.max_steps;
-        throw;
-      }
+      const std::unique_ptr<Integrator> integrator = run_once(c, s, &m.over_budget);
       const double stop = c.clock();
       if (r == 0) {
         const Vector& y = integrator->state();  // outside the timed region from here
@@ -399,16 +408,22 @@ std::string rejection(const WorkPrecisionPoint& p, bool adaptive, Real scale, Re
   return {};
 }
 
+/// Per method, the setting of each kept point (MethodWorkPrecision::points).
+using KeptSettings = std::vector<std::vector<const Setting*>>;
+
 /// Every setting of the plan, each method loosest first, kept as a point or omitted with the
-/// reason. Returns whether every isolated run could reset its peak resident set.
+/// reason; *kept receives the settings of the kept points. Returns whether every isolated run
+/// could reset its peak resident set.
 bool measure_all(const Context& context, const std::vector<std::vector<Setting>>& plan,
-                 const WorkPrecisionOptions& options, WorkPrecisionResult& result) {
+                 const WorkPrecisionOptions& options, WorkPrecisionResult& result,
+                 KeptSettings* kept) {
   std::size_t total = 0, done = 0;
   for (const auto& settings : plan) total += settings.size();
   const auto finished = [&] {
     if (options.progress) options.progress(++done, total);
   };
   bool hwm_reset = true;
+  kept->assign(plan.size(), {});
   for (std::size_t mi = 0; mi < plan.size(); ++mi) {
     MethodWorkPrecision& m = result.methods[mi];
     bool budget_exhausted = false;  // by a looser tolerance of this method
@@ -433,8 +448,10 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
       if (const std::string why = rejection(p, m.adaptive, result.scale, options.tolerance_margin);
           !why.empty())
         result.omitted.push_back({m.method, p.setting(), why});
-      else
+      else {
         m.points.push_back(std::move(p));
+        (*kept)[mi].push_back(&s);
+      }
     }
   }
   return hwm_reset;
@@ -451,13 +468,12 @@ std::string peak_rss_method(bool isolated, bool hwm_reset) {
 
 // ---------------------------------------------------------------------------- 4. the report
 
-/// The Pareto front, the cheapest points at the target error, and the warnings.
+/// The Pareto front, the target error, and the warnings.
 void report(const WorkPrecisionOptions& options, WorkPrecisionResult& result) {
   std::vector<PointRef> refs;
   const std::vector<Cost> costs = point_costs(result, &refs);
   for (std::size_t i : pareto_front(costs)) result.pareto.push_back(refs[i]);
   result.target_error = options.target_error.value_or(default_target_error(costs));
-  result.cheapest = cheapest_at(result, result.target_error);
   for (const auto& m : result.methods)
     if (m.points.size() < 2)
       result.warnings.push_back(m.method + ": only " + std::to_string(m.points.size()) +
@@ -473,6 +489,121 @@ void report(const WorkPrecisionOptions& options, WorkPrecisionResult& result) {
       }
 }
 
+// ----------------------------------------------------------------------- 5. the confirmation
+
+/// The interleaved timed runs of the contenders.
+struct Confirmation {
+  std::vector<std::vector<double>> times;  ///< per contender, in run order
+  int rounds = 0;
+  double seconds = 0;
+  TieStop stop = TieStop::rounds;
+};
+
+/// Whether the decision is looked at after `rounds` rounds: at 8, 16, 32, ... only, so that
+/// looking repeatedly adds little to the chance of a false separation (docs/bench.md, "Ties").
+/// The last round is looked at too (by the caller, on every run).
+bool is_look(int rounds) { return rounds >= 8 && (rounds & (rounds - 1)) == 0; }
+
+/// The contenders' warm-ups (interleaved), then rounds of one timed run of each, the order
+/// rotated every round (A B, B A, A B, ...: a slow drift hits every contender alike), until the
+/// intervals separate at a look, max_rounds are run or budget_s is spent (checked per round).
+Confirmation confirm_runs(const Context& c, const std::vector<const Setting*>& settings,
+                          const std::vector<int>& warmups, const TieOptions& ties) {
+  Confirmation conf;
+  const std::size_t n = settings.size();
+  conf.times.resize(n);
+  const double start = c.clock();
+  const int most_warmups = *std::max_element(warmups.begin(), warmups.end());
+  for (int w = 0; w < most_warmups; ++w)
+    for (std::size_t k = 0; k < n; ++k)
+      if (w < warmups[k]) run_once(c, *settings[k], nullptr);
+  while (conf.rounds < ties.max_rounds) {
+    if (c.clock() - start >= ties.budget_s) {
+      conf.stop = TieStop::time;
+      break;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = (k + static_cast<std::size_t>(conf.rounds)) % n;
+      const double run_start = c.clock();
+      const std::unique_ptr<Integrator> integrator = run_once(c, *settings[i], nullptr);
+      conf.times[i].push_back(c.clock() - run_start);
+    }
+    ++conf.rounds;
+    if (is_look(conf.rounds) && decide_tie(conf.times, ties.level, ties.margin).tied == 1) {
+      conf.stop = TieStop::separated;
+      break;
+    }
+  }
+  conf.seconds = c.clock() - start;
+  return conf;
+}
+
+/// confirm_runs() in a forked child, as the study's measurements are: the same conditions.
+Confirmation confirm_isolated(const Context& c, const std::vector<const Setting*>& settings,
+                              const std::vector<int>& warmups, const TieOptions& ties) {
+  detail::IsolatedRun run = detail::run_isolated([&](detail::MessageWriter& out) {
+    const Confirmation conf = confirm_runs(c, settings, warmups, ties);
+    out.put(static_cast<std::int64_t>(conf.rounds));
+    out.put(conf.seconds);
+    out.put(static_cast<std::int64_t>(conf.stop));
+    for (const auto& t : conf.times) out.put(t);
+  });
+  if (!run.reported) throw SolverError("the confirmation of the cheapest method: " + run.failure);
+  Confirmation conf;
+  conf.rounds = static_cast<int>(run.result.get_int());
+  conf.seconds = run.result.get_double();
+  conf.stop = static_cast<TieStop>(run.result.get_int());
+  for (std::size_t k = 0; k < settings.size(); ++k) conf.times.push_back(run.result.get_doubles());
+  return conf;
+}
+
+/// How many of ranked (by study median) are contenders: the best, the runner-up, and every other
+/// method within contender_factor of the best's median.
+std::size_t contender_count(const WorkPrecisionResult& r, const std::vector<PointRef>& ranked,
+                            double factor) {
+  std::size_t n = std::min<std::size_t>(2, ranked.size());
+  while (n < ranked.size() && r.at(ranked[n]).median_s <= factor * r.at(ranked[0]).median_s) ++n;
+  return n;
+}
+
+/// The cheapest answer at target, its contenders confirmed (options.ties) and re-ranked.
+CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
+                                const WorkPrecisionOptions& options, const WorkPrecisionResult& r,
+                                Real target) {
+  CheapestAnswer a = detail::unconfirmed_answer(r, target, 0);
+  a.level = options.ties.level;
+  a.margin = options.ties.margin;
+  if (a.ranked.size() < 2) return a;
+  const std::size_t n = contender_count(r, a.ranked, options.ties.contender_factor);
+  std::vector<const Setting*> settings;
+  std::vector<int> warmups;  // the study's rule: none for a run of budget_s or more
+  for (std::size_t k = 0; k < n; ++k) {
+    const WorkPrecisionPoint& p = r.at(a.ranked[k]);
+    settings.push_back(kept[a.ranked[k].method][a.ranked[k].point]);
+    warmups.push_back(p.times_s.size() == 1 && p.median_s >= c.budget_s ? 0 : c.warmup);
+  }
+  Confirmation conf;
+  conf.times.resize(n);
+  if (options.ties.max_rounds > 0)
+    conf = options.isolate ? confirm_isolated(c, settings, warmups, options.ties)
+                           : confirm_runs(c, settings, warmups, options.ties);
+  const TieDecision d = decide_tie(conf.times, options.ties.level, options.ties.margin);
+  std::vector<PointRef> ranked;
+  for (std::size_t k : d.order) {
+    ranked.push_back(a.ranked[k]);
+    a.times_s.push_back(conf.times[k]);
+    a.intervals.push_back(d.intervals[k]);
+  }
+  std::copy(a.ranked.begin() + static_cast<std::ptrdiff_t>(n), a.ranked.end(),
+            std::back_inserter(ranked));
+  a.ranked = std::move(ranked);
+  a.tied = d.tied;
+  a.rounds = conf.rounds;
+  a.seconds = conf.seconds;
+  a.stop = d.tied == 1 ? TieStop::separated : conf.stop;
+  return a;
+}
+
 }  // namespace
 
 void WorkPrecisionOptions::validate() const {
@@ -484,6 +615,7 @@ void WorkPrecisionOptions::validate() const {
   if (!(budget_s > 0)) throw OptionError("budget_s", "must be > 0");
   if (!(tolerance_margin > 1)) throw OptionError("tolerance_margin", "must be > 1");
   if (max_steps < 1) throw OptionError("max_steps", "must be >= 1");
+  ties.validate();
   if (output_times < 0) throw OptionError("output_times", "must be >= 0");
   if (output_times == 0 && accuracy.kind != AccuracyAxis::Kind::error)
     throw OptionError("accuracy", to_string(accuracy) + " needs output times (output_times >= 1)");
@@ -531,6 +663,34 @@ std::string to_string(const AccuracyAxis& axis) {
   return "error";
 }
 
+namespace {
+
+/// "M at S (T s, 95% CI A to B s)" of ranked[k]: the confirmed median and interval for a
+/// contender, the study's median otherwise.
+std::string ranked_text(const WorkPrecisionResult& r, const CheapestAnswer& a, std::size_t k) {
+  const WorkPrecisionPoint& p = r.at(a.ranked[k]);
+  std::string s = r.methods[a.ranked[k].method].method + " at " + p.setting() + " (";
+  const bool confirmed = k < a.contenders() && a.intervals[k].runs > 0;
+  if (!confirmed || !a.intervals[k].valid())
+    return s + format_number(confirmed ? a.intervals[k].median : p.median_s, digits) + " s)";
+  const MedianInterval& m = a.intervals[k];
+  return s + format_number(m.median, digits) + " s, " + format_number(100 * a.level, digits) +
+         "% CI " + format_number(m.lo, digits) + " to " + format_number(m.hi, digits) + " s)";
+}
+
+/// Why a tie was not resolved: "not separated by more than 5% after 128 interleaved rounds
+/// (round budget spent)".
+std::string tie_reason(const CheapestAnswer& a) {
+  std::string s = "not separated by more than " + format_number(100 * a.margin, digits) +
+                  "% after " + std::to_string(a.rounds) + " interleaved round" +
+                  (a.rounds == 1 ? "" : "s") + " (" + std::string(to_string(a.stop));
+  if (a.rounds < static_cast<int>(min_sample_for_interval(a.level)))
+    s += "; " + std::to_string(min_sample_for_interval(a.level)) + " give the first interval";
+  return s + ")";
+}
+
+}  // namespace
+
 std::string WorkPrecisionResult::cheapest_sentence() const {
   const std::string what = accuracy.kind == AccuracyAxis::Kind::error ? "error"
                            : accuracy.kind == AccuracyAxis::Kind::energy
@@ -538,17 +698,19 @@ std::string WorkPrecisionResult::cheapest_sentence() const {
                                : accuracy.invariant + " drift";
   std::string s =
       "to reach " + what + " " + format_number(target_error, digits) + " on " + problem + ", ";
-  if (cheapest.empty()) return s + "no method reaches it with the settings tried";
-  for (std::size_t i = 0; i < cheapest.size(); ++i) {
-    const auto& m = methods[cheapest[i].method];
-    const auto& p = at(cheapest[i]);
-    if (i == 0)
-      s += "the cheapest method is " + m.method + " at " + p.setting() + ", taking " +
-           format_number(p.median_s, digits) + " s";
-    else
-      s += (i == 1 ? "; the next is " : ", then ") + m.method + " at " + p.setting() + " (" +
-           format_number(p.median_s, digits) + " s)";
+  if (answers.empty() || answers.front().ranked.empty())
+    return s + "no method reaches it with the settings tried";
+  const CheapestAnswer& a = answers.front();
+  if (a.tie()) {
+    s += "tie between ";
+    for (std::size_t k = 0; k < a.tied; ++k)
+      s += (k == 0 ? "" : k + 1 == a.tied ? " and " : ", ") + ranked_text(*this, a, k);
+    s += ": " + tie_reason(a);
+  } else {
+    s += "the cheapest method is " + ranked_text(*this, a, 0);
   }
+  for (std::size_t k = a.tied; k < a.ranked.size(); ++k)
+    s += (k == a.tied ? "; the next is " : ", then ") + ranked_text(*this, a, k);
   return s;
 }
 
@@ -685,17 +847,34 @@ PreparedWorkPrecision prepare_work_precision(const Problem& problem,
   return w;
 }
 
+CheapestAnswer unconfirmed_answer(const WorkPrecisionResult& result, Real target,
+                                  std::size_t tied_without_runs) {
+  CheapestAnswer a;
+  a.target_error = target;
+  a.ranked = cheapest_at(result, target);
+  a.tied = a.ranked.size() < 2 ? a.ranked.size() : tied_without_runs;
+  a.stop = a.ranked.size() < 2 ? TieStop::not_needed : TieStop::rounds;
+  return a;
+}
+
 WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
-                                           const WorkPrecisionOptions& options) {
+                                           const WorkPrecisionOptions& options,
+                                           const std::vector<Real>& more_targets) {
   const std::function<double()> clock = options.clock ? options.clock : [] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
         .count();
   };
   const Context context{w.problem,      &w.y_ref,         &w.floors, options.warmup,
                         options.repeat, options.budget_s, clock,     w.result.output_times};
-  const bool hwm_reset = measure_all(context, w.plan, options, w.result);
+  KeptSettings kept;
+  const bool hwm_reset = measure_all(context, w.plan, options, w.result, &kept);
   w.result.peak_rss_method = peak_rss_method(options.isolate, hwm_reset);
   report(options, w.result);
+  w.result.answers.push_back(
+      confirmed_answer(context, kept, options, w.result, w.result.target_error));
+  for (Real target : more_targets)
+    w.result.answers.push_back(confirmed_answer(context, kept, options, w.result, target));
+  w.result.cheapest = w.result.answers.front().ranked;
   return std::move(w.result);
 }
 

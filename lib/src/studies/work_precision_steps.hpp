@@ -38,8 +38,15 @@ PreparedWorkPrecision prepare_work_precision(const Problem& problem,
                                              const ReferenceSolution* file_reference, int jobs);
 
 /// @brief Part 2: every setting's runs (warm-ups and timed runs), one at a time on the calling
-/// thread, then the Pareto front, the cheapest points and the warnings.
+/// thread, then the Pareto front, the warnings and the cheapest answers, confirmed
+/// (TieOptions): at the study's target error (answers.front()), then at each of more_targets.
 WorkPrecisionResult measure_work_precision(PreparedWorkPrecision prepared,
-                                           const WorkPrecisionOptions& options);
+                                           const WorkPrecisionOptions& options,
+                                           const std::vector<Real>& more_targets = {});
+
+/// @brief The cheapest answer at target without confirmation runs: ranked by study median, tied
+/// = tied_without_runs when two or more methods reach the target (0 rounds), else 0 or 1.
+CheapestAnswer unconfirmed_answer(const WorkPrecisionResult& result, Real target,
+                                  std::size_t tied_without_runs);
 
 }  // namespace ordo::detail

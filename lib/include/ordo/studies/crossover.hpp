@@ -47,7 +47,8 @@ struct CrossoverChoice {
   std::string method, setting;  ///< "rk4", "dt=0.0008"
   MethodKind kind = MethodKind::explicit_method;
   Real error = 0;
-  double median_s = 0;
+  double median_s = 0;       ///< the study's median
+  MedianInterval confirmed;  ///< of the confirmation runs (not valid when not confirmed)
 };
 
 /// @brief The answer at one grid point for one target error.
@@ -55,6 +56,14 @@ struct CrossoverAnswer {
   Real target_error = 0;
   std::optional<CrossoverChoice> cheapest;   ///< null: no method reaches the target
   std::optional<CrossoverChoice> runner_up;  ///< the next method's cheapest point, if any
+  /// Methods tied for cheapest (CheapestAnswer::tied): 2 or more when the cheapest and the
+  /// runner-up (and maybe more) are not separated; 1 a clear answer; 0 none reaches the target.
+  std::size_t tied = 0;
+  std::vector<std::string> tied_methods;  ///< their names, the cheapest first
+  /// Whether the tied methods are of both kinds (explicit, and implicit or IMEX): then the kind
+  /// of the answer is itself undecided ('=' in the crossover lines).
+  bool kinds_tied = false;
+  bool tie() const { return tied > 1; }
 };
 
 /// @brief One grid point: its parameters, its whole work-precision study and the answers.
@@ -79,7 +88,8 @@ struct CrossoverLine {
   std::optional<Real> implicit_from;
   /// "explicit at every k", "implicit at every k", "explicit up to k = 1e+05, implicit from
   /// k = 1e+06", "mixed", "no method reaches it", then the sequence "(k=1000 E, k=10000 I, ...)"
-  /// with E explicit, I implicit or IMEX, - none.
+  /// with E explicit, I implicit or IMEX, - none, = a tie between an explicit and an implicit
+  /// method (the '-' and '=' points are left out of the classification, and the summary says so).
   std::string summary;
 };
 
@@ -94,7 +104,9 @@ struct CrossoverResult {
 };
 
 /// @brief The answer at one study for one target error: the cheapest point of the fastest
-/// method and of the next one (cheapest_at()).
+/// method and of the next one, from the study's confirmed answer at that target
+/// (WorkPrecisionResult::answers), with the tie; a target the study did not confirm gives the
+/// unconfirmed ranking (cheapest_at()) as a tie of the first two.
 CrossoverAnswer crossover_answer(const WorkPrecisionResult& study, Real target_error);
 
 /// @brief The lines of a finished grid (CrossoverResult::lines), from its points' answers.
@@ -112,7 +124,8 @@ std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result);
 ///   options.study.jobs threads (one point per task); then the timed runs, point by point on the
 ///   calling thread with no worker busy; so a bad later point is reported before any timed run;
 /// - the answers reuse the study's cheapest-at-target logic: per target error, the cheapest
-///   point of the fastest method and of the runner-up, null when no point reaches it.
+///   point of the fastest method and of the runner-up, null when no point reaches it, each
+///   confirmed by the study's tie rule (every target error's contenders re-timed; ties).
 CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
                               const CrossoverOptions& options);
 

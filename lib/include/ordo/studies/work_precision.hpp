@@ -6,10 +6,13 @@
 // How it is measured: docs/bench.md.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -33,6 +36,28 @@ struct AccuracyAxis {
 };
 /// "error", "energy" or "invariant:NAME" (what parse() reads).
 std::string to_string(const AccuracyAxis& axis);
+
+/// @brief How the cheapest answer is confirmed (docs/bench.md, "Ties"): after the study, the close
+/// contenders at the target are timed again, interleaved, until the confidence intervals of their
+/// medians separate by more than the margin, or the budget is spent; then they are a tie.
+struct TieOptions {
+  /// Rounds at most (one timed run of every contender each). Fewer than
+  /// min_sample_for_interval(level) (6 at 0.95) cannot separate anything: two or more methods at
+  /// the target are then a tie. 0: no confirmation runs.
+  int max_rounds = 128;
+  double budget_s = 10;  ///< wall time of one confirmation, warm-ups included (checked per round)
+  double level = 0.95;   ///< of each median's interval
+  /// Practical equivalence: A is cheaper than B only when hi_A (1 + margin) < lo_B, so that
+  /// differences of a few percent (the run-to-run drift of a shared machine) are never called.
+  double margin = 0.05;
+  /// The contenders: the best and the runner-up, and every other method whose study median is at
+  /// most contender_factor times the best's.
+  double contender_factor = 3;
+
+  /// @throws OptionError on "tie_rounds" (in [0, 100000]), "tie_budget" (> 0), "tie_level" (in
+  ///         (0, 1)), "tie_margin" (in [0, 1]) or "tie_contender_factor" (>= 1)
+  void validate() const;
+};
 
 /// @brief What a work-precision study does.
 struct WorkPrecisionOptions {
@@ -63,6 +88,7 @@ struct WorkPrecisionOptions {
   /// first-run effects are noise at that length, and the sweep stays affordable.
   double budget_s = 2;
   std::optional<Real> target_error;  ///< default: geometric mean of the smallest and largest error
+  TieOptions ties;                   ///< the confirmation of the cheapest answer
   Real tolerance_margin = 1e3;       ///< omit an adaptive point with error > margin * rtol * scale
   /// Step budget of one run (accepted + failed steps); the cost guard of long sweeps. A fixed-step
   /// setting needing more steps is not run; an adaptive run that exhausts it is omitted.
@@ -83,7 +109,7 @@ struct WorkPrecisionOptions {
   ///         (0, 1)), "atol_ratio", "t_end", "reference.*", "repeat", "warmup", "target_error",
   ///         "budget_s", "tolerance_margin", "max_steps", "jobs" (in [1, 256]), "norm" (not
   ///         max_times), "reference" (not richardson), "output_times" (>= 0), "accuracy" (a drift
-  ///         with output_times 0).
+  ///         with output_times 0), or as ties.validate().
   void validate() const;
   /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
@@ -140,6 +166,69 @@ struct Cost {
   std::size_t group = 0;  ///< the method it belongs to
 };
 
+/// @brief A distribution-free confidence interval of a median from order statistics: for the
+/// sorted sample x_(1) <= ... <= x_(n), [x_(l), x_(n+1-l)] with l the largest rank such that
+/// P(Bin(n, 1/2) <= l - 1) <= (1 - level) / 2. Its coverage, 1 - 2 P(Bin(n, 1/2) <= l - 1), is at
+/// least level for any continuous distribution of independent runs.
+struct MedianInterval {
+  double median = ErrorMeasures::none;
+  double lo = ErrorMeasures::none, hi = ErrorMeasures::none;  ///< NaN: too few runs for the level
+  double coverage = ErrorMeasures::none;                      ///< exact, >= level; NaN when none
+  std::size_t runs = 0;
+  bool valid() const { return !std::isnan(lo); }
+};
+
+/// @brief The interval of the median of sample at level (in (0, 1)); see MedianInterval.
+MedianInterval median_interval(std::vector<double> sample, double level);
+
+/// @brief The fewest runs that give a median interval at level: 6 at 0.95 (coverage 0.969).
+std::size_t min_sample_for_interval(double level);
+
+/// @brief The tie decision between contenders' timed runs.
+struct TieDecision {
+  std::vector<MedianInterval> intervals;  ///< per contender, in the order given
+  /// The contenders: order[0] has the smallest median; then those tied with it (not separated),
+  /// then the separated ones, each group by median (equal medians: the order given).
+  std::vector<std::size_t> order;
+  std::size_t tied = 0;  ///< order[0..tied) are tied for cheapest; 1: order[0] is cheaper
+};
+
+/// @brief Decides which contenders are tied with the fastest one: contender j is separated from
+/// the fastest f when both intervals exist and hi_f (1 + margin) < lo_j; otherwise tied.
+/// Deterministic; samples may differ in size.
+TieDecision decide_tie(const std::vector<std::vector<double>>& samples, double level,
+                       double margin);
+
+/// @brief Why a confirmation stopped.
+enum class TieStop {
+  not_needed,  ///< fewer than two methods reach the target
+  separated,   ///< the intervals separated (tied == 1)
+  rounds,      ///< TieOptions::max_rounds run
+  time         ///< TieOptions::budget_s spent
+};
+std::string_view to_string(TieStop stop);
+
+/// @brief The cheapest answer at one target error and its confidence.
+struct CheapestAnswer {
+  Real target_error = ErrorMeasures::none;
+  /// Per method its cheapest point reaching the target: the contenders first, in
+  /// TieDecision::order (the tied ones, then the separated ones), then the other methods by
+  /// study median. Empty: no method reaches the target.
+  std::vector<PointRef> ranked;
+  /// The confirmation runs of the contenders, ranked[0..contenders.size()), in that order: their
+  /// times (seconds, in run order) and median intervals. Empty when not_needed.
+  std::vector<std::vector<double>> times_s;
+  std::vector<MedianInterval> intervals;
+  std::size_t tied = 0;  ///< ranked[0..tied) are tied for cheapest (1: a clear answer; 0: none)
+  int rounds = 0;        ///< confirmation rounds run
+  double seconds = 0;    ///< wall time of the confirmation, warm-ups included
+  TieStop stop = TieStop::not_needed;
+  double level = 0, margin = 0;  ///< of the decision (TieOptions)
+
+  bool tie() const { return tied > 1; }
+  std::size_t contenders() const { return intervals.size(); }
+};
+
 /// @brief A whole study.
 struct WorkPrecisionResult {
   std::string problem;
@@ -159,14 +248,20 @@ struct WorkPrecisionResult {
   std::vector<OmittedSetting> omitted;
   std::vector<PointRef> pareto;  ///< by increasing median time (so decreasing accuracy value)
   Real target_error = ErrorMeasures::none;  ///< on the accuracy axis
-  std::vector<PointRef> cheapest;  ///< per method its cheapest point reaching target_error, by time
+  /// Per method its cheapest point reaching target_error, ranked (answers.front().ranked).
+  std::vector<PointRef> cheapest;
+  /// The confirmed answers: front() at target_error, then one per further target asked for
+  /// (the crossover's other target errors).
+  std::vector<CheapestAnswer> answers;
   std::vector<std::string> warnings;
 
   const WorkPrecisionPoint& at(const PointRef& r) const {
     return methods[r.method].points[r.point];
   }
-  /// "to reach error E on P, the cheapest method is M at setting S, taking T s; the next is ...";
-  /// "energy drift E" or "<name> drift E" on those accuracy axes.
+  /// "to reach error E on P, the cheapest method is M at setting S, taking T s (95% CI A-B s,
+  /// N runs); the next is ..."; "to reach error E on P, tie: M1 at S1 (...) and M2 at S2 (...),
+  /// not separated after N interleaved rounds (why); the next is ..."; "energy drift E" or
+  /// "<name> drift E" on those accuracy axes.
   std::string cheapest_sentence() const;
 };
 
@@ -187,7 +282,8 @@ std::vector<Cost> point_costs(const WorkPrecisionResult& result,
                               std::vector<PointRef>* refs = nullptr);
 
 /// @brief Per method its cheapest point with error <= target, by median time: cheapest_points()
-/// on point_costs(). WorkPrecisionResult::cheapest is cheapest_at(result, result.target_error).
+/// on point_costs(), before any confirmation (WorkPrecisionResult::answers holds the confirmed
+/// ranking, which may reorder the contenders).
 std::vector<PointRef> cheapest_at(const WorkPrecisionResult& result, Real target);
 
 /// @brief Default target: the geometric mean of the smallest and largest positive finite error.
@@ -218,6 +314,10 @@ std::vector<Real> default_tolerances();
 /// - a point is kept or omitted by its error (below), whatever the accuracy axis;
 /// - each setting runs warmup + repeat times; median_s, min_s and max_s are over the repeat
 ///   timed runs; a first run of budget_s or more is the setting's only (timed) run;
+/// - after every setting, the cheapest answer is confirmed (options.ties): the contenders' timed
+///   runs are repeated, interleaved and with the study's warm-ups, in one forked child when
+///   isolated, while no worker thread exists, until their median intervals separate by the
+///   margin or the budget is spent (a tie); cheapest and answers hold the result;
 /// - a setting whose run fails (SolverError, exhausted step budget), diverges (non-finite state
 ///   or |y| > 1e8 max(1, |y0|)), has an error >= the solution's size (fixed-step), or an error
 ///   above tolerance_margin * rtol * scale (adaptive) is listed in omitted with the reason;
