@@ -4,7 +4,8 @@
 --format json`: one row per value of the first sweep, one column per value of the second, and
 
   - in each cell the cheapest method at each target error with its median time (E: explicit,
-    I: implicit or IMEX; "-": no method reaches the target; "not run": no such point);
+    I: implicit or IMEX; "-": no method reaches the target; "not run": no such point; "a = b":
+    a tie, the confirmation could not separate them, docs/bench.md "Ties");
   - the time of the best implicit method over the best explicit one at each point (< 1: the
     implicit one wins; "-": one of the two kinds reaches no target);
   - the crossover lines along the first sweep, one per value of the second and target error.
@@ -34,7 +35,19 @@ def cell(answer):
     c = answer.get("cheapest")
     if not c:
         return "-"
-    return f"{c['method']} {kind_letter(c['kind'])} {c['median_s']:.3g} s"
+    name = " = ".join(answer["tied"]) if answer.get("tie") else c["method"]
+    return f"{name} {kind_letter(c['kind'])} {c['median_s']:.3g} s"
+
+
+def answer_letter(point, answer):
+    """E or I, "-" for no answer, "=" for a tie between an explicit and an implicit method."""
+    if not answer.get("cheapest"):
+        return "-"
+    if answer.get("tie"):
+        kinds = {m["method"]: m["settings"].get("kind") == "explicit" for m in point["methods"]}
+        if len({kinds[name] for name in answer["tied"]}) > 1:
+            return "="
+    return kind_letter(answer["cheapest"]["kind"])
 
 
 def best_time(point, target, explicit):
@@ -64,9 +77,12 @@ def line_summary(key, axis, letters):
     sequence = ", ".join(f"{key}={num(v)} {l}" for v, l in zip(axis, letters))
     reached = [(v, l) for v, l in zip(axis, letters) if l in "EI"]
     kinds = "".join(l for _, l in reached)
-    every = f"at every {key}" + (" where a method reaches it" if len(reached) < len(axis) else "")
+    gaps, ties = "-" in letters, "=" in letters
+    every = (f"at every {key}" + (" where a method reaches it" if gaps else "") +
+             ((" and" if gaps else " where") + " no kinds tie" if ties else ""))
     if not reached:
-        summary = "no method reaches it"
+        summary = (f"explicit and implicit tie at every {key}" +
+                   (" where a method reaches it" if gaps else "")) if ties else "no method reaches it"
     elif "I" not in kinds:
         summary = "explicit " + every
     elif "E" not in kinds:
@@ -137,12 +153,7 @@ def main():
             for r in rows:
                 point = by_point.get((r,) if c is None else (r, c))
                 answer = point["answers"][t] if point else None
-                if answer is None:
-                    letters.append("?")
-                elif not answer.get("cheapest"):
-                    letters.append("-")
-                else:
-                    letters.append(kind_letter(answer["cheapest"]["kind"]))
+                letters.append("?" if answer is None else answer_letter(point, answer))
             fixed = f", {keys[1]}={num(c)}" if c is not None else ""
             print(f"- error <= {target:g}{fixed}: {line_summary(keys[0], rows, letters)}")
 
