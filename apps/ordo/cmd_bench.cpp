@@ -265,8 +265,11 @@ nlohmann::json cheapest_json(const WorkPrecisionResult& r) {
                         {"rounds", a.rounds},
                         {"seconds", a.seconds},
                         {"stopped", std::string(to_string(a.stop))},
-                        {"level", a.level},
-                        {"margin", a.margin}}},
+                        {"level", r.ties.level},
+                        {"margin", r.ties.margin},
+                        {"max_rounds", r.ties.max_rounds},
+                        {"budget_s", r.ties.budget_s},
+                        {"contender_factor", r.ties.contender_factor}}},
                       {"next", nlohmann::json::array()}};
   for (std::size_t k = 0; k < a.ranked.size(); ++k) {
     const WorkPrecisionPoint& p = r.at(a.ranked[k]);
@@ -378,7 +381,11 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
       << mj["build_type"].get<std::string>() << " " << mj["cxx_flags"].get<std::string>()
       << "; SUNDIALS " << mj["sundials_version"].get<std::string>() << "\n"
       << "timing     median of " << r.repeat << " after " << r.warmup
-      << " warm-up(s); peak_rss: " << r.peak_rss_method << "\n";
+      << " warm-up(s); peak_rss: " << r.peak_rss_method << "\n"
+      << "ties       cheapest confirmed by at most " << r.ties.max_rounds
+      << " interleaved rounds or " << table_number(r.ties.budget_s) << " s of its contenders; "
+      << table_number(100 * r.ties.level) << "% median intervals, margin "
+      << table_number(100 * r.ties.margin) << "%\n";
   if (r.output_times > 0)
     out << "drifts     largest over " << r.output_times
         << " output times, from one more untimed run per setting (dense output)\n";

@@ -288,6 +288,7 @@ WorkPrecisionResult empty_result(const detail::StudySetup& setup,
   result.norm = setup.norm;
   result.repeat = options.repeat;
   result.warmup = options.warmup;
+  result.ties = options.ties;
   result.isolated = options.isolate;
   result.accuracy = options.accuracy;
   for (const Invariant& inv : setup.problem.invariants) result.invariants.push_back(inv.name);
@@ -571,8 +572,6 @@ CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
                                 const WorkPrecisionOptions& options, const WorkPrecisionResult& r,
                                 Real target) {
   CheapestAnswer a = detail::unconfirmed_answer(r, target, 0);
-  a.level = options.ties.level;
-  a.margin = options.ties.margin;
   if (a.ranked.size() < 2) return a;
   const std::size_t n = contender_count(r, a.ranked, options.ties.contender_factor);
   std::vector<const Setting*> settings;
@@ -674,18 +673,19 @@ std::string ranked_text(const WorkPrecisionResult& r, const CheapestAnswer& a, s
   if (!confirmed || !a.intervals[k].valid())
     return s + format_number(confirmed ? a.intervals[k].median : p.median_s, digits) + " s)";
   const MedianInterval& m = a.intervals[k];
-  return s + format_number(m.median, digits) + " s, " + format_number(100 * a.level, digits) +
+  return s + format_number(m.median, digits) + " s, " + format_number(100 * r.ties.level, digits) +
          "% CI " + format_number(m.lo, digits) + " to " + format_number(m.hi, digits) + " s)";
 }
 
 /// Why a tie was not resolved: "not separated by more than 5% after 128 interleaved rounds
 /// (round budget spent)".
-std::string tie_reason(const CheapestAnswer& a) {
-  std::string s = "not separated by more than " + format_number(100 * a.margin, digits) +
+std::string tie_reason(const TieOptions& ties, const CheapestAnswer& a) {
+  std::string s = "not separated by more than " + format_number(100 * ties.margin, digits) +
                   "% after " + std::to_string(a.rounds) + " interleaved round" +
                   (a.rounds == 1 ? "" : "s") + " (" + std::string(to_string(a.stop));
-  if (a.rounds < static_cast<int>(min_sample_for_interval(a.level)))
-    s += "; " + std::to_string(min_sample_for_interval(a.level)) + " give the first interval";
+  const std::size_t fewest = min_sample_for_interval(ties.level);
+  if (a.rounds < static_cast<int>(fewest))
+    s += "; " + std::to_string(fewest) + " give the first interval";
   return s + ")";
 }
 
@@ -705,7 +705,7 @@ std::string WorkPrecisionResult::cheapest_sentence() const {
     s += "tie between ";
     for (std::size_t k = 0; k < a.tied; ++k)
       s += (k == 0 ? "" : k + 1 == a.tied ? " and " : ", ") + ranked_text(*this, a, k);
-    s += ": " + tie_reason(a);
+    s += ": " + tie_reason(ties, a);
   } else {
     s += "the cheapest method is " + ranked_text(*this, a, 0);
   }

@@ -223,7 +223,6 @@ struct CheapestAnswer {
   int rounds = 0;        ///< confirmation rounds run
   double seconds = 0;    ///< wall time of the confirmation, warm-ups included
   TieStop stop = TieStop::not_needed;
-  double level = 0, margin = 0;  ///< of the decision (TieOptions)
 
   bool tie() const { return tied > 1; }
   std::size_t contenders() const { return intervals.size(); }
@@ -242,6 +241,7 @@ struct WorkPrecisionResult {
   ErrorMeasures reference_accuracy;
   Real scale = 1;  ///< size of the solution, as the convergence study computes it
   int repeat = 0, warmup = 0;
+  TieOptions ties;  ///< of the answers' confirmation
   bool isolated = false;
   std::string peak_rss_method;  ///< how peak_rss_kb was measured
   std::vector<MethodWorkPrecision> methods;
