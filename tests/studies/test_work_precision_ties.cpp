@@ -253,6 +253,36 @@ std::string summary(const std::string& letters) {
 }
 }  // namespace
 
+BOOST_AUTO_TEST_CASE(every_target_error_of_a_crossover_carries_its_tie) {
+  // rk4 (explicit) and cvode-bdf (implicit) both reach 1e-1 and 1e-2 on the oscillator; with no
+  // confirmation rounds each answer is a tie of the two kinds, so the crossover line says so.
+  ordo::CrossoverOptions o;
+  o.sweeps = {ordo::parse_sweep("k=1:4:2")};
+  o.target_errors = {1e-1, 1e-2};
+  o.study.methods = {"rk4", "cvode-bdf"};
+  o.study.steps = {1e-3};
+  o.study.tolerances = {1e-6};
+  o.study.repeat = 1;
+  o.study.warmup = 0;
+  o.study.isolate = false;
+  o.study.ties.max_rounds = 0;
+  const ordo::CrossoverResult x = ordo::run_crossover("harmonic", {}, o);
+  BOOST_TEST_REQUIRE(x.points.size() == 2u);
+  for (const auto& p : x.points) {
+    BOOST_TEST_REQUIRE(p.answers.size() == 2u);
+    BOOST_TEST(p.study.answers.size() == 2u);  // both targets confirmed by the study
+    for (const auto& a : p.answers) {
+      BOOST_TEST(a.tie());
+      BOOST_TEST(a.kinds_tied);
+      BOOST_TEST(a.tied_methods.size() == 2u);
+      BOOST_TEST_REQUIRE(a.runner_up.has_value());
+      BOOST_TEST(!a.cheapest->confirmed.valid());  // no runs, no interval
+    }
+  }
+  for (const auto& line : x.lines)
+    BOOST_TEST(line.summary.find("explicit and implicit tie at every k") == 0u, line.summary);
+}
+
 BOOST_AUTO_TEST_CASE(a_tie_of_both_kinds_is_left_out_of_the_crossover) {
   const std::string crossing = summary("EE=II");
   BOOST_TEST(crossing.find("explicit up to k = 10000, implicit from k = 1000000") == 0u, crossing);
