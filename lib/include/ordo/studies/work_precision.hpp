@@ -206,6 +206,8 @@ enum class TieStop {
   rounds,      ///< TieOptions::max_rounds run
   time         ///< TieOptions::budget_s spent
 };
+/// "not needed", "separated", "round budget spent", "time budget spent" (JSON
+/// confirmation.stopped).
 std::string_view to_string(TieStop stop);
 
 /// @brief The cheapest answer at one target error and its confidence.
@@ -215,7 +217,7 @@ struct CheapestAnswer {
   /// TieDecision::order (the tied ones, then the separated ones), then the other methods by
   /// study median. Empty: no method reaches the target.
   std::vector<PointRef> ranked;
-  /// The confirmation runs of the contenders, ranked[0..contenders.size()), in that order: their
+  /// The confirmation runs of the contenders, ranked[0..contenders()), in that order: their
   /// times (seconds, in run order) and median intervals. Empty when not_needed.
   std::vector<std::vector<double>> times_s;
   std::vector<MedianInterval> intervals;
