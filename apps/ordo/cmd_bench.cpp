@@ -256,7 +256,10 @@ nlohmann::json study_json(const WorkPrecisionResult& r) {
   }
   nlohmann::json omitted = nlohmann::json::array();
   for (const auto& o : r.omitted)
-    omitted.push_back({{"method", o.method}, {"setting", o.setting}, {"reason", o.reason}});
+    omitted.push_back({{"method", o.method},
+                       {"setting", o.setting},
+                       {"kind", to_string(o.kind)},
+                       {"reason", o.reason}});
   auto ref_json = [&](const PointRef& ref) {
     const auto& p = r.at(ref);
     return nlohmann::json{{"method", r.methods[ref.method].method},

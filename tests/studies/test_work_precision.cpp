@@ -117,7 +117,9 @@ BOOST_AUTO_TEST_CASE(a_diverging_setting_is_omitted_with_its_reason) {
   BOOST_TEST_REQUIRE(r.omitted.size() == 1u);
   BOOST_TEST(r.omitted[0].method == "euler");
   BOOST_TEST(r.omitted[0].setting == "dt=0.01");
+  BOOST_TEST((r.omitted[0].kind == ordo::Omission::diverged));  // a kind, the text its detail
   BOOST_TEST(r.omitted[0].reason.find("diverged") != std::string::npos);
+  BOOST_TEST(!r.omitted[0].over_budget);
   BOOST_TEST(r.methods[0].points.size() == 1u);
 }
 

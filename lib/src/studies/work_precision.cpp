@@ -32,7 +32,8 @@ constexpr int digits = 3;
 /// What one setting's measurement gives.
 struct Measurement {
   bool ok = true;
-  bool over_budget = false;  ///< failed by exhausting the step budget
+  bool over_budget = false;                 ///< failed by exhausting the step budget
+  Omission kind = Omission::solver_failed;  ///< when !ok
   std::string reason;
   std::vector<double> times;
   IntegrationStats stats;
@@ -108,6 +109,7 @@ Measurement measure(const Context& c, const Setting& s) {
         m.stats = integrator->stats();
         if (!y.allFinite() || y.cwiseAbs().maxCoeff() > bound) {
           m.ok = false;
+          m.kind = Omission::diverged;
           m.reason = y.allFinite() ? "diverged: |y| exceeds 1e8 max(1, |y0|) at t_end"
                                    : "diverged: non-finite state at t_end";
           return m;
@@ -126,6 +128,7 @@ Measurement measure(const Context& c, const Setting& s) {
     if (c.output_times > 0) measure_drifts(c, s, m);  // after the timed runs, untimed
   } catch (const std::exception& e) {
     m.ok = false;
+    m.kind = m.over_budget ? Omission::budget_exhausted : Omission::solver_failed;
     m.reason = std::string("the solver failed: ") + e.what();
   }
   return m;
@@ -135,6 +138,7 @@ Measurement measure(const Context& c, const Setting& s) {
 void write(detail::MessageWriter& out, const Measurement& m) {
   out.put(static_cast<std::int64_t>(m.ok));
   out.put(static_cast<std::int64_t>(m.over_budget));
+  out.put(static_cast<std::int64_t>(m.kind));
   out.put(m.reason);
   out.put(m.times);
   const IntegrationStats& st = m.stats;
@@ -152,6 +156,7 @@ Measurement read_measurement(detail::MessageReader& in) {
   Measurement m;
   m.ok = in.get_int() != 0;
   m.over_budget = in.get_int() != 0;
+  m.kind = static_cast<Omission>(in.get_int());
   m.reason = in.get_string();
   m.times = in.get_doubles();
   IntegrationStats& st = m.stats;
@@ -174,6 +179,7 @@ Measurement measure_isolated(const Context& c, const Setting& s, bool* hwm_reset
   if (!run.reported) {
     Measurement m;
     m.ok = false;
+    m.kind = Omission::isolated_run_failed;
     m.reason = run.failure;
     return m;
   }
@@ -337,17 +343,24 @@ Vector reference_at_end(const Problem& problem, const WorkPrecisionOptions& opti
 
 // ---------------------------------------------------------------------- 3. the measurements
 
-/// Why a setting is not run ("" runs it): its step budget is known to be too small before any
-/// run. A fixed-step setting knows its steps; an adaptive one after a looser tolerance ran out of
-/// steps would need more still.
-std::string skip_reason(const Setting& s, bool budget_exhausted) {
+/// A kind with its sentence; an empty sentence means no omission.
+struct OmissionReason {
+  Omission kind = Omission::solver_failed;
+  std::string text;
+};
+
+/// Why a setting is not run (empty text runs it): its step budget is known to be too small
+/// before any run. A fixed-step setting knows its steps; an adaptive one after a looser
+/// tolerance ran out of steps would need more still.
+OmissionReason skip_reason(const Setting& s, bool budget_exhausted) {
   const std::string budget = std::to_string(s.options.max_steps);
   if (s.fixed_steps > s.options.max_steps)
-    return "not run: needs " + std::to_string(s.fixed_steps) + " steps, over the step budget of " +
-           budget;
+    return {Omission::not_run_over_budget, "not run: needs " + std::to_string(s.fixed_steps) +
+                                               " steps, over the step budget of " + budget};
   if (budget_exhausted)
-    return "not run: a looser tolerance exhausted the step budget of " + budget +
-           " (a tighter one needs more steps)";
+    return {Omission::not_run_budget_exhausted,
+            "not run: a looser tolerance exhausted the step budget of " + budget +
+                " (a tighter one needs more steps)"};
   return {};
 }
 
@@ -385,17 +398,19 @@ void record(const Measurement& meas, const WorkPrecisionResult& result, WorkPrec
   p.peak_rss_kb = meas.peak_rss_kb;
 }
 
-/// Why a measured point is not kept ("" keeps it): no finite error, no correct digit (fixed
-/// step), or an error far above its tolerance (adaptive).
-std::string rejection(const WorkPrecisionPoint& p, bool adaptive, Real scale, Real margin) {
-  if (!std::isfinite(p.error)) return "the error is not finite";
+/// Why a measured point is not kept (empty text keeps it): no finite error, no correct digit
+/// (fixed step), or an error far above its tolerance (adaptive).
+OmissionReason rejection(const WorkPrecisionPoint& p, bool adaptive, Real scale, Real margin) {
+  if (!std::isfinite(p.error)) return {Omission::no_finite_error, "the error is not finite"};
   if (!adaptive && p.error >= scale)
-    return "error " + format_number(p.error, digits) + " >= the solution's size " +
-           format_number(scale, digits) + ": no correct digit";
+    return {Omission::no_correct_digit, "error " + format_number(p.error, digits) +
+                                            " >= the solution's size " +
+                                            format_number(scale, digits) + ": no correct digit"};
   if (adaptive && p.error > margin * p.rtol * scale)
-    return "error " + format_number(p.error, digits) + " > " + format_number(margin, digits) +
-           " x rtol x scale = " + format_number(margin * p.rtol * scale, digits) +
-           ": misses its tolerance by a wide margin";
+    return {Omission::misses_tolerance,
+            "error " + format_number(p.error, digits) + " > " + format_number(margin, digits) +
+                " x rtol x scale = " + format_number(margin * p.rtol * scale, digits) +
+                ": misses its tolerance by a wide margin"};
   return {};
 }
 
@@ -414,8 +429,8 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
     bool budget_exhausted = false;  // by a looser tolerance of this method
     for (const Setting& s : plan[mi]) {
       WorkPrecisionPoint p = setting_point(s, m.adaptive);
-      if (const std::string skip = skip_reason(s, budget_exhausted); !skip.empty()) {
-        result.omitted.push_back({m.method, p.setting(), skip, true});
+      if (const OmissionReason skip = skip_reason(s, budget_exhausted); !skip.text.empty()) {
+        result.omitted.push_back({m.method, p.setting(), skip.text, true, skip.kind});
         finished();
         continue;
       }
@@ -425,14 +440,15 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
       hwm_reset = hwm_reset && reset;
       finished();
       if (!meas.ok) {
-        result.omitted.push_back({m.method, p.setting(), meas.reason, meas.over_budget});
+        result.omitted.push_back({m.method, p.setting(), meas.reason, meas.over_budget, meas.kind});
         budget_exhausted = budget_exhausted || (m.adaptive && meas.over_budget);
         continue;
       }
       record(meas, result, p);
-      if (const std::string why = rejection(p, m.adaptive, result.scale, options.tolerance_margin);
-          !why.empty())
-        result.omitted.push_back({m.method, p.setting(), why});
+      if (const OmissionReason why =
+              rejection(p, m.adaptive, result.scale, options.tolerance_margin);
+          !why.text.empty())
+        result.omitted.push_back({m.method, p.setting(), why.text, false, why.kind});
       else
         m.points.push_back(std::move(p));
     }
@@ -497,6 +513,30 @@ void WorkPrecisionOptions::validate() const {
 
 bool WorkPrecisionOptions::is_valid(std::string* why) const {
   return detail::valid_by_validate(*this, why);
+}
+
+std::string_view to_string(Omission kind) {
+  switch (kind) {
+    case Omission::not_run_over_budget:
+      return "not-run-over-budget";
+    case Omission::not_run_budget_exhausted:
+      return "not-run-budget-exhausted";
+    case Omission::budget_exhausted:
+      return "budget-exhausted";
+    case Omission::solver_failed:
+      return "solver-failed";
+    case Omission::diverged:
+      return "diverged";
+    case Omission::isolated_run_failed:
+      return "isolated-run-failed";
+    case Omission::no_finite_error:
+      return "no-finite-error";
+    case Omission::no_correct_digit:
+      return "no-correct-digit";
+    case Omission::misses_tolerance:
+      return "misses-tolerance";
+  }
+  return "unknown";
 }
 
 std::string WorkPrecisionPoint::setting() const {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -122,10 +123,29 @@ struct MethodWorkPrecision {
   std::vector<WorkPrecisionPoint> points;  ///< kept points, coarse to fine
 };
 
+/// @brief Why a setting gave no point: a kind to test (OmittedSetting::reason is its sentence).
+enum class Omission {
+  not_run_over_budget,       ///< a fixed-step setting needs more steps than max_steps: not run
+  not_run_budget_exhausted,  ///< a looser tolerance of the method exhausted it: not run
+  budget_exhausted,          ///< the run exhausted max_steps
+  solver_failed,             ///< the run threw (a SUNDIALS failure, a Newton failure, ...)
+  diverged,                  ///< non-finite, or |y| > 1e8 max(1, |y0|), at t_end
+  isolated_run_failed,       ///< the forked child of an isolated run died or sent no result
+  no_finite_error,           ///< the error is not finite
+  no_correct_digit,          ///< fixed step: error >= the solution's size
+  misses_tolerance           ///< adaptive: error > tolerance_margin rtol scale
+};
+/// The stable word of a kind (bench JSON `omitted[].kind`): "not-run-over-budget",
+/// "not-run-budget-exhausted", "budget-exhausted", "solver-failed", "diverged",
+/// "isolated-run-failed", "no-finite-error", "no-correct-digit", "misses-tolerance".
+std::string_view to_string(Omission kind);
+
 /// @brief A setting that did not give a point, and why.
 struct OmittedSetting {
-  std::string method, setting, reason;
+  std::string method, setting;
+  std::string reason;        ///< the sentence, with the numbers
   bool over_budget = false;  ///< over the step budget (max_steps): exhausted it, or not run
+  Omission kind = Omission::solver_failed;  ///< the reason as a kind
 };
 
 /// @brief A point named by method and index (into MethodWorkPrecision::points).
