@@ -173,8 +173,27 @@ ordo_cli_check(run_scene_invariants STATUS 0
   STDOUT "\"momentum_drift\": [0-9.]+e-1[4-6]"
   ARGS run --scene apps/ordo/samples/free_spinner.toml --method verlet --dt 1e-3 --format json)
 ordo_cli_check(converge_output_at STATUS 0
-  STDOUT "^method,expected_order,observed_order,constant,verdict,output_source,.*,energy_drift_max,angular_momentum_drift_max,excluded\nrk4,[^\n]*,step-ends,.*\ncvode-bdf,[^\n]*,interpolation,"
+  STDOUT "^method,expected_order,observed_order,constant,verdict,output_source,tolerance_verdict,.*,energy_drift_max,angular_momentum_drift_max,tolerance_ratio,excluded_kind,excluded\nrk4,[^\n]*,step-ends,.*\ncvode-bdf,[^\n]*,interpolation,pass,"
   ARGS converge --problem kepler --methods rk4,cvode-bdf --dt0 1e-2 --levels 2 --format csv)
+# converge --check (issue 14): after the full report, status 4 and one line naming the methods
+# whose verdict is not pass or exact (the order of fixed-step methods, the tolerance of adaptive
+# ones); without --check the same study exits 0. rk4 on harmonic has order 4.02 over these
+# steps, which a declared --order-tol 1e-3 fails; euler-adaptive's error there reaches 3e3
+# times its tolerance; cvode-bdf on the stiff rope misses its tolerance 35x (a calibration) but
+# follows it (slope 0.93) and passes.
+ordo_cli_check(converge_check_order_fails STATUS 4 STDOUT "\n  rk4 +4 +4.02 +4/4 +[^ ]+ +fail\n"
+  STDERR "^ordo converge: --check: 1 of 1 methods not confirmed \\(verdict other than pass or exact\\): rk4 \\(order fail\\)\n$"
+  ARGS converge --problem harmonic --methods rk4 --dt0 0.1 --levels 4 --order-tol 1e-3 --check)
+ordo_cli_check(converge_without_check_exits_0 STATUS 0 STDOUT "\n  rk4 +4 +4.02 +4/4 +[^ ]+ +fail\n"
+  ARGS converge --problem harmonic --methods rk4 --dt0 0.1 --levels 4 --order-tol 1e-3)
+ordo_cli_check(converge_check_tolerance_fails STATUS 4
+  STDERR ": euler-adaptive \\(tolerance fail\\)\n$"
+  ARGS converge --problem harmonic --methods euler-adaptive --levels 4 --check)
+ordo_cli_check(converge_check_passes STATUS 0
+  STDOUT "Tolerance table[^\n]*\n[^\n]*\n  cvode-bdf +0.93 +[^ ]+ +[^ ]+ +4/4 +pass\n"
+  ARGS converge --problem rope --methods rk4,cvode-bdf --dt0 1e-3 --levels 4 --check)
+ordo_cli_check(converge_excluded_kind STATUS 0 STDOUT "\"excluded_kind\": \"diverged\""
+  ARGS converge --problem stiff-decay --methods euler --dt0 1e-3 --levels 3 --format json)
 ordo_cli_check(converge_output_at_bad STATUS 2
   STDERR "^ordo converge: --output-at: must be interpolate or stop \\(got end\\)\n$"
   ARGS converge --problem kepler --methods cvode-bdf --output-at end)

@@ -26,6 +26,7 @@ enum ExitStatus : int {
   exit_failure = 1,       ///< a solver failure (SolverError) or any other runtime error
   exit_usage = 2,         ///< bad input: a flag, a parameter, a scene file (InputError)
   exit_diverged = 3,      ///< `ordo run`: the solution diverged
+  exit_check_failed = 4,  ///< `ordo converge --check`: a verdict other than pass or exact
   exit_interrupted = 130  ///< stopped by SIGINT/SIGTERM; no output is left behind
 };
 

@@ -34,6 +34,8 @@ namespace po = boost::program_options;
 namespace ordo::cli {
 namespace {
 
+constexpr Real nan = ErrorMeasures::none;
+
 struct ConvergeRequest {
   ProblemSpec problem;
   ConvergenceOptions study;
@@ -41,6 +43,7 @@ struct ConvergeRequest {
   std::string reference_file;  ///< --reference FILE
   bool reference_given = false;
   Format format = Format::table;
+  bool check = false;  ///< --check: exit_check_failed when a verdict does not confirm a method
   std::optional<std::string> plot, trace, save_reference;  ///< the paths, when given
 };
 
@@ -80,6 +83,9 @@ po::options_description converge_options_description() {
       ("trace-method", text("M"), "the traced method (default: the first)")                  //
       ("trace-level", text("K"), "the traced level, 0 = coarsest (default: the finest)")     //
       ("save-reference", text("FILE"), "write the reference states used (CSV, or .json)")    //
+      ("check",
+       "after the report, exit 4 unless every method's verdict is pass or exact (the order "
+       "verdict of fixed-step methods, the tolerance verdict of adaptive ones)")  //
       ("help", "print this help");
   add_jobs_option(o, "threads for the runs and the reference's two runs");
   add_method_options(o);
@@ -202,6 +208,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   ConvergeRequest r;
   ConvergenceOptions& s = r.study;
   r.format = parse_format(vm["format"].as<std::string>(), true);
+  r.check = vm.count("check") > 0;
   r.problem = read_problem_spec(vm);
   const MethodMix mix = read_methods(vm, s);
   std::int64_t levels = 5;
@@ -244,31 +251,43 @@ ConvergeRequest read_request(const po::variables_map& vm) {
 }
 
 nlohmann::json point_json(const ConvergencePoint& p, const std::vector<std::string>& invariants) {
-  auto opt = [](const std::string& s) {
-    return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s);
-  };
-  nlohmann::json j = {{"h", json_number(p.h)},
-                      {"requested_h", json_number(p.requested_h)},
-                      {"tolerance", json_number(p.tolerance)},
-                      {"error", json_number(p.error)},
-                      {"errors",
-                       {{"max", json_number(p.errors.max)},
-                        {"wrms", json_number(p.errors.wrms)},
-                        {"scd", json_number(p.errors.scd)},
-                        {"max-times", json_number(p.errors.max_times)},
-                        {"position", json_number(p.errors.position)}}},
-                      {"local_slope", json_number(p.local_slope)},
-                      {"steps", p.steps},
-                      {"failed_steps", p.failed_steps},
-                      {"rhs_evals", p.rhs_evals},
-                      {"wall_s", p.wall_s},
-                      {"energy_drift", json_number(p.energy_drift)},
-                      {"energy_drift_max", json_number(p.energy_drift_max)},
-                      {"tolerance_ratio", json_number(p.tolerance_ratio)},
-                      {"excluded", opt(p.excluded)}};
+  const bool excluded = static_cast<bool>(p.excluded);
+  nlohmann::json j = {
+      {"h", json_number(p.h)},
+      {"requested_h", json_number(p.requested_h)},
+      {"tolerance", json_number(p.tolerance)},
+      {"error", json_number(p.error)},
+      {"errors",
+       {{"max", json_number(p.errors.max)},
+        {"wrms", json_number(p.errors.wrms)},
+        {"scd", json_number(p.errors.scd)},
+        {"max-times", json_number(p.errors.max_times)},
+        {"position", json_number(p.errors.position)}}},
+      {"local_slope", json_number(p.local_slope)},
+      {"steps", p.steps},
+      {"failed_steps", p.failed_steps},
+      {"rhs_evals", p.rhs_evals},
+      {"wall_s", p.wall_s},
+      {"energy_drift", json_number(p.energy_drift)},
+      {"energy_drift_max", json_number(p.energy_drift_max)},
+      {"tolerance_ratio", json_number(p.tolerance_ratio)},
+      {"excluded_kind",
+       excluded ? nlohmann::json(to_string(p.excluded.kind)) : nlohmann::json(nullptr)},
+      {"excluded", excluded ? nlohmann::json(p.excluded.detail) : nlohmann::json(nullptr)}};
   for (std::size_t i = 0; i < invariants.size(); ++i)
     j[invariants[i] + "_drift_max"] = json_number(p.invariant_drift_max[i]);
   return j;
+}
+
+/// An adaptive method's tolerance proportionality (null for fixed-step methods).
+nlohmann::json tolerance_json(const std::optional<ToleranceProportionality>& t) {
+  if (!t) return nullptr;
+  return {{"slope", json_number(t->slope)},
+          {"error_over_tol_max", json_number(t->error_over_tol_max)},
+          {"error_over_tol_median", json_number(t->error_over_tol_median)},
+          {"points", t->points},
+          {"verdict", to_string(t->verdict)},
+          {"note", t->note}};
 }
 
 nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
@@ -285,7 +304,8 @@ nlohmann::json study_json(const ConvergenceResult& r, const Problem& problem) {
                        {"note", m.note},
                        {"fitted_points", m.fitted_points},
                        {"self_convergence_order", json_number(m.self_convergence_order)},
-                       {"tolerance_slope", json_number(m.tolerance_slope)},
+                       {"tolerance_slope", json_number(m.tolerance ? m.tolerance->slope : nan)},
+                       {"tolerance_proportionality", tolerance_json(m.tolerance)},
                        {"output_source", std::string(to_string(m.output_source))},
                        {"points", std::move(points)}});
   }
@@ -336,39 +356,41 @@ const char* output_source_text(OutputSource source) {
 /// The column width of an invariant's largest drift: its name and " max", or a number.
 int drift_width(const std::string& name) { return std::max(11, static_cast<int>(name.size()) + 6); }
 
-void print_table(std::ostream& out, const ConvergenceResult& r) {
-  out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
-      << table_number(r.t_end) << "]\n"
-      << "reference  " << to_string(r.reference) << ": " << r.reference_description;
-  if (r.reference == ReferenceKind::sundials || r.reference == ReferenceKind::file)
-    out << "; estimated error " << sci(r.reference_accuracy.get(r.norm), 1);
-  out << "\nerror      " << to_string(r.error) << ", norm " << to_string(r.norm)
-      << ", round-off floor " << sci(r.error_floor, 1) << "\n";
-  for (const auto& m : r.methods) {
-    out << '\n'
-        << m.method << " (expected order " << m.expected_order << "): " << to_string(m.verdict)
-        << " - " << m.note << '\n';
-    if (m.output_source != OutputSource::none)
-      out << "  output times: " << output_source_text(m.output_source) << '\n';
-    out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
-    if (m.adaptive) out << std::setw(10) << "rtol";
-    out << std::setw(11) << "error" << std::setw(6) << "scd" << std::setw(7) << "slope"
-        << std::setw(9) << "steps" << std::setw(10) << "rhs" << std::setw(10) << "wall_s"
-        << std::setw(11) << "E drift";
-    for (const auto& name : r.invariants) out << std::setw(drift_width(name)) << name + " max";
-    out << "excluded\n";
-    for (const auto& p : m.points) {
-      out << "  " << std::setw(11) << sci(p.h, 3);
-      if (m.adaptive) out << std::setw(10) << sci(p.tolerance, 1);
-      out << std::setw(11) << sci(p.error, 3) << std::setw(6) << scd_text(p.errors.scd)
-          << std::setw(7) << fixed2(p.local_slope) << std::setw(9) << p.steps << std::setw(10)
-          << p.rhs_evals << std::setw(10) << sci(p.wall_s, 1) << std::setw(11)
-          << sci(p.energy_drift, 2);
-      for (std::size_t i = 0; i < r.invariants.size(); ++i)
-        out << std::setw(drift_width(r.invariants[i])) << sci(p.invariant_drift_max[i], 2);
-      out << (p.excluded.empty() ? "-" : p.excluded) << '\n';
-    }
+/// One method: its verdict(s), where the output times came from, and its points.
+void print_method(std::ostream& out, const ConvergenceResult& r, const MethodConvergence& m) {
+  out << '\n' << m.method;
+  if (m.tolerance)
+    out << " (adaptive, registry order " << m.expected_order << "): tolerance "
+        << to_string(m.tolerance->verdict) << " - " << m.tolerance->note
+        << "\n  order: " << to_string(m.verdict) << " - " << m.note << '\n';
+  else
+    out << " (expected order " << m.expected_order << "): " << to_string(m.verdict) << " - "
+        << m.note << '\n';
+  if (m.output_source != OutputSource::none)
+    out << "  output times: " << output_source_text(m.output_source) << '\n';
+  out << "  " << std::left << std::setw(11) << (m.adaptive ? "mean h" : "h");
+  if (m.adaptive) out << std::setw(10) << "rtol" << std::setw(9) << "err/tol";
+  out << std::setw(11) << "error" << std::setw(6) << "scd" << std::setw(7) << "slope"
+      << std::setw(9) << "steps" << std::setw(10) << "rhs" << std::setw(10) << "wall_s"
+      << std::setw(11) << "E drift";
+  for (const auto& name : r.invariants) out << std::setw(drift_width(name)) << name + " max";
+  out << "excluded\n";
+  for (const auto& p : m.points) {
+    out << "  " << std::setw(11) << sci(p.h, 3);
+    if (m.adaptive)
+      out << std::setw(10) << sci(p.tolerance, 1) << std::setw(9) << sci(p.tolerance_ratio, 1);
+    out << std::setw(11) << sci(p.error, 3) << std::setw(6) << scd_text(p.errors.scd)
+        << std::setw(7) << fixed2(p.local_slope) << std::setw(9) << p.steps << std::setw(10)
+        << p.rhs_evals << std::setw(10) << sci(p.wall_s, 1) << std::setw(11)
+        << sci(p.energy_drift, 2);
+    for (std::size_t i = 0; i < r.invariants.size(); ++i)
+      out << std::setw(drift_width(r.invariants[i])) << sci(p.invariant_drift_max[i], 2);
+    out << (p.excluded ? p.excluded.detail : "-") << '\n';
   }
+}
+
+/// The order table, then (with adaptive methods) the tolerance table.
+void print_summary_tables(std::ostream& out, const ConvergenceResult& r) {
   out << "\nOrder table\n";
   out << "  " << std::left << std::setw(20) << "method" << std::setw(10) << "expected"
       << std::setw(10) << "observed" << std::setw(8) << "fitted" << std::setw(12) << "constant"
@@ -379,6 +401,33 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
         << (std::to_string(m.fitted_points) + "/" + std::to_string(m.points.size()))
         << std::setw(12) << sci(m.constant, 2) << to_string(m.verdict) << '\n';
   }
+  bool any_adaptive = false;
+  for (const auto& m : r.methods) any_adaptive = any_adaptive || m.tolerance.has_value();
+  if (!any_adaptive) return;
+  out << "\nTolerance table (adaptive methods: error against rtol)\n";
+  out << "  " << std::setw(20) << "method" << std::setw(8) << "slope" << std::setw(13)
+      << "err/tol med" << std::setw(13) << "err/tol max" << std::setw(8) << "points"
+      << "verdict\n";
+  for (const auto& m : r.methods) {
+    if (!m.tolerance) continue;
+    const ToleranceProportionality& t = *m.tolerance;
+    out << "  " << std::setw(20) << m.method << std::setw(8) << fixed2(t.slope) << std::setw(13)
+        << sci(t.error_over_tol_median, 2) << std::setw(13) << sci(t.error_over_tol_max, 2)
+        << std::setw(8) << (std::to_string(t.points) + "/" + std::to_string(m.points.size()))
+        << to_string(t.verdict) << '\n';
+  }
+}
+
+void print_table(std::ostream& out, const ConvergenceResult& r) {
+  out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
+      << table_number(r.t_end) << "]\n"
+      << "reference  " << to_string(r.reference) << ": " << r.reference_description;
+  if (r.reference == ReferenceKind::sundials || r.reference == ReferenceKind::file)
+    out << "; estimated error " << sci(r.reference_accuracy.get(r.norm), 1);
+  out << "\nerror      " << to_string(r.error) << ", norm " << to_string(r.norm)
+      << ", round-off floor " << sci(r.error_floor, 1) << "\n";
+  for (const auto& m : r.methods) print_method(out, r, m);
+  print_summary_tables(out, r);
   for (const auto& w : r.warnings) out << "warning: " << w << '\n';
 }
 
@@ -391,23 +440,47 @@ std::string csv_field(const std::string& s) {
 
 void print_csv(std::ostream& out, const ConvergenceResult& r) {
   const auto g = csv_number;
-  out << "method,expected_order,observed_order,constant,verdict,output_source,h,tolerance,error,"
+  out << "method,expected_order,observed_order,constant,verdict,output_source,tolerance_verdict,"
+         "tolerance_slope,error_over_tol_max,error_over_tol_median,h,tolerance,error,"
          "error_max,error_wrms,error_scd,error_max_times,error_position,local_slope,steps,"
          "failed_steps,rhs_evals,wall_s,energy_drift,energy_drift_max";
   for (const auto& name : r.invariants) out << ',' << name << "_drift_max";
-  out << ",excluded\n";
-  for (const auto& m : r.methods)
+  out << ",tolerance_ratio,excluded_kind,excluded\n";
+  for (const auto& m : r.methods) {
+    const std::optional<ToleranceProportionality>& t = m.tolerance;
+    std::ostringstream method;  // the method's columns, repeated on each of its rows
+    method << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
+           << g(m.constant) << ',' << to_string(m.verdict) << ',' << to_string(m.output_source)
+           << ',' << (t ? to_string(t->verdict) : "") << ',' << g(t ? t->slope : nan) << ','
+           << g(t ? t->error_over_tol_max : nan) << ',' << g(t ? t->error_over_tol_median : nan);
     for (const auto& p : m.points) {
-      out << m.method << ',' << m.expected_order << ',' << g(m.observed_order) << ','
-          << g(m.constant) << ',' << to_string(m.verdict) << ',' << to_string(m.output_source)
-          << ',' << g(p.h) << ',' << g(p.tolerance) << ',' << g(p.error) << ',' << g(p.errors.max)
-          << ',' << g(p.errors.wrms) << ',' << g(p.errors.scd) << ',' << g(p.errors.max_times)
-          << ',' << g(p.errors.position) << ',' << g(p.local_slope) << ',' << p.steps << ','
-          << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s) << ',' << g(p.energy_drift)
-          << ',' << g(p.energy_drift_max);
+      out << method.str() << ',' << g(p.h) << ',' << g(p.tolerance) << ',' << g(p.error) << ','
+          << g(p.errors.max) << ',' << g(p.errors.wrms) << ',' << g(p.errors.scd) << ','
+          << g(p.errors.max_times) << ',' << g(p.errors.position) << ',' << g(p.local_slope) << ','
+          << p.steps << ',' << p.failed_steps << ',' << p.rhs_evals << ',' << g(p.wall_s) << ','
+          << g(p.energy_drift) << ',' << g(p.energy_drift_max);
       for (Real d : p.invariant_drift_max) out << ',' << g(d);
-      out << ',' << csv_field(p.excluded) << '\n';
+      out << ',' << g(p.tolerance_ratio) << ','
+          << (p.excluded ? std::string(to_string(p.excluded.kind)) : "") << ','
+          << csv_field(p.excluded.detail) << '\n';
     }
+  }
+}
+
+/// --check: exit_check_failed, with one line naming every method whose decisive verdict does
+/// not confirm it, or exit_ok.
+int check_verdicts(const ConvergenceResult& r) {
+  const std::vector<const MethodConvergence*> unconfirmed = r.unconfirmed();
+  if (unconfirmed.empty()) return exit_ok;
+  std::string line;
+  for (const MethodConvergence* m : unconfirmed)
+    line += (line.empty() ? "" : ", ") + m->method + " (" +
+            (m->tolerance ? "tolerance " : "order ") +
+            std::string(to_string(m->decisive_verdict())) + ")";
+  std::cout.flush();
+  std::cerr << "ordo converge: --check: " << unconfirmed.size() << " of " << r.methods.size()
+            << " methods not confirmed (verdict other than pass or exact): " << line << '\n';
+  return exit_check_failed;
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and after the first second.
@@ -448,14 +521,15 @@ int cmd_converge(const Invocation& invocation) {
         "              (--dt0 H [--levels K] [--refine R] | --dts h1,h2,...) [--rtol0 R]\n"
         "              [--reference analytic|sundials|richardson|FILE] [--error global|local]\n"
         "              [--norm NAME] [--output-at interpolate|stop] [--format table|json|csv]\n"
-        "              [--plot FILE.png] [--jobs J]",
+        "              [--plot FILE.png] [--jobs J] [--check]",
         "Measures the order of convergence of each method: a sweep of steps (fixed-step\n"
         "methods) or tolerances (adaptive ones) against one reference, a least-squares fit of\n"
         "log(error) over log(h) on the asymptotic range only (round-off and pre-asymptotic\n"
         "points are marked and left out), and a verdict per method. See docs/convergence.md.",
         options,
         "Methods: `ordo methods`; `fixed` selects euler, symplectic-euler, ... from the registry.\n"
-        "Exit status: 0 done, 1 solver or other failure, 2 bad input, 130 interrupted.\n");
+        "Exit status: 0 done, 1 solver or other failure, 2 bad input, 4 (--check only) a\n"
+        "verdict other than pass or exact, after the full report, 130 interrupted.\n");
     return exit_ok;
   }
 
@@ -524,7 +598,7 @@ int cmd_converge(const Invocation& invocation) {
     draw_plot(json, *plot_target, python);
     if (request.format == Format::table) std::cout << "plot       " << *request.plot << '\n';
   }
-  return exit_ok;
+  return request.check ? check_verdicts(result) : exit_ok;
 }
 
 }  // namespace ordo::cli

@@ -2,6 +2,7 @@
 ordo_add_test(FOLDER studies SOURCE test_spectrum.cpp)
 ordo_add_test(FOLDER studies SOURCE test_stability.cpp)
 ordo_add_test(FOLDER studies SOURCE test_convergence.cpp)
+ordo_add_test(FOLDER studies SOURCE test_convergence_verdicts.cpp)
 ordo_add_test(FOLDER studies SOURCE test_reference_solution.cpp)
 ordo_add_test(FOLDER studies SOURCE test_error_norms.cpp)
 ordo_add_test(FOLDER studies SOURCE test_work_precision.cpp)

@@ -40,9 +40,9 @@ BOOST_AUTO_TEST_CASE(fit_leaves_out_round_off_and_pre_asymptotic_points) {
   e[0] *= 30;    // pre-asymptotic: the coarsest local slope is far from 4
   e[5] = 1e-14;  // round-off
   const ordo::OrderFit fit = ordo::fit_order(h, e, {}, 2e-13, 0, 1e3);
-  BOOST_TEST(fit.excluded[0].rfind("pre-asymptotic", 0) == 0u);
-  BOOST_TEST(fit.excluded[5].rfind("at the round-off floor", 0) == 0u);
-  for (int i = 1; i < 5; ++i) BOOST_TEST(fit.excluded[i].empty());
+  BOOST_TEST((fit.excluded[0].kind == ordo::Exclusion::pre_asymptotic));
+  BOOST_TEST((fit.excluded[5].kind == ordo::Exclusion::round_off));
+  for (int i = 1; i < 5; ++i) BOOST_TEST(!fit.excluded[i]);
   BOOST_TEST(fit.order == 4.0, tt::tolerance(1e-9));
   BOOST_TEST(fit.pre_asymptotic);
 }
@@ -52,7 +52,7 @@ BOOST_AUTO_TEST_CASE(fit_detects_a_slope_falling_into_round_off) {
   std::vector<Real> e = errors(h, 1e-5, 4.0);  // 1e-9 ... 2.4e-13
   e[3] = 1.5e-12;                              // round-off stops the decrease
   const ordo::OrderFit fit = ordo::fit_order(h, e, {}, 2e-13, 0, 1e3);
-  BOOST_TEST(fit.excluded[3].rfind("approaching the round-off floor", 0) == 0u);
+  BOOST_TEST((fit.excluded[3].kind == ordo::Exclusion::approaching_floor));
   BOOST_TEST(fit.used == 3);
   BOOST_TEST(fit.order == 4.0, tt::tolerance(1e-9));
 }
@@ -63,14 +63,15 @@ BOOST_AUTO_TEST_CASE(fit_marks_all_floor_unstable_and_reference_limited_points) 
   BOOST_TEST(exact.all_at_floor);
   BOOST_TEST(exact.used == 0);
   const ordo::OrderFit mixed =
-      ordo::fit_order(h, {5.0, 1e-6, 1e-9}, {"", "", ""}, 2e-13, 1e-8, 1.0);
-  BOOST_TEST(mixed.excluded[0].rfind("no correct digit", 0) == 0u);
-  BOOST_TEST(mixed.excluded[2].rfind("at the reference's accuracy", 0) == 0u);
+      ordo::fit_order(h, {5.0, 1e-6, 1e-9}, {{}, {}, {}}, 2e-13, 1e-8, 1.0);
+  BOOST_TEST((mixed.excluded[0].kind == ordo::Exclusion::no_correct_digit));
+  BOOST_TEST((mixed.excluded[2].kind == ordo::Exclusion::reference_accuracy));
   BOOST_TEST(mixed.used == 1);
   BOOST_TEST(std::isnan(mixed.order));
-  const ordo::OrderFit pre =
-      ordo::fit_order(h, {1e-2, 1e-3, 1e-4}, {"unstable: x", "", ""}, 2e-13, 0, 1.0);
-  BOOST_TEST(pre.excluded[0] == "unstable: x");
+  const ordo::OrderFit pre = ordo::fit_order(
+      h, {1e-2, 1e-3, 1e-4}, {{ordo::Exclusion::diverged, "unstable: x"}, {}, {}}, 2e-13, 0, 1.0);
+  BOOST_TEST((pre.excluded[0].kind == ordo::Exclusion::diverged));
+  BOOST_TEST(pre.excluded[0].detail == "unstable: x");  // kept as given
   BOOST_TEST(pre.used == 2);
 }
 

@@ -146,11 +146,15 @@ std::string fingerprint(const ordo::ConvergenceResult& r) {
   for (const auto& m : r.methods) {
     p << m.method << m.expected_order << m.observed_order << m.constant
       << ordo::to_string(m.verdict) << m.note << m.fitted_points << m.self_convergence_order
-      << m.tolerance_slope << m.extrapolated;
+      << m.extrapolated;
+    if (m.tolerance)
+      p << m.tolerance->slope << m.tolerance->error_over_tol_max
+        << m.tolerance->error_over_tol_median << m.tolerance->points
+        << ordo::to_string(m.tolerance->verdict) << m.tolerance->note;
     for (const auto& q : m.points)  // everything but wall_s
       p << q.h << q.requested_h << q.tolerance << q.errors << q.error << q.steps << q.failed_steps
         << q.rhs_evals << q.energy_drift << q.energy_drift_max << q.tolerance_ratio << q.diverged
-        << q.excluded << q.local_slope;
+        << ordo::to_string(q.excluded.kind) << q.excluded.detail << q.local_slope;
   }
   for (std::size_t i = 0; i < r.reference_solution.times().size(); ++i)
     p << r.reference_solution.times()[i] << r.reference_solution.states()[i];

@@ -67,13 +67,15 @@ BOOST_AUTO_TEST_CASE(stiff_decay_explicit_methods_are_reported_not_misfitted) {
   const auto r = ordo::run_convergence_study(ordo::make_problem("stiff-decay"), o);
   for (const auto& m : r.methods) {
     BOOST_TEST_CONTEXT(m.method << ": " << ordo::to_string(m.verdict) << " - " << m.note) {
-      if (m.method == "cvode-bdf") {
-        BOOST_TEST((m.verdict == ordo::Verdict::pass));
+      if (m.method == "cvode-bdf") {  // judged by its tolerance, its order informative
+        BOOST_TEST_REQUIRE(m.tolerance.has_value());
+        BOOST_TEST((m.tolerance->verdict == ordo::Verdict::pass));
+        BOOST_TEST((m.verdict == ordo::Verdict::informative));
         for (const auto& p : m.points) BOOST_TEST(p.tolerance_ratio <= 10);
         continue;
       }
       // h lambda = -10 at the coarsest step: outside every explicit stability region
-      BOOST_TEST(m.points.front().excluded.rfind("unstable", 0) == 0u);
+      BOOST_TEST((m.points.front().excluded.kind == ordo::Exclusion::diverged));
       BOOST_TEST((m.verdict != ordo::Verdict::fail));  // never a wrong order
       if (m.verdict == ordo::Verdict::pass)
         BOOST_TEST(std::abs(m.observed_order - m.expected_order) <= 0.15);
@@ -89,7 +91,8 @@ BOOST_AUTO_TEST_CASE(round_off_points_are_excluded_not_fitted) {
   const auto& m = r.methods.front();
   BOOST_TEST((m.verdict == ordo::Verdict::pass));
   BOOST_TEST(std::abs(m.observed_order - 4) <= 0.15);
-  BOOST_TEST(m.points.back().excluded.find("round-off") != std::string::npos);
+  const ordo::Exclusion last = m.points.back().excluded.kind;
+  BOOST_TEST((last == ordo::Exclusion::round_off || last == ordo::Exclusion::approaching_floor));
   BOOST_TEST(m.fitted_points < 7);
 }
 

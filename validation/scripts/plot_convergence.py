@@ -41,6 +41,12 @@ def main():
         label = "%s: p=%s (expected %d, %s)" % (
             m["method"], "%.2f" % obs if obs is not None else "-", m["expected_order"],
             m["verdict"])
+        tol = m.get("tolerance_proportionality")
+        if tol:  # adaptive methods: judged by tolerance proportionality, the order informative
+            slope = tol.get("slope")
+            label = "%s: p=%s (informative); error vs rtol slope %s, %s" % (
+                m["method"], "%.2f" % obs if obs is not None else "-",
+                "%.2f" % slope if slope is not None else "-", tol["verdict"])
         for ax, key in ((ax_h, "h"), (ax_w, "rhs_evals")):
             ax.loglog([p[key] for p in pts], [p["error"] for p in pts], "-", color=c, lw=1,
                       alpha=0.6)

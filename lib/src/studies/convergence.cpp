@@ -38,9 +38,58 @@ std::string_view to_string(Verdict verdict) {
       return "no-fit";
     case Verdict::ill_conditioned:
       return "ill-conditioned";
+    case Verdict::informative:
+      return "informative";
   }
   return "unknown";
 }
+
+bool confirms(Verdict verdict) { return verdict == Verdict::pass || verdict == Verdict::exact; }
+
+std::string_view to_string(Exclusion kind) {
+  switch (kind) {
+    case Exclusion::none:
+      return "none";
+    case Exclusion::diverged:
+      return "diverged";
+    case Exclusion::solver_failed:
+      return "solver-failed";
+    case Exclusion::no_finite_error:
+      return "no-finite-error";
+    case Exclusion::round_off:
+      return "round-off";
+    case Exclusion::reference_accuracy:
+      return "reference-accuracy";
+    case Exclusion::no_correct_digit:
+      return "no-correct-digit";
+    case Exclusion::approaching_floor:
+      return "approaching-floor";
+    case Exclusion::pre_asymptotic:
+      return "pre-asymptotic";
+    case Exclusion::ill_conditioned:
+      return "ill-conditioned";
+  }
+  return "unknown";
+}
+
+bool untrusted_error(Exclusion kind) {
+  switch (kind) {
+    case Exclusion::none:
+    case Exclusion::no_correct_digit:
+    case Exclusion::pre_asymptotic:
+      return false;
+    case Exclusion::diverged:
+    case Exclusion::solver_failed:
+    case Exclusion::no_finite_error:
+    case Exclusion::round_off:
+    case Exclusion::reference_accuracy:
+    case Exclusion::approaching_floor:
+    case Exclusion::ill_conditioned:
+      break;
+  }
+  return true;
+}
+
 namespace {
 
 constexpr Real nan = std::numeric_limits<Real>::quiet_NaN();
@@ -56,12 +105,14 @@ constexpr Real reference_floor_factor = 1;
 constexpr Real reference_margin = 100;
 /// Reference disagreement beyond amplification * (10 rtol) * scale marks ill-conditioning.
 constexpr Real ill_conditioning_amplification = 1e4;
-/// An adaptive SUNDIALS method meets its tolerance when error <= this * (rtol scale + atol).
-constexpr Real tolerance_factor = 10;
+/// Tolerance proportionality passes when |slope of log error over log rtol - 1| <= this (the
+/// band's reasons: ToleranceProportionality in convergence.hpp).
+constexpr Real tolerance_slope_band = 0.6;
+/// An adaptive method misses its tolerance by a wide margin beyond this error / tolerance (the
+/// default tolerance_margin at which `ordo bench` omits a point).
+constexpr Real tolerance_miss_margin = 1e3;
 
 std::string num(Real x, int digits = 3) { return format_measured(x, digits); }
-
-bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 }  // namespace
 
@@ -105,11 +156,24 @@ std::vector<std::string> fixed_step_method_names() {
   return names;
 }
 
+Verdict MethodConvergence::decisive_verdict() const {
+  return tolerance ? tolerance->verdict : verdict;
+}
+
 std::string MethodConvergence::brief_report() const {
   std::ostringstream s;
   s << method << ": expected " << expected_order << ", observed " << num(observed_order) << " ("
     << fitted_points << " of " << points.size() << " points), " << to_string(verdict);
+  if (tolerance)
+    s << "; tolerance slope " << num(tolerance->slope) << ", " << to_string(tolerance->verdict);
   return s.str();
+}
+
+std::vector<const MethodConvergence*> ConvergenceResult::unconfirmed() const {
+  std::vector<const MethodConvergence*> out;
+  for (const auto& m : methods)
+    if (!confirms(m.decisive_verdict())) out.push_back(&m);
+  return out;
 }
 
 std::string ConvergenceResult::brief_report() const {
@@ -117,6 +181,112 @@ std::string ConvergenceResult::brief_report() const {
   for (const auto& m : methods) s += m.brief_report() + "\n";
   for (const auto& w : warnings) s += "warning: " + w + "\n";
   return s;
+}
+
+// --------------------------------------------------------------- tolerance proportionality
+
+namespace {
+
+/// The median of a non-empty list.
+Real median_of(std::vector<Real> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+}
+
+/// What the tolerance measure reads from an adaptive method's points.
+struct ToleranceSamples {
+  std::vector<Real> log_rtol, log_error;                  ///< of the trusted points
+  std::vector<Real> missing_log_rtol, missing_log_error;  ///< of those with error/tol > 1
+  std::vector<Real> trusted_ratios, measured_ratios;
+  const ConvergencePoint* failed = nullptr;  ///< the first run that did not finish
+};
+
+ToleranceSamples tolerance_samples(const std::vector<ConvergencePoint>& points) {
+  ToleranceSamples s;
+  for (const auto& p : points) {
+    const Exclusion kind = p.excluded.kind;
+    if (p.diverged || kind == Exclusion::diverged || kind == Exclusion::solver_failed) {
+      if (!s.failed) s.failed = &p;
+      continue;
+    }
+    if (!(std::isfinite(p.tolerance_ratio) && std::isfinite(p.error) && p.error >= 0)) continue;
+    s.measured_ratios.push_back(p.tolerance_ratio);
+    if (untrusted_error(kind) || !(p.error > 0 && p.tolerance > 0)) continue;
+    s.trusted_ratios.push_back(p.tolerance_ratio);
+    s.log_rtol.push_back(std::log(p.tolerance));
+    s.log_error.push_back(std::log(p.error));
+    if (p.tolerance_ratio <= 1) continue;
+    s.missing_log_rtol.push_back(s.log_rtol.back());
+    s.missing_log_error.push_back(s.log_error.back());
+  }
+  return s;
+}
+
+}  // namespace
+
+ToleranceProportionality judge_tolerance(const std::vector<ConvergencePoint>& points) {
+  ToleranceProportionality t;
+  const ToleranceSamples s = tolerance_samples(points);
+  t.points = static_cast<int>(s.trusted_ratios.size());
+  t.slope = detail::least_squares(s.log_rtol, s.log_error).slope;  // NaN below 2 distinct rtol
+  const auto& ratios = s.trusted_ratios.empty() ? s.measured_ratios : s.trusted_ratios;
+  if (!ratios.empty()) {
+    t.error_over_tol_max = *std::max_element(ratios.begin(), ratios.end());
+    t.error_over_tol_median = median_of(ratios);
+  }
+  const Real measured_max = s.measured_ratios.empty() ? nan
+                                                      : *std::max_element(s.measured_ratios.begin(),
+                                                                          s.measured_ratios.end());
+  const std::string slope_text = "slope of log error over log rtol " + num(t.slope);
+  const bool proportional = std::abs(t.slope - 1) <= tolerance_slope_band;
+  // The points within their tolerance (e.g. stability-limited steps at loose rtol) may flatten
+  // the slope; those that miss it must follow it.
+  const Real missing_slope = detail::least_squares(s.missing_log_rtol, s.missing_log_error).slope;
+  const bool missing_proportional = std::abs(missing_slope - 1) <= tolerance_slope_band;
+  if (s.failed) {
+    t.verdict = Verdict::fail;
+    t.note = "the run at rtol " + num(s.failed->tolerance) + " did not finish (" +
+             s.failed->excluded.detail + ")";
+  } else if (s.measured_ratios.empty()) {
+    t.verdict = Verdict::no_fit;
+    t.note = "no run gave a finite error";
+  } else if (measured_max <= 1) {
+    t.verdict = Verdict::pass;
+    t.note = "accurate to its tolerance: error <= " + num(measured_max) +
+             " (rtol scale + atol) at every rtol; " + slope_text +
+             (std::isnan(t.slope) || proportional ? "" : " (not proportional, but within it)");
+  } else if (std::isnan(t.slope)) {
+    t.verdict = Verdict::no_fit;
+    t.note = "fewer than two points above the error floors (" + std::to_string(t.points) + " of " +
+             std::to_string(points.size()) + "): start the sweep at a looser --rtol0";
+  } else if (t.error_over_tol_max > tolerance_miss_margin) {
+    t.verdict = Verdict::fail;
+    t.note = "misses its tolerance by a wide margin: error up to " + num(t.error_over_tol_max) +
+             " (rtol scale + atol), over " + num(tolerance_miss_margin) + "; " + slope_text;
+  } else if (!proportional && !missing_proportional) {
+    t.verdict = Verdict::fail;
+    t.note = "the error does not follow the tolerance: " + slope_text + ", outside 1 +- " +
+             num(tolerance_slope_band);
+    if (std::isfinite(missing_slope))
+      t.note += ", and " + num(missing_slope) + " over the points that miss their tolerance";
+  } else if (!proportional) {
+    t.verdict = Verdict::pass;
+    t.note = "proportional to its tolerance where it misses it: slope " + num(missing_slope) +
+             " over the " + std::to_string(s.missing_log_rtol.size()) +
+             " points with error / tolerance > 1 (within 1 +- " + num(tolerance_slope_band) +
+             "); the others are within their tolerance (" + slope_text +
+             "); error / tolerance "
+             "max " +
+             num(t.error_over_tol_max) + " (a calibration, not judged)";
+  } else {
+    t.verdict = Verdict::pass;
+    t.note = "proportional to its tolerance: " + slope_text + " (within 1 +- " +
+             num(tolerance_slope_band) + "); error / tolerance median " +
+             num(t.error_over_tol_median) + ", max " + num(t.error_over_tol_max) +
+             " (a calibration, not judged)";
+  }
+  return t;
 }
 
 // ---------------------------------------------------------------------------------- the study
@@ -439,7 +609,7 @@ RunOutput Study::execute_local(const Run& run, const Worker& w) const {
   p.wall_s = s.wall_s;
   if (!out.y_end.allFinite()) {
     p.diverged = true;
-    p.excluded = "diverged: the step gave a non-finite state";
+    p.excluded = {Exclusion::diverged, "diverged: the step gave a non-finite state"};
     return out;
   }
   Vector y_ref(w.problem.system->size());
@@ -506,7 +676,7 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
       if (!rr.diverged) obs.record(integrator->time(), integrator->state());
     }
   } catch (const SolverError& e) {
-    p.excluded = std::string("the solver failed: ") + e.what();
+    p.excluded = {Exclusion::solver_failed, std::string("the solver failed: ") + e.what()};
     p.diverged = true;
   }
   const IntegrationStats s = integrator->stats();
@@ -519,7 +689,7 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
                      : run.h;
   if (rr.diverged) {
     p.diverged = true;
-    p.excluded = "unstable: " + rr.message;
+    p.excluded = {Exclusion::diverged, "unstable: " + rr.message};
   }
   if (p.diverged) return out;
   out.y_end = integrator->state();
@@ -604,59 +774,44 @@ void no_order(MethodConvergence& m, Verdict verdict, std::string note) {
 
 void judge_ill_conditioned(MethodConvergence& m) {
   for (auto& p : m.points)
-    if (p.excluded.empty()) p.excluded = "ill-conditioned problem: the reference is not trusted";
+    if (!p.excluded)
+      p.excluded = {Exclusion::ill_conditioned,
+                    "ill-conditioned problem: the reference is not trusted"};
   m.fitted_points = 0;
   m.verdict = Verdict::ill_conditioned;
   m.note =
       "the problem amplifies perturbations at this setting (the two references disagree); "
       "no order is fitted";
-}
-
-/// Adaptive methods: the slope of log error over log rtol on the fitted points.
-Real tolerance_slope(const MethodConvergence& m) {
-  std::vector<Real> log_rtol, log_error;
-  for (const auto& p : m.points)
-    if (!p.diverged && std::isfinite(p.error) && p.excluded.empty()) {
-      log_rtol.push_back(std::log(p.tolerance));
-      log_error.push_back(std::log(p.error));
-    }
-  return detail::least_squares(log_rtol, log_error).slope;
-}
-
-/// SUNDIALS' adaptive methods vary their order: judged by meeting the tolerance, their slopes
-/// reported, not judged.
-void judge_by_tolerance(MethodConvergence& m) {
-  Real worst = 0;
-  bool any = false;
-  for (const auto& p : m.points)
-    if (!p.diverged && std::isfinite(p.error) && std::isfinite(p.tolerance_ratio)) {
-      worst = std::max(worst, p.tolerance_ratio);
-      any = true;
-    }
-  if (!any) {
-    m.verdict = Verdict::no_fit;
-    m.note = "no run gave a finite error";
-  } else if (worst <= tolerance_factor) {
-    m.verdict = Verdict::pass;
-    m.note =
-        "meets its tolerance: error <= " + num(worst) + " (rtol scale + atol) at every tolerance";
-  } else {
-    m.verdict = Verdict::fail;
-    m.note = "misses its tolerance: error up to " + num(worst) + " (rtol scale + atol)";
+  if (m.adaptive) {
+    m.tolerance = judge_tolerance(m.points);
+    m.tolerance->verdict = Verdict::ill_conditioned;
+    m.tolerance->note = "the reference is not trusted (ill-conditioned problem): not judged";
   }
-  m.note += "; slope of log error over log rtol " + num(m.tolerance_slope) +
-            ", over log mean step " + num(m.observed_order) +
-            " (variable order: informative, not judged)";
 }
 
 /// Fewer than two points in the asymptotic range: why the others were left out.
 void judge_no_fit(MethodConvergence& m) {
   std::size_t unstable = 0, pre_asym = 0, floor = 0;
   for (const auto& p : m.points) {
-    unstable += p.diverged || starts_with(p.excluded, "no correct digit");
-    pre_asym += starts_with(p.excluded, "pre-asymptotic");
-    floor += starts_with(p.excluded, "at the round-off") ||
-             starts_with(p.excluded, "at the reference") || starts_with(p.excluded, "approaching");
+    switch (p.excluded.kind) {
+      case Exclusion::diverged:
+      case Exclusion::solver_failed:
+      case Exclusion::no_finite_error:
+      case Exclusion::no_correct_digit:
+        ++unstable;
+        break;
+      case Exclusion::pre_asymptotic:
+        ++pre_asym;
+        break;
+      case Exclusion::round_off:
+      case Exclusion::reference_accuracy:
+      case Exclusion::approaching_floor:
+        ++floor;
+        break;
+      case Exclusion::none:
+      case Exclusion::ill_conditioned:
+        break;
+    }
   }
   std::ostringstream s;
   s << "fewer than two points in the asymptotic range (" << unstable << " unstable or "
@@ -671,7 +826,7 @@ bool unsteady_finest_pair(const MethodConvergence& m, const OrderFit& fit) {
   if (fit.used != 2) return false;
   bool coarse_cut = fit.pre_asymptotic;
   for (const auto& p : m.points) {
-    if (p.excluded.empty()) break;
+    if (!p.excluded) break;
     coarse_cut = true;
   }
   return coarse_cut;
@@ -688,16 +843,27 @@ void judge_order(MethodConvergence& m, const OrderFit& fit, Real order_tol) {
   if (fit.used == 2) s << "; from 2 points only";
   if (std::isfinite(m.self_convergence_order))
     s << "; self-convergence order from the finest three " << num(m.self_convergence_order);
-  if (m.adaptive && std::isfinite(m.tolerance_slope))
-    s << "; slope over log rtol " << num(m.tolerance_slope);
   if (!m.note.empty()) s << "; " << m.note;
   m.note = s.str();
+}
+
+/// Adaptive methods: the order over the mean step is reported, not judged (the tolerance
+/// verdict judges them).
+void judge_adaptive_order(MethodConvergence& m, const OrderFit& fit) {
+  if (fit.all_at_floor)
+    return no_order(m, Verdict::exact, "exact to round-off: every error is at the round-off floor");
+  if (fit.used < 2 || !std::isfinite(fit.order)) return judge_no_fit(m);
+  m.verdict = Verdict::informative;
+  m.note = "observed " + num(fit.order) + " over the mean step (" + std::to_string(fit.used) +
+           " points), registry order " + std::to_string(m.expected_order) +
+           ": informative, not judged (variable steps, and orders in SUNDIALS: the tolerance "
+           "verdict judges the method)";
 }
 
 /// The fit of a method's points, its exclusions and local slopes written into them.
 OrderFit Study::fit_points(MethodConvergence& m, bool detect_pre_asymptotic) const {
   std::vector<Real> h, e;
-  std::vector<std::string> pre;
+  std::vector<ExclusionReason> pre;
   for (const auto& p : m.points) {
     h.push_back(p.h);
     e.push_back(p.error);
@@ -714,14 +880,16 @@ OrderFit Study::fit_points(MethodConvergence& m, bool detect_pre_asymptotic) con
 }
 
 void Study::assess(MethodConvergence& m) const {
-  // SUNDIALS' own controllers vary the order: their mean-step slope is reported, not judged.
+  // SUNDIALS' own controllers vary the order: no steady slope to cut a pre-asymptotic range at.
   const bool sundials_adaptive = m.adaptive && method_info(m.method).provider != Provider::ordo;
   const OrderFit fit = fit_points(m, !sundials_adaptive);
   if (result_.ill_conditioned) return judge_ill_conditioned(m);
   m.observed_order = fit.order;
   m.constant = fit.constant;
-  if (m.adaptive) m.tolerance_slope = tolerance_slope(m);
-  if (sundials_adaptive) return judge_by_tolerance(m);
+  if (m.adaptive) {
+    m.tolerance = judge_tolerance(m.points);
+    return judge_adaptive_order(m, fit);
+  }
   if (fit.all_at_floor)
     return no_order(m, Verdict::exact,
                     "exact to round-off: every error is at the round-off floor (the method "

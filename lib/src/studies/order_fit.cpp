@@ -74,24 +74,26 @@ void exclude_by_size(const Sweep& s, Real machine_floor, Real reference_floor, R
                      OrderFit& fit) {
   std::size_t measured = 0, at_floor = 0;
   for (std::size_t i = 0; i < s.error.size(); ++i) {
-    std::string& why = fit.excluded[i];
-    if (!why.empty()) continue;
+    ExclusionReason& why = fit.excluded[i];
+    if (why) continue;
     const Real e = s.error[i];
     if (!std::isfinite(e)) {
-      why = "no finite error";
+      why = {Exclusion::no_finite_error, "no finite error"};
       continue;
     }
     ++measured;
     if (e <= machine_floor) {
       ++at_floor;
-      why = e == 0 ? "error is exactly 0: at the round-off floor"
-                   : "at the round-off floor (error <= " + num(machine_floor) + ")";
+      why = {Exclusion::round_off,
+             e == 0 ? "error is exactly 0: at the round-off floor"
+                    : "at the round-off floor (error <= " + num(machine_floor) + ")"};
     } else if (e <= reference_floor) {
-      why =
-          "at the reference's accuracy (error <= its estimated error " + num(reference_floor) + ")";
+      why = {Exclusion::reference_accuracy,
+             "at the reference's accuracy (error <= its estimated error " + num(reference_floor) +
+                 ")"};
     } else if (e >= scale) {
-      why = "no correct digit: error >= the solution's size " + num(scale) +
-            " (unstable or unresolved step)";
+      why = {Exclusion::no_correct_digit, "no correct digit: error >= the solution's size " +
+                                              num(scale) + " (unstable or unresolved step)"};
     }
   }
   fit.all_at_floor = measured > 0 && at_floor == measured;
@@ -105,8 +107,9 @@ void cut_round_off_end(const Sweep& s, Real near_floor, std::vector<std::size_t>
     const Real s_prev = s.slope(a, b), s_last = s.slope(b, c);
     if (!(std::isfinite(s_prev) && std::isfinite(s_last))) break;
     if (!(s_last < s_prev - slope_deviation && s.error[c] <= near_floor)) break;
-    fit.excluded[c] = "approaching the round-off floor: the local slope falls from " + num(s_prev) +
-                      " to " + num(s_last);
+    fit.excluded[c] = {Exclusion::approaching_floor,
+                       "approaching the round-off floor: the local slope falls from " +
+                           num(s_prev) + " to " + num(s_last)};
     cand.pop_back();
   }
 }
@@ -131,8 +134,9 @@ void cut_pre_asymptotic_end(const Sweep& s, std::vector<std::size_t>& cand, Orde
       continue;
     }
     for (std::size_t k = 0; k <= j; ++k)
-      fit.excluded[cand[k]] =
-          "pre-asymptotic: the local slope " + num(slope) + " is far from the steady " + num(ref);
+      fit.excluded[cand[k]] = {
+          Exclusion::pre_asymptotic,
+          "pre-asymptotic: the local slope " + num(slope) + " is far from the steady " + num(ref)};
     fit.pre_asymptotic = true;
     cand.erase(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(j + 1));
     return;
@@ -142,8 +146,8 @@ void cut_pre_asymptotic_end(const Sweep& s, std::vector<std::size_t>& cand, Orde
 }  // namespace
 
 OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
-                   std::vector<std::string> pre_excluded, Real machine_floor, Real reference_floor,
-                   Real scale, bool detect_pre_asymptotic) {
+                   std::vector<ExclusionReason> pre_excluded, Real machine_floor,
+                   Real reference_floor, Real scale, bool detect_pre_asymptotic) {
   const std::size_t n = h.size();
   if (error.size() != n) throw std::invalid_argument("fit_order: h and error differ in length");
   const Sweep sweep{h, error};
@@ -156,7 +160,7 @@ OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
   exclude_by_size(sweep, machine_floor, reference_floor, scale, fit);
   std::vector<std::size_t> cand;
   for (std::size_t i = 0; i < n; ++i)
-    if (fit.excluded[i].empty()) cand.push_back(i);
+    if (!fit.excluded[i]) cand.push_back(i);
   cut_round_off_end(sweep, near_floor_factor * std::max(machine_floor, reference_floor), cand, fit);
   if (detect_pre_asymptotic) cut_pre_asymptotic_end(sweep, cand, fit);
 

@@ -57,17 +57,59 @@ enum class OutputSource {
 /// "none", "step-ends", "interpolation", "stopping".
 std::string_view to_string(OutputSource source);
 
-/// @brief The verdict on one method's fitted order.
+/// @brief A verdict: on a fixed-step method's fitted order (MethodConvergence::verdict), or on an
+/// adaptive method's tolerance proportionality (ToleranceProportionality::verdict).
 enum class Verdict {
-  pass,            ///< |observed - expected| <= order_tol
-  fail,            ///< the observed order is not the expected one
-  exact,           ///< every error at round-off: the method is exact on the problem
-  pre_asymptotic,  ///< the local slope is still changing at the finest levels
-  no_fit,          ///< fewer than two points in the asymptotic range
-  ill_conditioned  ///< the problem amplifies perturbations too much for an order to be measured
+  pass,             ///< order: |observed - expected| <= order_tol; tolerance: see docs
+  fail,             ///< the observed order is not the expected one; the error does not follow rtol
+  exact,            ///< every error at round-off: the method is exact on the problem
+  pre_asymptotic,   ///< the local slope is still changing at the finest levels
+  no_fit,           ///< fewer than two points in the asymptotic range (or above the floors)
+  ill_conditioned,  ///< the problem amplifies perturbations too much for anything to be measured
+  /// The order of an adaptive method (over its mean step): reported, not judged; such a method
+  /// is judged by its tolerance verdict.
+  informative
 };
-/// "pass", "fail", "exact", "pre-asymptotic", "no-fit", "ill-conditioned" (the report's words).
+/// "pass", "fail", "exact", "pre-asymptotic", "no-fit", "ill-conditioned", "informative" (the
+/// report's words).
 std::string_view to_string(Verdict verdict);
+
+/// @brief Whether a verdict confirms the method: pass or exact. Every other verdict is one a CI
+/// check should worry about (`ordo converge --check`): fail, and also pre-asymptotic, no-fit and
+/// ill-conditioned, which confirm nothing. (informative is never a method's decisive verdict.)
+bool confirms(Verdict verdict);
+
+/// @brief Why a point of a sweep is left out of the order fit: a kind to test, with the detail
+/// sentence for the report. The kinds, in the order the fit applies them (docs/convergence.md).
+enum class Exclusion {
+  none,                ///< used in the fit
+  diverged,            ///< the run diverged (non-finite, or beyond the divergence bound)
+  solver_failed,       ///< the solver failed (SolverError)
+  no_finite_error,     ///< no finite error was measured
+  round_off,           ///< error at or below the round-off floor
+  reference_accuracy,  ///< error at or below the reference's estimated error
+  no_correct_digit,    ///< error >= the solution's size
+  approaching_floor,   ///< fine end: the local slope falls while the error nears a floor
+  pre_asymptotic,      ///< coarse end: the local slope is far from the steady one
+  ill_conditioned      ///< the problem is ill-conditioned: the reference is not trusted
+};
+/// The stable word of a kind (JSON/CSV `excluded_kind`): "none", "diverged", "solver-failed",
+/// "no-finite-error", "round-off", "reference-accuracy", "no-correct-digit",
+/// "approaching-floor", "pre-asymptotic", "ill-conditioned".
+std::string_view to_string(Exclusion kind);
+
+/// @brief A point's exclusion: its kind, and the sentence that explains it (with the numbers).
+struct ExclusionReason {
+  Exclusion kind = Exclusion::none;
+  std::string detail;  ///< "" when kind is none
+  /// true when the point is left out of the fit
+  explicit operator bool() const { return kind != Exclusion::none; }
+};
+
+/// @brief Whether an exclusion leaves a point's error untrusted (a failed run, no finite error,
+/// at a floor, ill-conditioned) rather than only outside the order fit's asymptotic range
+/// (no correct digit, pre-asymptotic): the tolerance measure uses the points it does not.
+bool untrusted_error(Exclusion kind);
 
 /// @brief What a convergence study does.
 struct ConvergenceOptions {
@@ -128,10 +170,42 @@ struct ConvergencePoint {
   /// output times (NaN for local errors or a failed run).
   std::vector<Real> invariant_drift_max;
   Real tolerance_ratio = ErrorMeasures::none;  ///< error / (rtol scale + largest atol) (adaptive)
-  bool diverged = false;
-  std::string excluded;  ///< empty: used in the fit; otherwise the reason it was left out
+  bool diverged = false;     ///< the run did not finish (diverged or the solver failed)
+  ExclusionReason excluded;  ///< kind none: used in the fit; otherwise why it was left out
   Real local_slope = ErrorMeasures::none;  ///< slope to the next coarser point (NaN for the first)
 };
+
+/// @brief Tolerance proportionality of an adaptive method: how its global error follows rtol.
+/// Measured on the points whose error is trusted (untrusted_error() false); judged, in order:
+/// - fail when a run diverged or its solver failed (a controlled run should do neither);
+/// - pass when every measured error is within its tolerance (error / (rtol scale + atol) <= 1):
+///   a run accurate to its tolerance is never a failure, proportional or not;
+/// - no-fit when fewer than two trusted points (distinct rtol) give a slope;
+/// - fail when the largest error / tolerance exceeds 1e3 (the tolerance does not control the
+///   error; the margin at which `ordo bench` omits a point as missing its tolerance);
+/// - fail when |slope - 1| > 0.6 (the error does not follow the tolerance: not decreasing with
+///   it, or falling far faster), unless the points that miss their tolerance (error / tolerance
+///   > 1, at least two) have a slope within that band: points within their tolerance, such as
+///   stability-limited steps at loose rtol, may flatten the slope without being a failure;
+/// - pass otherwise; the error / tolerance is then a calibration, reported, not judged.
+/// The slope band: a controller of the local error per step gives a global error proportional
+/// to tol^(q/(q+1)) for a method of order q (slopes 1/2, 2/3, 4/5 for step doubling on Euler,
+/// midpoint, RK4; measured 0.49 ... 0.82 on harmonic, damped, kepler), and tol^1 with local
+/// extrapolation; the lowest, 1/2, less 0.1 of scatter gives 0.4: every correctly working
+/// controller of order >= 1 passes (docs/convergence.md).
+struct ToleranceProportionality {
+  Real slope = ErrorMeasures::none;  ///< least-squares slope of log(error) over log(rtol)
+  Real error_over_tol_max = ErrorMeasures::none;     ///< of the trusted points (else all measured)
+  Real error_over_tol_median = ErrorMeasures::none;  ///< the same, the median
+  int points = 0;                                    ///< trusted points (in the slope)
+  Verdict verdict = Verdict::no_fit;                 ///< pass, fail, no-fit or ill-conditioned
+  std::string note;                                  ///< why, in one sentence
+};
+
+/// @brief The tolerance proportionality of an adaptive method's points (their tolerance, error,
+/// tolerance_ratio and excluded kind; any order). Does not judge ill-conditioning (the study
+/// does). Exposed for tests; used by run_convergence_study().
+ToleranceProportionality judge_tolerance(const std::vector<ConvergencePoint>& points);
 
 /// @brief The study of one method.
 struct MethodConvergence {
@@ -140,6 +214,8 @@ struct MethodConvergence {
   int expected_order = 0;  ///< registry order (+1 for local errors)
   Real observed_order = ErrorMeasures::none;
   Real constant = ErrorMeasures::none;  ///< C in error = C h^p over the fitted range
+  /// On the order: pass, fail, exact, pre-asymptotic, no-fit, ill-conditioned (fixed-step
+  /// methods); informative, no-fit or ill-conditioned (adaptive methods, judged by `tolerance`).
   Verdict verdict = Verdict::no_fit;
   std::string note;                      ///< why, in one sentence
   std::vector<ConvergencePoint> points;  ///< coarse to fine
@@ -147,10 +223,15 @@ struct MethodConvergence {
   OutputSource output_source = OutputSource::none;
   int fitted_points = 0;
   Real self_convergence_order = ErrorMeasures::none;  ///< richardson: p from the finest three
-  Real tolerance_slope = ErrorMeasures::none;  ///< adaptive: slope of log error over log rtol
-  Vector extrapolated;                         ///< richardson: the extrapolated final state
+  /// Adaptive methods: how the error follows rtol, with its verdict (empty for fixed steps).
+  std::optional<ToleranceProportionality> tolerance;
+  Vector extrapolated;  ///< richardson: the extrapolated final state
 
-  /// One line: "rk4: expected 4, observed 4.01 (5 of 5 points), pass".
+  /// The verdict that decides whether the method checks out: the tolerance verdict for adaptive
+  /// methods, the order verdict otherwise.
+  Verdict decisive_verdict() const;
+  /// One line: "rk4: expected 4, observed 4.01 (5 of 5 points), pass"; adaptive methods add
+  /// "; tolerance slope 0.93, pass".
   std::string brief_report() const;
 };
 
@@ -169,7 +250,10 @@ struct ConvergenceResult {
   std::vector<std::string> invariants;  ///< the problem's invariants (Problem::invariants)
   std::vector<MethodConvergence> methods;
   ReferenceSolution reference_solution;  ///< what was compared with (for --save-reference)
-  std::vector<TraceRecord> trace;        ///< the traced run's steps
+  /// The methods whose decisive verdict does not confirm them (confirms() false), in order:
+  /// what `ordo converge --check` fails on.
+  std::vector<const MethodConvergence*> unconfirmed() const;
+  std::vector<TraceRecord> trace;  ///< the traced run's steps
 
   /// One line per method, then the warnings.
   std::string brief_report() const;
@@ -182,22 +266,22 @@ struct OrderFit {
   int used = 0;
   bool all_at_floor = false;    ///< every point not excluded beforehand is at the round-off floor
   bool pre_asymptotic = false;  ///< some coarse points were cut as pre-asymptotic
-  std::vector<std::string> excluded;  ///< per point: "" (used) or the reason
-  std::vector<Real> local_slopes;     ///< per point: slope to the previous (coarser) point
+  std::vector<ExclusionReason> excluded;  ///< per point: kind none (used) or why not
+  std::vector<Real> local_slopes;         ///< per point: slope to the previous (coarser) point
 };
 
 /// @brief Least-squares slope of log(error) over log(h) on the asymptotic range.
 /// @param[in] h steps, coarse to fine (h[i] > h[i+1])
 /// @param[in] error errors (any value; non-finite ones are excluded)
-/// @param[in] pre_excluded reasons decided before (divergence), "" for none; may be empty
+/// @param[in] pre_excluded reasons decided before (divergence), kind none for none; may be empty
 /// @param[in] machine_floor errors at or below it are round-off (1e3 eps scale)
 /// @param[in] reference_floor errors at or below it are within the reference's accuracy
 /// @param[in] scale the solution's size: an error >= scale has no correct digit
 /// @param[in] detect_pre_asymptotic cut coarse points whose local slope leaves the steady one
 ///            (off for variable-order methods, whose slope over the mean step is not a constant)
 OrderFit fit_order(const std::vector<Real>& h, const std::vector<Real>& error,
-                   std::vector<std::string> pre_excluded, Real machine_floor, Real reference_floor,
-                   Real scale, bool detect_pre_asymptotic = true);
+                   std::vector<ExclusionReason> pre_excluded, Real machine_floor,
+                   Real reference_floor, Real scale, bool detect_pre_asymptotic = true);
 
 /// @brief Runs a convergence study.
 /// @param[in] problem the problem (its t_end is replaced by options.t_end if given)
