@@ -60,7 +60,7 @@ std::string_view to_string(OutputSource source);
 /// @brief A verdict: on a fixed-step method's fitted order (MethodConvergence::verdict), or on an
 /// adaptive method's tolerance proportionality (ToleranceProportionality::verdict).
 enum class Verdict {
-  pass,             ///< order: |observed - expected| <= order_tol; tolerance: see docs
+  pass,             ///< |observed - expected| <= order_tol; the error follows rtol (tolerance)
   fail,             ///< the observed order is not the expected one; the error does not follow rtol
   exact,            ///< every error at round-off: the method is exact on the problem
   pre_asymptotic,   ///< the local slope is still changing at the finest levels
@@ -215,7 +215,8 @@ struct MethodConvergence {
   Real observed_order = ErrorMeasures::none;
   Real constant = ErrorMeasures::none;  ///< C in error = C h^p over the fitted range
   /// On the order: pass, fail, exact, pre-asymptotic, no-fit, ill-conditioned (fixed-step
-  /// methods); informative, no-fit or ill-conditioned (adaptive methods, judged by `tolerance`).
+  /// methods); informative, exact, no-fit or ill-conditioned (adaptive methods, judged by
+  /// `tolerance`).
   Verdict verdict = Verdict::no_fit;
   std::string note;                      ///< why, in one sentence
   std::vector<ConvergencePoint> points;  ///< coarse to fine
