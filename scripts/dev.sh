@@ -89,13 +89,14 @@ esac
 case "$mode" in
   demo)
     # The main job: the convergence order of the hand-written explicit fixed-step methods and the
-    # implicit midpoint rule on the stiff rope against a tight CVODE reference; prints the order
+    # implicit midpoint rule on the stiff rope against the precise reference (extrapolation to
+    # round-off, docs/convergence.md#references); prints the order
     # table and writes the plot (docs/convergence.md explains the report). The two implicit
     # Euler methods are left out: their damping of the stiff modes keeps them pre-asymptotic
     # down to h ~ 1e-5 on this rope (README, docs/methods.md).
     "$build/apps/ordo/ordo" converge --problem rope --param k=1e3 \
       --methods euler,symplectic-euler,const-accel,midpoint,rk4,verlet,implicit-midpoint \
-      --dt0 1e-3 --levels 8 --reference sundials --jobs "$jobs" --plot "${PLOT:-convergence.png}"
+      --dt0 1e-3 --levels 8 --reference precise --jobs "$jobs" --plot "${PLOT:-convergence.png}"
     ;;
   test)
     step ctest ctest --test-dir "$build" -LE bench --output-on-failure -j "$jobs"

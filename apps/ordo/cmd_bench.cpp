@@ -71,7 +71,9 @@ po::options_description bench_options_description() {
       ("max-steps", text("N"), "step budget of one run (default 1e7; 2e5 with --sweep)")     //
       ("t-end", text("T"), "end time (default: the problem's)")                              //
       ("reference", text("KIND|FILE"),
-       "analytic, sundials or a CSV/JSON file (default: analytic if exact, else sundials)")   //
+       "analytic, precise, sundials or a CSV/JSON file (default: analytic if exact, else "
+       "precise)")                                                                            //
+      ("reference-error", text("E"), "a file's estimated error (default: measured)")          //
       ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")        //
       ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")                    //
       ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")        //
@@ -606,8 +608,9 @@ int cmd_bench(const Invocation& invocation) {
   const std::optional<ReferenceSolution> file_reference = resolve_reference(
       problem, request.reference_given, request.study.reference, request.reference_file);
   if (request.study.reference.linsol != LinearSolver::automatic &&
-      request.study.reference.kind != ReferenceKind::sundials)
-    throw InputError("--reference-linsol: only with --reference sundials");
+      request.study.reference.kind != ReferenceKind::sundials &&
+      request.study.reference.kind != ReferenceKind::precise)
+    throw InputError("--reference-linsol: only with --reference sundials or precise");
   if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation.argv);
   // 2. The study, then the report.
   const WorkPrecisionResult result =

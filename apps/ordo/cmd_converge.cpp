@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `ordo converge`: convergence-order study of methods on one problem against a reference
-// (analytic, sundials, richardson or a file). Parses and checks every flag, calls
+// (analytic, precise, sundials, richardson or a file). Parses and checks every flag, calls
 // ordo::run_convergence_study, and prints the result as a table, JSON or CSV; optional plot,
 // trace and saved reference. The numerics are all the library's.
 #include <unistd.h>
@@ -62,8 +62,9 @@ po::options_description converge_options_description() {
        "problem's recommended atol, scaled to a largest ratio of 1)")  //
       ("t-end", text("T"), "end time (default: the problem's)")        //
       ("reference", text("KIND|FILE"),
-       "analytic, sundials, richardson or a CSV/JSON file (default: analytic when the problem "
-       "has an exact solution, else sundials)")                                         //
+       "analytic, precise, sundials, richardson or a CSV/JSON file (default: analytic when "
+       "the problem has an exact solution, else precise)")                              //
+      ("reference-error", text("E"), "a file's estimated error (default: measured)")    //
       ("reference-method", text("M"), "SUNDIALS reference method (default cvode-bdf)")  //
       ("reference-rtol", text("R"), "reference tolerance (default 1e-12)")              //
       ("reference-atol", text("A"), "reference atol (default 1e-2 rtol max(1, |y0|))")  //
@@ -340,7 +341,8 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
   out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
       << table_number(r.t_end) << "]\n"
       << "reference  " << to_string(r.reference) << ": " << r.reference_description;
-  if (r.reference == ReferenceKind::sundials || r.reference == ReferenceKind::file)
+  if (r.reference == ReferenceKind::sundials || r.reference == ReferenceKind::precise ||
+      r.reference == ReferenceKind::file)
     out << "; estimated error " << sci(r.reference_accuracy.get(r.norm), 1);
   out << "\nerror      " << to_string(r.error) << ", norm " << to_string(r.norm)
       << ", round-off floor " << sci(r.error_floor, 1) << "\n";

@@ -244,19 +244,21 @@ std::optional<ReferenceSolution> resolve_reference(const Problem& problem, bool 
                                                    ReferenceOptions& reference,
                                                    const std::string& reference_file) {
   if (!reference_given)
-    reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::sundials;
+    reference.kind = problem.exact ? ReferenceKind::analytic : ReferenceKind::precise;
   if (reference.kind != ReferenceKind::file) return std::nullopt;
   return read_reference_file(reference_file, problem.system->size(), reference_label(problem));
 }
 
 bool read_reference_flags(const boost::program_options::variables_map& vm, bool allow_richardson,
                           ReferenceOptions& reference, std::string& reference_file) {
-  const std::string kinds = allow_richardson ? "analytic, sundials, richardson or a file"
-                                             : "analytic, sundials or a file";
+  const std::string kinds = allow_richardson ? "analytic, precise, sundials, richardson or a file"
+                                             : "analytic, precise, sundials or a file";
   const auto v = option_value(vm, "reference");
   if (v) {
     if (*v == "analytic")
       reference.kind = ReferenceKind::analytic;
+    else if (*v == "precise")
+      reference.kind = ReferenceKind::precise;
     else if (*v == "sundials")
       reference.kind = ReferenceKind::sundials;
     else if (*v == "richardson" && allow_richardson)
@@ -268,10 +270,18 @@ bool read_reference_flags(const boost::program_options::variables_map& vm, bool 
       reference_file = *v;
     }
   }
-  const bool sundials_ref = !v || reference.kind == ReferenceKind::sundials;
+  // a precise reference falls back to SUNDIALS on very stiff problems: the flags set that run
+  const bool sundials_ref =
+      !v || reference.kind == ReferenceKind::sundials || reference.kind == ReferenceKind::precise;
   for (const char* flag : {"reference-method", "reference-rtol", "reference-atol"})
     if (vm.count(flag) && !sundials_ref)
-      throw InputError(std::string("--") + flag + ": only with --reference sundials");
+      throw InputError(std::string("--") + flag + ": only with --reference sundials or precise");
+  if (const auto e = option_value(vm, "reference-error")) {
+    if (!v || reference.kind != ReferenceKind::file)
+      throw InputError("--reference-error: only with --reference FILE");
+    reference.file_error = parse_real("--reference-error", *e);
+    if (!(reference.file_error >= 0)) reject("--reference-error", "must be >= 0", *e);
+  }
   if (const auto m = option_value(vm, "reference-method")) {
     try {
       if (!method_info(*m).adaptive)

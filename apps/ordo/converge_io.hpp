@@ -30,14 +30,15 @@ ReferenceSolution read_reference_file(const std::string& path, Index size,
 /// The label of a problem in reference files: its name and every parameter, "harmonic k=1 m=1".
 std::string reference_label(const Problem& problem);
 
-/// Reads --reference, --reference-method, --reference-rtol and --reference-atol (shared by
+/// Reads --reference, --reference-error (a file's estimated error), --reference-method,
+/// --reference-rtol and --reference-atol (sundials or precise, whose fallback they set; shared by
 /// `converge` and `bench`; `bench` takes no richardson) into `reference` and, for a file, its
 /// path. @return whether --reference was given. Bad values throw InputError naming the flag.
 bool read_reference_flags(const boost::program_options::variables_map& vm, bool allow_richardson,
                           ReferenceOptions& reference, std::string& reference_file);
 
 /// Settles the reference of a study once the problem is known: without --reference, `analytic`
-/// where the problem has an exact solution and `sundials` otherwise; for --reference FILE, the
+/// where the problem has an exact solution and `precise` otherwise; for --reference FILE, the
 /// file read (and checked) now, before any work. Returns the file's reference, if any.
 std::optional<ReferenceSolution> resolve_reference(const Problem& problem, bool reference_given,
                                                    ReferenceOptions& reference,

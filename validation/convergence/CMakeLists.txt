@@ -4,3 +4,4 @@
 # ill-conditioning).
 ordo_add_test(FOLDER validation SOURCE test_convergence_orders.cpp TIMEOUT 300)
 ordo_add_test(FOLDER validation SOURCE test_convergence_structure.cpp TIMEOUT 300)
+ordo_add_test(FOLDER validation SOURCE test_main_job_reference.cpp TIMEOUT 300)

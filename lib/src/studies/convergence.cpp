@@ -49,9 +49,13 @@ constexpr Real eps = std::numeric_limits<Real>::epsilon();
 constexpr Real floor_ulps_global = 1e3;
 /// The same for one step (local errors), whose round-off does not accumulate.
 constexpr Real floor_ulps_local = 1e2;
-/// Points within this factor of the reference's estimated error are not fitted (the estimate is
-/// the error of the run at 10x the tolerance, so about 10x the reference's own).
+/// Points within this factor of the reference's estimated error are not fitted (a sundials
+/// estimate is the error of the run at 10x the tolerance, so about 10x the reference's own) ...
 constexpr Real reference_floor_factor = 1;
+/// ... and within this one where the estimate is about the reference's own error (precise: the
+/// difference to the run at 2h, at round-off; file: the difference to a precise reference):
+/// an error there is the reference's as much as the method's.
+constexpr Real estimated_floor_factor = 10;
 /// The reference should be this much more accurate than every error measured (else a warning).
 constexpr Real reference_margin = 100;
 /// Reference disagreement beyond amplification * (10 rtol) * scale marks ill-conditioning.
@@ -398,8 +402,9 @@ void Study::make_reference() {
   machine_floor_ =
       (options_.error == ErrorKind::local ? floor_ulps_local : floor_ulps_global) * eps * scale_;
   const Real acc = reference_.accuracy().get(norm_);
-  reference_floor_ =
-      options_.error == ErrorKind::global && std::isfinite(acc) ? reference_floor_factor * acc : 0;
+  const Real factor = options_.reference.kind == ReferenceKind::sundials ? reference_floor_factor
+                                                                         : estimated_floor_factor;
+  reference_floor_ = options_.error == ErrorKind::global && std::isfinite(acc) ? factor * acc : 0;
 }
 
 Vector Study::local_start_state(const Run& run, const Worker& w) const {
@@ -788,6 +793,7 @@ MethodConvergence Study::collect(std::size_t mi) {
 /// Trust in the reference: compare its two runs with the smallest error measured.
 void Study::check_reference_trust() {
   if (options_.reference.kind != ReferenceKind::sundials &&
+      options_.reference.kind != ReferenceKind::precise &&
       options_.reference.kind != ReferenceKind::file)
     return;
   const Real acc = reference_.accuracy().get(norm_);

@@ -11,6 +11,7 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
+#include "studies/reference_detail.hpp"
 #include "studies/study_setup.hpp"
 #include "studies/worker_pool.hpp"
 
@@ -20,6 +21,8 @@ std::string_view to_string(ReferenceKind kind) {
   switch (kind) {
     case ReferenceKind::analytic:
       return "analytic";
+    case ReferenceKind::precise:
+      return "precise";
     case ReferenceKind::sundials:
       return "sundials";
     case ReferenceKind::richardson:
@@ -31,7 +34,7 @@ std::string_view to_string(ReferenceKind kind) {
 }
 
 void ReferenceOptions::validate() const {
-  if (kind == ReferenceKind::sundials) {
+  if (kind == ReferenceKind::sundials || kind == ReferenceKind::precise) {
     const auto& all = methods();
     const auto info =
         std::find_if(all.begin(), all.end(), [&](const MethodInfo& m) { return m.name == method; });
@@ -42,6 +45,8 @@ void ReferenceOptions::validate() const {
   }
   if (!(std::isfinite(rtol) && rtol > 0)) throw OptionError("reference.rtol", "must be > 0");
   if (!(std::isfinite(atol) && atol >= 0)) throw OptionError("reference.atol", "must be >= 0");
+  if (!std::isnan(file_error) && !(std::isfinite(file_error) && file_error >= 0))
+    throw OptionError("reference.file_error", "must be >= 0");
 }
 
 bool ReferenceOptions::is_valid(std::string* why) const {
@@ -130,9 +135,8 @@ ReferenceSolution ReferenceSolution::materialized(const std::vector<Real>& times
   return r;
 }
 
-namespace {
+namespace detail {
 
-/// Sorted, without duplicates (within tol), within (t0, t_end], t_end included.
 std::vector<Real> clean_times(std::vector<Real> times, Real t0, Real t_end) {
   times.push_back(t_end);
   std::sort(times.begin(), times.end());
@@ -146,9 +150,6 @@ std::vector<Real> clean_times(std::vector<Real> times, Real t0, Real t_end) {
   return out;
 }
 
-/// y0 perturbed by a deterministic pattern of relative size rel (absolute abs where y0 is 0):
-/// u_i in [-1, 1] from a fixed hash of i, so runs are reproducible and symmetric scenes lose
-/// their symmetry (a perturbation that keeps a symmetry cannot excite an unstable asymmetric mode).
 Vector perturbed(ConstVectorRef y0, Real rel, Real abs) {
   Vector y = y0;
   for (Index i = 0; i < y.size(); ++i) {
@@ -160,6 +161,19 @@ Vector perturbed(ConstVectorRef y0, Real rel, Real abs) {
   return y;
 }
 
+ErrorMeasures run_differences(const Problem& problem, const std::vector<Vector>& check,
+                              const std::vector<Vector>& run, ConstVectorRef floors) {
+  ErrorMeasures d = final_errors(problem, check.back(), run.back(), floors);
+  d.max_times = 0;
+  for (std::size_t i = 0; i < run.size(); ++i)
+    d.max_times = std::max(d.max_times, measure_error(problem, check[i], run[i]));
+  return d;
+}
+
+}  // namespace detail
+
+namespace {
+
 std::vector<Vector> run_reference(const Problem& problem, const std::string& method,
                                   IntegratorOptions options, const std::vector<Real>& times,
                                   bool perturb) {
@@ -167,8 +181,9 @@ std::vector<Vector> run_reference(const Problem& problem, const std::string& met
   states.reserve(times.size());
   try {
     const auto integrator = make_integrator(method, options);
-    integrator->init(*problem.system, problem.t0,
-                     perturb ? perturbed(problem.y0, options.rtol, options.atol) : problem.y0);
+    integrator->init(
+        *problem.system, problem.t0,
+        perturb ? detail::perturbed(problem.y0, options.rtol, options.atol) : problem.y0);
     for (Real t : times) {
       integrator->advance_to(t);
       if (!integrator->state().allFinite())
@@ -193,7 +208,7 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
   if (info.needs_split && !problem.system->has_split())
     throw OptionError("reference.method",
                       info.name + " needs a split of f; " + problem.name + " has none");
-  times = clean_times(std::move(times), problem.t0, problem.t_end);
+  times = detail::clean_times(std::move(times), problem.t0, problem.t_end);
 
   IntegratorOptions tight;
   tight.rtol = options.rtol;
@@ -215,12 +230,8 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
       loose_states = run_reference(p, options.method, loose, times, true);
   });
 
-  ErrorMeasures accuracy =
-      final_errors(problem, loose_states.back(), tight_states.back(), options.error_floors);
-  accuracy.max_times = 0;
-  for (std::size_t i = 0; i < times.size(); ++i)
-    accuracy.max_times =
-        std::max(accuracy.max_times, measure_error(problem, loose_states[i], tight_states[i]));
+  const ErrorMeasures accuracy =
+      detail::run_differences(problem, loose_states, tight_states, options.error_floors);
 
   std::string description = options.method + " rtol " + format_number(tight.rtol, 6) + " atol " +
                             format_number(tight.atol, 6) + " (checked against rtol " +

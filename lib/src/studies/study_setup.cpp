@@ -68,7 +68,7 @@ StudySetup setup_study(const Problem& problem, const SweepFields& f,
   const ReferenceKind kind = f.reference.kind;
   if (kind == ReferenceKind::analytic && !problem.exact)
     throw OptionError("reference", "analytic needs an exact solution; problem '" + problem.name +
-                                       "' has none (use sundials" +
+                                       "' has none (use precise, sundials" +
                                        (richardson ? " or richardson)" : ")"));
   if (kind == ReferenceKind::file && !file_reference)
     throw OptionError("reference", "no reference file given");
@@ -82,6 +82,8 @@ ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions&
   switch (options.kind) {
     case ReferenceKind::analytic:
       return ReferenceSolution::analytic(problem);
+    case ReferenceKind::precise:
+      return precise_reference(problem, options, times, parallel);
     case ReferenceKind::sundials:
       return sundials_reference(problem, options, times, parallel);
     case ReferenceKind::richardson:
@@ -98,7 +100,7 @@ ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions&
     throw OptionError("reference", "the file's states have " +
                                        std::to_string(file.states().front().size()) +
                                        " components; the problem has " + std::to_string(size));
-  return file;
+  return with_estimated_accuracy(problem, options, file, times, parallel);
 }
 
 Real solution_scale(const Problem& problem, ErrorNorm norm, ConstVectorRef y_end) {

@@ -79,9 +79,10 @@ struct StudySetup {
 StudySetup setup_study(const Problem& problem, const SweepFields& fields,
                        const ReferenceSolution* file_reference, bool richardson);
 
-/// @brief The study's reference at the given times: the exact solution, a SUNDIALS run
-/// (sundials_reference()) or the file's states, checked to have a state at t_end and the
-/// problem's size; an empty reference for richardson (the study makes its own).
+/// @brief The study's reference at the given times: the exact solution, a precise or SUNDIALS
+/// run (precise_reference(), sundials_reference()) or the file's states, checked to have a state
+/// at t_end and the problem's size, with their estimated error (with_estimated_accuracy()); an
+/// empty reference for richardson (the study makes its own).
 /// @throws OptionError on "reference" for a file that fails the checks; as sundials_reference().
 ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions& options,
                                  const ReferenceSolution* file_reference,

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Reference solutions for convergence studies: the exact solution, a tight SUNDIALS run checked
-// against one at 10x its tolerance, states read from a file, and the pieces of Richardson
-// extrapolation (order from three solutions, extrapolated state).
+// Reference solutions for convergence studies: the exact solution, an explicit extrapolation run
+// to round-off checked against runs at 2x and 4x its step, a tight SUNDIALS run checked against
+// one at 10x its tolerance, states read from a file (with an error estimate), and the pieces of
+// Richardson extrapolation (order from three solutions, extrapolated state).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -18,15 +20,17 @@ namespace ordo {
 /// Where a study's reference comes from (`--reference`).
 enum class ReferenceKind {
   analytic,    ///< the problem's exact solution
+  precise,     ///< Gragg-Bulirsch-Stoer extrapolation to round-off (precise_reference())
   sundials,    ///< a tight SUNDIALS run (ReferenceOptions::method, rtol, atol)
   richardson,  ///< none: self-convergence from h, h/r, h/r^2 and an extrapolated final state
   file         ///< states read from a file (CSV or JSON, see docs/convergence.md)
 };
 
-/// "analytic", "sundials", "richardson", "file".
+/// "analytic", "precise", "sundials", "richardson", "file".
 std::string_view to_string(ReferenceKind kind);
 
-/// @brief How a SUNDIALS reference is computed.
+/// @brief How a reference is computed (the SUNDIALS settings also serve a precise reference that
+/// falls back to SUNDIALS, see precise_reference()).
 struct ReferenceOptions {
   ReferenceKind kind = ReferenceKind::analytic;
   std::string method = "cvode-bdf";  ///< any adaptive method of the registry
@@ -36,10 +40,13 @@ struct ReferenceOptions {
   /// The floors of the wrms and scd measures of the reference's accuracy (error_floors()); the
   /// studies set them from their atol ratios; empty: 1 for every component.
   Vector error_floors;
+  /// A file reference's estimated error, in the units of the study's fitted norm (every measure
+  /// is set to it); NaN: ordo estimates it with a check run (with_estimated_accuracy()).
+  Real file_error = std::numeric_limits<Real>::quiet_NaN();
 
-  /// @brief Checks the values (the method only for a sundials reference).
+  /// @brief Checks the values (the method only for a sundials or precise reference).
   /// @throws OptionError on "reference.method" (unknown, or not adaptive), "reference.rtol" (not
-  ///         > 0) or "reference.atol" (not >= 0).
+  ///         > 0), "reference.atol" (not >= 0) or "reference.file_error" (not NaN and not >= 0).
   void validate() const;
   /// @return true when validate() would not throw; otherwise false with its what() in *why.
   bool is_valid(std::string* why) const;
@@ -54,7 +61,8 @@ struct ReferenceOptions {
 ///   an exact solution, otherwise only at a stored time (matched within 1e-9 of the time span,
 ///   so a time computed as t0 + i h on another path still matches);
 /// - accuracy() estimates the reference's own error per measure (0 for an exact solution; for
-///   SUNDIALS the difference to the run at 10x the tolerance; NaN when unknown).
+///   SUNDIALS the difference to the run at 10x the tolerance; for precise the difference to the
+///   run at 2x the step; for a file the user's figure or a check run's; NaN when unknown).
 class ReferenceSolution {
  public:
   ReferenceSolution() = default;
@@ -68,6 +76,7 @@ class ReferenceSolution {
   ReferenceKind kind() const { return kind_; }
   /// What it is, e.g. "cvode-bdf rtol 1e-12 atol 1e-14 (checked against rtol 1e-11)".
   const std::string& description() const { return description_; }
+  void set_description(std::string description) { description_ = std::move(description); }
   bool is_exact() const { return exact_ != nullptr; }
   bool state(Real t, VectorRef y) const;
   bool has(Real t) const;
@@ -108,6 +117,44 @@ class ReferenceSolution {
 ///         was the reference run)
 ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
                                      std::vector<Real> times, bool parallel = false);
+
+/// @brief A reference to round-off: Gragg-Bulirsch-Stoer extrapolation, fixed steps, checked.
+///
+/// Method (Hairer, Norsett, Wanner, Solving ODEs I, II.9; ODEX): each step of size H runs the
+/// explicit midpoint rule with n_j = 2, 4, ..., 16 substeps (8 columns) on the increment
+/// y - y_n, extrapolates the eight increments to H -> 0 in H^2 (Aitken-Neville), order 16, and
+/// adds the increment to the state by compensated (Kahan) summation; 65 evaluations of f a step.
+/// Its stability domain holds the disc sector |z| <= 3.2 around the imaginary axis (|R(z)| <= 1
+/// for damping ratios 0 to 1, measured); the truncation error of a step at z = H lambda_max = 0.7
+/// is at round-off.
+///
+/// Contract:
+/// - the step h comes from the estimated spectrum of J (estimate_spectrum()) at t0 and at the
+///   end of the first run: h lambda_max = 0.7, at most (t_end - t0) / 8; every requested time
+///   is landed on exactly (each interval between them gets a whole number of equal steps);
+/// - three runs at 4h, 2h and h (the same step counts, doubled); accuracy() is the difference of
+///   the 2h and h runs, per measure (max, wrms and position at t_end, max_times over all times):
+///   an upper estimate of the h run's error;
+/// - the check: the theory says that difference decays as 2^16 per halving until it reaches
+///   round-off (about eps sqrt(steps) times the solution's size); while it neither decays at
+///   order >= 12 nor is at round-off, or stays above 1e-14 times the solution's size while
+///   decaying, h is halved (up to 4 times); the description says how the check ended;
+/// - when the finest run would cost more than a budget of f evaluations times the state's size
+///   (very stiff or large scenes), it returns sundials_reference(problem, options, ...) instead,
+///   with a description that says so; same when a run becomes non-finite;
+/// - parallel: the runs on two threads (bit-identical to serial), as sundials_reference().
+/// @param[in] times the times needed, each in (t0, t_end]; t_end is always added
+/// @throws as sundials_reference() (for the fallback); OptionError on "jobs" as there.
+ReferenceSolution precise_reference(const Problem& problem, const ReferenceOptions& options,
+                                    std::vector<Real> times, bool parallel = false);
+
+/// @brief A file reference with its estimated error set: options.file_error when it is a number
+/// (every measure set to it), otherwise the difference to ordo's own precise_reference() at the
+/// file's times that the study needs (`times`, those the file has; t_end always), plus that
+/// reference's own estimate. The description says which.
+ReferenceSolution with_estimated_accuracy(const Problem& problem, const ReferenceOptions& options,
+                                          ReferenceSolution file, const std::vector<Real>& times,
+                                          bool parallel = false);
 
 /// @brief The order p of a method from solutions at steps h0 > h1 > h2, self-convergence: solves
 /// (h0^p - h1^p) / (h1^p - h2^p) = d01 / d12, with d01 = |y_h0 - y_h1|, d12 = |y_h1 - y_h2|.
