@@ -25,7 +25,7 @@ constexpr int order = 2 * columns;                     // of the extrapolated va
 constexpr int evals_per_step = 1 + columns * columns;  // f(y_n) shared: 1 + sum (n_j - 1)
 // h lambda_max of the finest run: the top mode's local error |R(iz) - e^{iz}| is 1e-15 at 0.35
 // and 2e-12 at 0.7 (2h); the 4h run at 1.4 is well inside the stability bound 3.3.
-constexpr Real step_z = 0.35;              // h lambda_max of the finest run; 4h: 2.8 < 3.2
+constexpr Real step_z = 0.35;
 constexpr Real target_relative = 1e-14;    // the wanted estimate, times the solution's size
 constexpr int min_order_seen = order - 4;  // a decay of 2^8 per halving or more
 constexpr int max_halvings = 4;
@@ -218,11 +218,13 @@ ReferenceSolution precise_reference(const Problem& problem, const ReferenceOptio
   auto too_costly = [&](const StepPlan& p) {
     return static_cast<Real>(p.total(7)) * evals_per_step * static_cast<Real>(size) > work_budget;
   };
-  StepPlan plan = plan_for(lambda);
-  if (too_costly(plan))
+  auto too_stiff = [&](const StepPlan& p) {
     return fall_back(problem, options, times, parallel,
-                     "would need " + std::to_string(plan.total(4)) + " steps of order " +
+                     "would need " + std::to_string(p.total(4)) + " steps of order " +
                          std::to_string(order) + " at lambda_max " + format_number(lambda, 3));
+  };
+  StepPlan plan = plan_for(lambda);
+  if (too_costly(plan)) return too_stiff(plan);
   try {
     // The spectrum along the way: the coarse run's end state may be stiffer than y0.
     std::vector<Vector> coarse = run_gbs(problem, plan, 1, problem.y0);
@@ -231,10 +233,7 @@ ReferenceSolution precise_reference(const Problem& problem, const ReferenceOptio
       lambda = lambda_end;
       plan = plan_for(lambda);
       coarse.clear();
-      if (too_costly(plan))
-        return fall_back(problem, options, times, parallel,
-                         "would need " + std::to_string(plan.total(4)) + " steps of order " +
-                             std::to_string(order) + " at lambda_max " + format_number(lambda, 3));
+      if (too_costly(plan)) return too_stiff(plan);
     }
     RunSet runs = run_three(problem, plan, parallel, std::move(coarse));
     Check check = check_runs(problem, runs, plan);

@@ -121,27 +121,28 @@ ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOpti
 /// @brief A reference to round-off: Gragg-Bulirsch-Stoer extrapolation, fixed steps, checked.
 ///
 /// Method (Hairer, Norsett, Wanner, Solving ODEs I, II.9; ODEX): each step of size H runs the
-/// explicit midpoint rule with n_j = 2, 4, ..., 16 substeps (8 columns) on the increment
-/// y - y_n, extrapolates the eight increments to H -> 0 in H^2 (Aitken-Neville), order 16, and
-/// adds the increment to the state by compensated (Kahan) summation; 65 evaluations of f a step.
-/// Its stability domain holds the disc sector |z| <= 3.2 around the imaginary axis (|R(z)| <= 1
-/// for damping ratios 0 to 1, measured); the truncation error of a step at z = H lambda_max = 0.7
-/// is at round-off.
+/// explicit midpoint rule with n_j = 2, 4, ..., 12 substeps (6 columns) on the increment
+/// y - y_n and extrapolates the six increments to H -> 0 in H^2 (Aitken-Neville), order 12, 37
+/// evaluations of f a step. The state, the increments and the table are kept in extended
+/// precision (long double); f is evaluated in double at the state rounded once. The stability
+/// domain holds |z| <= 3.3 around the imaginary axis (|R(z)| <= 1 for damping ratios 0 to 1,
+/// measured). Why these choices: docs/convergence.md#references.
 ///
 /// Contract:
 /// - the step h comes from the estimated spectrum of J (estimate_spectrum()) at t0 and at the
-///   end of the first run: h lambda_max = 0.7, at most (t_end - t0) / 8; every requested time
+///   end of the first run: h lambda_max = 0.35, at most (t_end - t0) / 8; every requested time
 ///   is landed on exactly (each interval between them gets a whole number of equal steps);
-/// - three runs at 4h, 2h and h (the same step counts, doubled); accuracy() is the difference of
-///   the 2h and h runs, per measure (max, wrms and position at t_end, max_times over all times):
-///   an upper estimate of the h run's error;
-/// - the check: the theory says that difference decays as 2^16 per halving until it reaches
-///   round-off (about eps sqrt(steps) times the solution's size); while it neither decays at
-///   order >= 12 nor is at round-off, or stays above 1e-14 times the solution's size while
-///   decaying, h is halved (up to 4 times); the description says how the check ended;
-/// - when the finest run would cost more than a budget of f evaluations times the state's size
-///   (very stiff or large scenes), it returns sundials_reference(problem, options, ...) instead,
-///   with a description that says so; same when a run becomes non-finite;
+/// - three runs at 4h, 2h and h (the same step counts, doubled; the 2h run from y0 perturbed by
+///   one ulp); accuracy() is the difference of the 2h and h runs, per measure (max, wrms and
+///   position at t_end, max_times over all times): an upper estimate of the h run's error;
+/// - the check: the theory says that difference falls 2^12 per halving until it reaches
+///   round-off (about eps sqrt(steps) times the solution's size); while it neither falls at
+///   order >= 8 nor is at round-off, or stays above 1e-14 times the solution's size, h is halved
+///   (up to 4 times, while that halves the difference); the description says how the check
+///   ended ("at round-off", "decaying at order ...", "CHECK FAILED ...");
+/// - when the runs would cost more than a budget of f evaluations times the state's size (very
+///   stiff or large scenes), it returns sundials_reference(problem, options, ...) instead, with
+///   a description that says so; the same when a run becomes non-finite;
 /// - parallel: the runs on two threads (bit-identical to serial), as sundials_reference().
 /// @param[in] times the times needed, each in (t0, t_end]; t_end is always added
 /// @throws as sundials_reference() (for the fallback); OptionError on "jobs" as there.
