@@ -125,3 +125,16 @@ BOOST_AUTO_TEST_CASE(a_file_reference_gets_an_estimate_and_the_fit_keeps_the_coa
   BOOST_TEST(given.reference_accuracy.position == 2e-10);
   BOOST_TEST(given.reference_accuracy.max == 2e-10);
 }
+
+// Where the explicit runs would cost more than the budget (stiff-decay at lambda = -1e9: some
+// 3e9 steps of 37 evaluations), the SUNDIALS reference is used and the description says so.
+BOOST_AUTO_TEST_CASE(a_very_stiff_scene_falls_back_to_sundials_and_says_so) {
+  const ordo::Problem p = ordo::make_problem("stiff-decay", {{"lambda", "-1e9"}});
+  const ordo::ReferenceSolution r = ordo::precise_reference(p, precise_options(), {p.t_end});
+  BOOST_TEST(r.description().rfind("sundials (the precise reference would need", 0) == 0,
+             r.description());
+  BOOST_TEST(to_string(r.kind()) == "sundials");
+  Vector exact(1);  // and it is CVODE's rtol 1e-12 answer: well within 1e-9 of the truth
+  p.exact->exact(p.t_end, exact);
+  BOOST_TEST(std::abs(r.states().back()[0] - exact[0]) <= 1e-9);
+}
