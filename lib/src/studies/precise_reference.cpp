@@ -151,7 +151,7 @@ RunSet run_three(const Problem& problem, const StepPlan& plan, bool parallel,
   const std::size_t workers = parallel ? 2 : 1;
   const std::vector<Problem> instances = detail::worker_instances(problem, workers);
   const Vector y_check = detail::perturbed(problem.y0, eps, eps);
-  // task 0 the finest run (half the work), tasks 1, 2 the others
+  // task 0 the finest run (4/7 of the work) first, so two workers share it evenly
   detail::for_each_task(3, workers, [&](std::size_t task, std::size_t worker) {
     const Problem& p = instances[worker];
     if (task == 0) r.states[2] = run_gbs(p, plan, 4, p.y0);
