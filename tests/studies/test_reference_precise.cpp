@@ -32,11 +32,11 @@ std::vector<Real> ten_times(const ordo::Problem& p) {
 }  // namespace
 
 // Exact solutions: the reference's largest error over ten times is at most 1e-14 of the
-// solution's size, and its estimate (the difference to the run at 2h) is neither below the true
-// error by more than a factor 10 nor far above it. Why 10: at round-off both the h and the 2h run
-// carry independent random-walk errors of the same size, so their difference is of the order of
-// each (measured 1.2x to 3.5x the true error on these three problems); a factor 10 leaves room
-// for the walk's spread without letting an estimate that misses a real error pass.
+// solution's size, and its estimate (truncation from the 2h-h difference, plus the round-off as
+// the difference of two h runs, one from a perturbed y0) is neither below the true error by more
+// than a factor 10 nor far above it. Why 10: at round-off the two h runs carry independent
+// random-walk errors of the same size, so their difference is of the order of each; a factor 10
+// leaves room for the walk's spread without letting an estimate that misses a real error pass.
 BOOST_AUTO_TEST_CASE(precise_reference_meets_exact_solutions_to_round_off) {
   for (const char* name : {"harmonic", "kepler", "damped"}) {
     BOOST_TEST_CONTEXT(name) {
@@ -62,8 +62,8 @@ BOOST_AUTO_TEST_CASE(precise_reference_meets_exact_solutions_to_round_off) {
 
 // On the stiff rope (no exact solution) the precise reference agrees with CVODE at rtol 1e-12
 // within CVODE's own estimated error (its difference to the rtol 1e-11 run, itself about 10x
-// CVODE's real error); its own estimate is at round-off: below 1e-13, where the rope amplifies
-// the ulp-level round-off of f (runs at different steps differ by 1e-14 to 5e-14, measured).
+// CVODE's real error); its own estimate is below 1e-14 (4.2e-15 measured: the round-off between
+// two h runs, the truncation part 4e-18), with f's rounding of the state corrected by J.
 BOOST_AUTO_TEST_CASE(precise_reference_agrees_with_tight_cvode_on_the_rope) {
   const ordo::Problem p = ordo::make_problem("rope", {{"k", "1e3"}});
   const ordo::ReferenceSolution precise =
@@ -73,7 +73,7 @@ BOOST_AUTO_TEST_CASE(precise_reference_agrees_with_tight_cvode_on_the_rope) {
   const ordo::ReferenceSolution cvode = ordo::sundials_reference(p, s, ten_times(p), true);
   const Real difference = ordo::measure_error(p, precise.states().back(), cvode.states().back());
   BOOST_TEST(difference <= cvode.accuracy().position);
-  BOOST_TEST(precise.accuracy().position <= 1e-13);
+  BOOST_TEST(precise.accuracy().position <= 1e-14);
   BOOST_TEST(precise.accuracy().position < cvode.accuracy().position / 1000);
   BOOST_TEST(precise.description().find("CHECK FAILED") == std::string::npos);
   // the same on one thread, bit for bit
@@ -110,14 +110,15 @@ BOOST_AUTO_TEST_CASE(a_file_reference_gets_an_estimate_and_the_fit_keeps_the_coa
   BOOST_TEST(estimate > 1e-12);  // the file's real error is some 1e-10
   BOOST_TEST(estimate < 1e-8);
   BOOST_TEST(to_string(m.verdict) == "pass");
-  for (std::size_t i = 0; i < 3; ++i) BOOST_TEST(m.points[i].excluded.empty(), i);
+  using ordo::Exclusion;
+  for (std::size_t i = 0; i < 3; ++i) BOOST_TEST(!m.points[i].excluded, i);
   bool fine_cut = false;
   for (const auto& point : m.points) {
-    BOOST_TEST(point.excluded.find("pre-asymptotic") == std::string::npos, point.excluded);
-    fine_cut = fine_cut || point.excluded.find("reference's accuracy") != std::string::npos;
+    BOOST_TEST((point.excluded.kind != Exclusion::pre_asymptotic), point.excluded.detail);
+    fine_cut = fine_cut || point.excluded.kind == Exclusion::reference_accuracy;
   }
   BOOST_TEST(fine_cut);
-  BOOST_TEST(m.points.back().excluded.find("reference's accuracy") != std::string::npos);
+  BOOST_TEST((m.points.back().excluded.kind == Exclusion::reference_accuracy));
 
   // a given --reference-error is used as it is
   o.reference.file_error = 2e-10;

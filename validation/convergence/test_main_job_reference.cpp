@@ -17,11 +17,11 @@ BOOST_AUTO_TEST_CASE(main_job_fits_rk4_over_six_points_against_the_precise_refer
   o.jobs = 2;
   const ordo::Problem rope = ordo::make_problem("rope", {{"k", "1e3"}});
   const ordo::ConvergenceResult r = ordo::run_convergence_study(rope, o);
-  // The estimate: 3e-14 measured (positions of size 1). 1e-13 is the bound: the rope amplifies
-  // the ulp-level rounding of f to 1e-14..5e-14 whatever the step (docs/convergence.md); the
-  // issue's 1e-14 is not reachable with f in double on this scene, and CVODE's is 2.4e-10.
-  BOOST_TEST(r.reference_accuracy.position <= 1e-13);
-  BOOST_TEST(r.reference_description.find("at round-off") != std::string::npos,
+  // The estimate (truncation from the 4h/2h/h decay plus the round-off measured between two h
+  // runs, docs/convergence.md): 4.2e-15 measured, positions of size 1; the issue asks for 1e-14
+  // (CVODE's is 2.4e-10). The decay must be confirmed, not assumed.
+  BOOST_TEST(r.reference_accuracy.position <= 1e-14);
+  BOOST_TEST(r.reference_description.find("CHECK FAILED") == std::string::npos,
              r.reference_description);
   for (const auto& m : r.methods) {
     BOOST_TEST_CONTEXT(m.method) {
@@ -30,7 +30,7 @@ BOOST_AUTO_TEST_CASE(main_job_fits_rk4_over_six_points_against_the_precise_refer
       BOOST_TEST(m.fitted_points >= 6);
       BOOST_TEST(std::abs(m.observed_order - 4) <= 0.15);
       for (const auto& p : m.points)
-        BOOST_TEST(p.excluded.find("reference's accuracy") == std::string::npos, p.excluded);
+        BOOST_TEST((p.excluded.kind != ordo::Exclusion::reference_accuracy), p.excluded.detail);
     }
   }
 }
