@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -162,6 +163,14 @@ json work_json(const std::optional<TrialRun>& work) {
           {"message", work->message.empty() ? json(nullptr) : json(work->message)}};
 }
 
+json state_limits_json(const MethodStability& m) {
+  json out = json::array();
+  for (std::size_t i = 0; i < m.state_growth.size(); ++i)
+    out.push_back({{"predicted_h_max", optional_number(m.state_predicted[i])},
+                   {"growth_h_max", optional_number(m.state_growth[i])}});
+  return out;
+}
+
 json method_fields(const MethodStability& m) {
   return {{"method", m.method},
           {"adaptive", m.adaptive},
@@ -171,7 +180,78 @@ json method_fields(const MethodStability& m) {
           {"runs", m.runs},
           {"unstable_for_every_h", m.unstable_for_every_h},
           {"measured_capped", m.measured_capped},
+          {"growth_h_max", optional_number(m.growth_h_max)},
+          {"growth_capped", m.growth_capped},
+          {"growth_t", optional_number(m.growth_t)},
+          {"predicted_t", optional_number(m.predicted_t)},
+          {"states", state_limits_json(m)},
           {"work", work_json(m.work)}};
+}
+
+/// Two limits differ by more than 10%.
+bool differ(const std::optional<Real>& a, const std::optional<Real>& b) {
+  return a && b && std::max(*a, *b) > 1.1 * std::min(*a, *b);
+}
+
+std::string ratio_text(Real a, Real b) { return table_number(a / b) + "x"; }
+
+/// One line when two of the three limits differ by more than 10%, saying which is likely right
+/// and why (docs/stability.md, "Which number to use"); empty when they agree.
+std::string disagreement(const MethodStability& m) {
+  const auto &M = m.measured_h_max, &P = m.predicted_h_max, &G = m.growth_h_max;
+  if (m.adaptive || !(differ(M, P) || differ(M, G) || differ(P, G))) return {};
+  const std::string growth_at = G ? " (set at t = " + table_number(*m.growth_t) + ")" : "";
+  if (differ(M, G) && *M > *G)
+    return "measured_h_max " + table_number(*M) + " is " + ratio_text(*M, *G) + " growth_h_max " +
+           table_number(*G) + growth_at +
+           ": a finite-time figure, the unstable mode grew too little by t_end to cross the "
+           "bound; growth_h_max is the step's stability limit";
+  if (differ(M, G))
+    return "measured_h_max " + table_number(*M) + " is " + ratio_text(*M, *G) + " growth_h_max " +
+           table_number(*G) + growth_at +
+           ": the run crossed the bound with no mode amplified per step (nonlinear or transient "
+           "growth); measured_h_max is the practical limit over this t_end";
+  if (differ(P, G) && G)
+    return "predicted_h_max " + table_number(*P) + " (t = " + table_number(*m.predicted_t) +
+           ") is " + ratio_text(*P, *G) + " growth_h_max " + table_number(*G) + growth_at +
+           ": the spectrum estimate or the linear model misses the limiting mode; growth_h_max, "
+           "measured on the stepper itself, is the stability limit";
+  return "predicted_h_max " + table_number(*P) + " is " + ratio_text(*P, *M) +
+         " measured_h_max " + table_number(*M) +
+         ": the linear model at the sampled states does not describe the run; measured_h_max is "
+         "the limit over this t_end";
+}
+
+/// The report's warnings: one line per method and point where the limits disagree, and one
+/// per point whose Jacobian grows (an eigenvalue with Re > 0 at some state).
+std::vector<std::string> warnings(const ProblemStability& s, const std::string& where) {
+  std::vector<std::string> out;
+  const TrajectoryState* growing = nullptr;
+  for (const TrajectoryState& state : s.states)
+    if (state.physics_grows &&
+        (!growing || state.max_real_eigenvalue.real() > growing->max_real_eigenvalue.real()))
+      growing = &state;
+  if (growing)
+    out.push_back("the physics itself grows" + where + ": J has eigenvalues with Re > 0, largest Re lambda " +
+                  table_number(growing->max_real_eigenvalue.real()) + " at t = " +
+                  table_number(growing->t) + "; growth_h_max allows the flow's exp(h lambda)");
+  for (const MethodStability& m : s.methods)
+    if (const std::string line = disagreement(m); !line.empty())
+      out.push_back(m.method + where + ": " + line);
+  return out;
+}
+
+json trajectory_json(const ProblemStability& s) {
+  json out = json::array();
+  for (const TrajectoryState& state : s.states)
+    out.push_back({{"t", json_number(state.t)},
+                   {"lambda_max", json_number(state.spectrum.lambda_max)},
+                   {"estimator", state.spectrum.estimator},
+                   {"eigenpairs", state.dense ? "dense" : "arnoldi"},
+                   {"max_real_eigenvalue", {json_number(state.max_real_eigenvalue.real()),
+                                            json_number(state.max_real_eigenvalue.imag())}},
+                   {"physics_grows", state.physics_grows}});
+  return out;
 }
 
 json spectrum_json(const Spectrum& s) {
@@ -197,6 +277,15 @@ json spectrum_json(const Spectrum& s) {
 json params_json(const std::map<std::string, Real>& params) {
   json out = json::object();
   for (const auto& [key, value] : params) out[key] = json_number(value);
+  return out;
+}
+
+std::vector<std::string> all_warnings(const StabilityRequest& r, const Point& base,
+                                      const std::vector<Point>& sweep) {
+  std::vector<std::string> out = warnings(base.result, "");
+  for (const Point& p : sweep)
+    for (auto& line : warnings(p.result, " (" + r.sweep->key + "=" + table_number(*p.value) + ")"))
+      out.push_back(std::move(line));
   return out;
 }
 
@@ -234,7 +323,9 @@ json report_json(const std::string& problem, const StabilityRequest& r, const Po
             {"h_min", json_number(b.h_min)}}},
           {"sweep_param", r.sweep ? json(r.sweep->key) : json(nullptr)},
           {"methods", std::move(methods)},
-          {"spectrum", spectrum_json(b.spectrum)}};
+          {"spectrum", spectrum_json(b.spectrum)},
+          {"trajectory", trajectory_json(b)},
+          {"warnings", all_warnings(r, base, sweep)}};
 }
 
 std::string cell(const std::optional<Real>& v, bool every_h = false) {
@@ -251,7 +342,10 @@ void print_rows(std::ostream& out, const ProblemStability& s, const std::string&
                             : "base");
     if (!m.adaptive) {
       out << std::setw(16) << cell(m.measured_h_max) << std::setw(16)
-          << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10) << cell(m.ratio)
+          << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10)
+          << cell(m.predicted_t) << std::setw(16)
+          << (m.growth_capped ? "capped" : cell(m.growth_h_max)) << std::setw(10)
+          << cell(m.growth_t) << std::setw(10) << cell(m.ratio)
           << std::setw(12)
           << (m.measured_h_max ? table_number(*m.measured_h_max * s.spectrum.omega_max) : "n/a")
           << m.runs << (m.measured_capped ? "  (stable at h = t_end - t0)" : "") << '\n';
@@ -264,8 +358,8 @@ void print_rows(std::ostream& out, const ProblemStability& s, const std::string&
   }
 }
 
-void print_table(std::ostream& out, const std::string& problem, const StabilityRequest& r,
-                 const Point& base, const std::vector<Point>& sweep) {
+void print_table(std::ostream& out, const std::string& problem, bool base_exact,
+                 const StabilityRequest& r, const Point& base, const std::vector<Point>& sweep) {
   const ProblemStability& b = base.result;
   const StabilityCriterion& c = b.criterion;
   out << "problem    " << problem;
@@ -281,21 +375,29 @@ void print_table(std::ostream& out, const std::string& problem, const StabilityR
   const Spectrum& s = b.spectrum;
   out << "spectrum   " << s.estimator << ": lambda_max " << table_number(s.lambda_max)
       << ", omega_max " << table_number(s.omega_max) << ", zeta " << table_number(s.damping_ratio)
-      << " (size " << s.size << ")\n\n";
+      << " (size " << s.size << ")\n";
+  out << "states     t =";
+  for (const TrajectoryState& state : b.states) out << ' ' << table_number(state.t);
+  out << " (" << (base_exact ? "exact solution" : "tight adaptive run") << "); eigenpairs "
+      << (b.states.front().dense ? "dense" : "arnoldi") << "\n\n";
   out << std::left << std::setw(18) << "method" << std::setw(12)
       << (r.sweep ? r.sweep->key : std::string("param")) << std::setw(16) << "measured_h_max"
-      << std::setw(16) << "predicted_h_max" << std::setw(10) << "ratio" << std::setw(12)
+      << std::setw(16) << "predicted_h_max" << std::setw(10) << "at t" << std::setw(16)
+      << "growth_h_max" << std::setw(10) << "at t" << std::setw(10) << "ratio" << std::setw(12)
       << "h*omega"
       << "runs\n";
   print_rows(out, b, r.sweep ? r.sweep->key : "", std::nullopt);
   for (const Point& p : sweep) print_rows(out, p.result, r.sweep->key, p.value);
+  const std::vector<std::string> lines = all_warnings(r, base, sweep);
+  if (!lines.empty()) out << '\n';
+  for (const std::string& line : lines) out << "warning: " << line << '\n';
 }
 
 void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
                const std::vector<Point>& sweep) {
   out << "method,param,value,measured_h_max,predicted_h_max,ratio,runs,unstable_for_every_h,"
          "measured_capped,steps,failed_steps,rhs_evals,jac_evals,lin_setups,stable,lambda_max,"
-         "omega_max\n";
+         "omega_max,growth_h_max,growth_capped,growth_t,predicted_t\n";
   auto num = [](const std::optional<Real>& v) { return v ? csv_number(*v) : std::string(); };
   auto rows = [&](const Point& p) {
     for (const MethodStability& m : p.result.methods) {
@@ -311,11 +413,14 @@ void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
         out << ",,,,,";
       }
       out << ',' << num(p.result.spectrum.lambda_max) << ',' << num(p.result.spectrum.omega_max)
-          << '\n';
+          << ',' << num(m.growth_h_max) << ',' << (m.growth_capped ? "true" : "false") << ','
+          << num(m.growth_t) << ',' << num(m.predicted_t) << '\n';
     }
   };
   rows(base);
   for (const Point& p : sweep) rows(p);
+  for (const std::string& line : all_warnings(r, base, sweep))
+    std::cerr << "ordo stability: warning: " << line << '\n';
 }
 
 }  // namespace
@@ -382,7 +487,8 @@ int cmd_stability(const Invocation& invocation) {
   else if (request.format == Format::csv)
     print_csv(std::cout, request, base, sweep);
   else
-    print_table(std::cout, base_problem.name, request, base, sweep);
+    print_table(std::cout, base_problem.name, base_problem.exact != nullptr, request, base,
+                sweep);
   std::cout.flush();
   if (plot_target) draw_plot(report, *plot_target, python, plot_stability_script);
   return exit_ok;

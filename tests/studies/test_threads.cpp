@@ -183,9 +183,13 @@ std::string fingerprint(const ordo::ProblemStability& s) {
     << s.spectrum.damping_ratio << s.criterion.kind_name() << s.criterion.scale << s.criterion.e0
     << s.t_end << s.h_min;
   for (const auto& l : s.spectrum.eigenvalues) p << l.real() << l.imag();
+  for (const auto& state : s.states)
+    p << state.t << state.max_real_eigenvalue.real() << state.physics_grows << state.y;
   for (const auto& m : s.methods) {
     p << m.method << m.measured_h_max << m.predicted_h_max << m.ratio << m.unstable_for_every_h
-      << m.measured_capped << m.runs;
+      << m.measured_capped << m.runs << m.growth_h_max << m.growth_capped << m.growth_t
+      << m.predicted_t << m.growth_trials;
+    for (const auto& g : m.state_growth) p << g;
     if (m.work)
       p << m.work->stable << m.work->solver_failed << m.work->t << m.work->message << m.work->stats;
   }

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
 # Plots an `ordo stability --sweep ... --format json` report: the largest stable step h_max of
-# each fixed-step method against the swept parameter, log-log, measured (markers) and predicted
-# (lines). `ordo stability --plot FILE` runs it; by hand:
+# each fixed-step method against the swept parameter, log-log, measured (markers), growth
+# (crosses, dashed) and predicted (lines). `ordo stability --plot FILE` runs it; by hand:
 #   plot_stability.py report.json out.png [--format png]      (or: plot_stability.py --check)
 # Finds an interpreter that can import matplotlib: this one, else /usr/bin/python3 (Debian's
 # python3-matplotlib installs for the system interpreter only), else says so and exits 1.
@@ -56,11 +56,15 @@ def main(argv):
         colour = "C%d" % (i % 10)
         pts = [(p["value"], p["measured_h_max"]) for p in m["sweep"] if p["measured_h_max"]]
         pred = [(p["value"], p["predicted_h_max"]) for p in m["sweep"] if p["predicted_h_max"]]
+        growth = [(p["value"], p["growth_h_max"]) for p in m["sweep"] if p.get("growth_h_max")]
         if pts:
             ax.plot(*zip(*pts), "o", color=colour, label=m["method"] + " measured")
             plotted += 1
         if pred:
             ax.plot(*zip(*pred), "-", color=colour, label=m["method"] + " predicted")
+            plotted += 1
+        if growth:
+            ax.plot(*zip(*growth), "x--", color=colour, label=m["method"] + " growth")
             plotted += 1
     if plotted == 0:
         sys.stderr.write("plot_stability.py: no fixed-step method with a sweep in the report\n")

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <Eigen/Eigenvalues>
 
@@ -196,10 +197,15 @@ RitzEstimate arnoldi(const std::function<void(const Vector&, Vector&)>& apply, I
     est.dim = static_cast<int>(k);
     est.cycles = cycle;
     est.exact = breakdown;
-    if (breakdown || est.residuals[static_cast<std::size_t>(i_max)] <= options.tol) break;
+    const bool last = breakdown || est.residuals[static_cast<std::size_t>(i_max)] <= options.tol ||
+                      cycle >= options.max_cycles;
     const Eigen::VectorXcd x = V.leftCols(k) * S.col(i_max);
     start = x.real() + x.imag();
-    if (!(start.norm() > 0)) break;
+    if (last || !(start.norm() > 0)) {
+      est.vectors = V.leftCols(k) * S;
+      est.vectors.colwise().normalize();
+      break;
+    }
     start.normalize();
   }
   return est;
@@ -239,33 +245,37 @@ void estimate_modes(const SparseMatrix& J, const SpectrumOptions& options, Spect
     for (const auto& l : mode_eigenvalues(mode)) s.eigenvalues.push_back(l);
 }
 
+/// J x at one state: the analytic sparse Jacobian, or a difference quotient of f.
+std::function<void(const Vector&, Vector&)> jacobian_operator(const OdeSystem& sys, Real t,
+                                                              ConstVectorRef y,
+                                                              const SparseMatrix* J) {
+  if (J) return [J](const Vector& x, Vector& out) { out = *J * x; };
+  const Index n = sys.size();
+  auto f0 = std::make_shared<Vector>(n), f1 = std::make_shared<Vector>(n);
+  auto yc = std::make_shared<Vector>(y);
+  sys.rhs(t, y, *f0);
+  const Real e =
+      std::sqrt(std::numeric_limits<Real>::epsilon()) * std::max<Real>(1, y.size() ? y.norm() : 0);
+  return [&sys, t, n, e, f0, f1, yc](const Vector& x, Vector& out) {
+    const Real xn = x.norm();
+    if (xn == 0) {
+      out.setZero(n);
+      return;
+    }
+    const Vector yp = *yc + (e / xn) * x;
+    sys.rhs(t, yp, *f1);
+    out = (*f1 - *f0) * (xn / e);
+  };
+}
+
 /// Arnoldi on the Jacobian (analytic, or J x by a difference quotient of f); for a second-order
 /// system the modes read off the eigenvalues.
 void estimate_jacobian_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
                                 const SparseMatrix* J, const SpectrumOptions& options,
                                 Spectrum& s) {
-  const Index n = sys.size();
   s.estimator = "jacobian-arnoldi";
-  std::function<void(const Vector&, Vector&)> apply;
-  Vector f0(n), f1(n), yp(n);
-  if (J) {
-    apply = [J](const Vector& x, Vector& out) { out = *J * x; };
-  } else {
-    sys.rhs(t, y, f0);
-    const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) *
-                   std::max<Real>(1, y.size() ? y.norm() : 0);
-    apply = [&, e](const Vector& x, Vector& out) {  // e by value: it dies with this block
-      const Real xn = x.norm();
-      if (xn == 0) {
-        out.setZero(n);
-        return;
-      }
-      yp = y + (e / xn) * x;
-      sys.rhs(t, yp, f1);
-      out = (f1 - f0) * (xn / e);
-    };
-  }
-  const RitzEstimate r = arnoldi(apply, n, options);
+  const auto apply = jacobian_operator(sys, t, y, J);
+  const RitzEstimate r = arnoldi(apply, sys.size(), options);
   s.krylov_dim = r.dim;
   s.cycles = r.cycles;
   s.residual = largest_residual(r);
@@ -299,6 +309,57 @@ Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
     estimate_jacobian_spectrum(sys, t, y, analytic ? &J : nullptr, options, s);
   finish(s);
   return s;
+}
+
+Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y) {
+  const Index n = sys.size();
+  if (sys.has_jacobian()) {
+    SparseMatrix J;
+    sys.jacobian_pattern(J);
+    sys.jacobian(t, y, J);
+    return Eigen::MatrixXd(J);
+  }
+  Eigen::MatrixXd J(n, n);
+  Vector yp = y, fp(n), fm(n);
+  for (Index j = 0; j < n; ++j) {
+    const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) * std::max<Real>(1, std::abs(y[j]));
+    yp[j] = y[j] + e;
+    sys.rhs(t, yp, fp);
+    yp[j] = y[j] - e;
+    sys.rhs(t, yp, fm);
+    yp[j] = y[j];
+    J.col(j) = (fp - fm) / (2 * e);
+  }
+  return J;
+}
+
+std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
+                                           const SpectrumOptions& options, Index dense_limit) {
+  std::vector<EigenPair> out;
+  const Index n = sys.size();
+  if (n <= dense_limit) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(dense_jacobian(sys, t, y));
+    for (Index i = 0; i < n; ++i)
+      if (es.eigenvalues()[i].imag() >= 0)
+        out.push_back({es.eigenvalues()[i], es.eigenvectors().col(i).normalized()});
+    return out;
+  }
+  SparseMatrix J;
+  if (sys.has_jacobian()) {
+    sys.jacobian_pattern(J);
+    sys.jacobian(t, y, J);
+  }
+  const RitzEstimate r = arnoldi(jacobian_operator(sys, t, y, sys.has_jacobian() ? &J : nullptr),
+                                 n, options);
+  std::size_t i_max = 0;
+  for (std::size_t i = 0; i < r.values.size(); ++i)
+    if (std::abs(r.values[i]) > std::abs(r.values[i_max])) i_max = i;
+  for (std::size_t i = 0; i < r.values.size(); ++i)
+    if (r.values[i].imag() >= 0 &&
+        (i == i_max || r.exact || r.residuals[i] <= converged_residual))
+      out.push_back({r.values[i], r.vectors.col(static_cast<Index>(i)),
+                     r.exact ? 0.0 : r.residuals[i]});
+  return out;
 }
 
 }  // namespace ordo

@@ -10,6 +10,8 @@
 #include <map>
 #include <memory>
 
+#include <Eigen/Eigenvalues>
+
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/integrate/run.hpp"
@@ -110,14 +112,29 @@ bool oscillator_stable(const Stepper& method, Real hw, Real zeta) {
   return tr + det <= tol && tr + det >= -2 - tol && det >= -tol && 4 + 2 * tr + det >= -tol;
 }
 
-Real ray_limit(const Stepper& method, std::complex<Real> direction) {
+Real ray_limit(const Stepper& method, std::complex<Real> direction, Real tolerance) {
   const std::complex<Real> u = direction / std::abs(direction);
   const Real s_cap = 8.0 * method.stages() * method.stages() + 8;
-  return first_exit([&](Real s) { return dahlquist_stable(method, s * u); }, s_cap);
+  if (tolerance <= 0)
+    return first_exit([&](Real s) { return dahlquist_stable(method, s * u); }, s_cap);
+  return first_exit(
+      [&](Real s) {
+        const Real flow = std::max<Real>(1, std::exp(s * u.real()));
+        return std::abs(method.stability_function(s * u)) <= flow * (1 + tolerance);
+      },
+      s_cap);
 }
 
-Real oscillator_limit(const Stepper& method, Real zeta) {
-  return first_exit([&](Real s) { return oscillator_stable(method, s, zeta); }, 100.0);
+Real oscillator_limit(const Stepper& method, Real zeta, Real tolerance) {
+  if (tolerance <= 0)
+    return first_exit([&](Real s) { return oscillator_stable(method, s, zeta); }, 100.0);
+  return first_exit(
+      [&](Real s) {
+        const Eigen::Matrix2d m = method.amplification_matrix(s, zeta);
+        return Eigen::EigenSolver<Eigen::Matrix2d>(m, false).eigenvalues().cwiseAbs().maxCoeff() <=
+               1 + tolerance;
+      },
+      100.0);
 }
 
 PredictedLimit predict_h_max(const Stepper& method, const Spectrum& spectrum) {
@@ -225,32 +242,26 @@ TrialRun run_trial(const Problem& problem, const std::string& method,
   return trial;
 }
 
-MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
-                            const StabilityCriterion& criterion, Real t_end,
-                            const MeasureOptions& options, Real h_start,
-                            const IntegratorOptions& method_options) {
+MeasuredLimit search_h_max(const std::function<bool(Real)>& is_stable, Real h_start, Real h_min,
+                           Real h_cap, const MeasureOptions& options) {
   MeasuredLimit m;
-  const Real span = t_end - problem.t0;
-  const Real h_min = span / static_cast<Real>(std::max<std::int64_t>(1, options.max_steps));
   auto stable = [&](Real h) {
     ++m.runs;
-    IntegratorOptions o = method_options;
-    o.h = h;
-    return run_trial(problem, method, o, criterion, t_end).stable;
+    return is_stable(h);
   };
-  Real h = h_start > 0 ? h_start : span / 1000;
-  h = std::clamp(h, h_min, span);
+  Real h = h_start > 0 ? h_start : h_cap / 1000;
+  h = std::clamp(h, h_min, h_cap);
   Real lo = 0, hi = 0;
   if (stable(h)) {
     lo = h;
     while (hi == 0) {
-      if (lo >= span) {
+      if (lo >= h_cap) {
         m.capped = true;
         m.h_max = lo;
         return m;
       }
       if (m.runs >= options.max_runs) break;
-      h = std::min(2 * lo, span);
+      h = std::min(2 * lo, h_cap);
       (stable(h) ? lo : hi) = h;
     }
   } else {
@@ -273,6 +284,21 @@ MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
   return m;
 }
 
+MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
+                            const StabilityCriterion& criterion, Real t_end,
+                            const MeasureOptions& options, Real h_start,
+                            const IntegratorOptions& method_options) {
+  const Real span = t_end - problem.t0;
+  const Real h_min = span / static_cast<Real>(std::max<std::int64_t>(1, options.max_steps));
+  return search_h_max(
+      [&](Real h) {
+        IntegratorOptions o = method_options;
+        o.h = h;
+        return run_trial(problem, method, o, criterion, t_end).stable;
+      },
+      h_start, h_min, span, options);
+}
+
 namespace {
 
 /// A problem's study before its methods: the interval, the criterion and the spectrum.
@@ -283,8 +309,44 @@ ProblemStability stability_setup(const Problem& problem, const StabilityOptions&
   out.h_min = (out.t_end - problem.t0) /
               static_cast<Real>(std::max<std::int64_t>(1, options.measure.max_steps));
   out.criterion = make_criterion(problem, options.growth, out.t_end);
-  out.spectrum = estimate_spectrum(*problem.system, problem.t0, problem.y0, options.spectrum);
+  out.states = trajectory_states(problem, out.t_end, options.spectrum);
+  out.spectrum = out.states.front().spectrum;
   return out;
+}
+
+/// The predicted and growth limits of a fixed-step method at every trajectory state, and their
+/// minima with the times that set them.
+void trajectory_limits(const Problem& problem, const MethodInfo& info, const Stepper& stepper,
+                       const ProblemStability& setup, const StabilityOptions& options,
+                       MethodStability& r) {
+  const IntegratorOptions method_options = options_for(info, options.method_options);
+  bool growth_unbounded = true, amplified_always = false;
+  for (const TrajectoryState& state : setup.states) {
+    const PredictedLimit p = predict_h_max(stepper, state.spectrum);
+    r.state_predicted.push_back(p.h_max);
+    r.unstable_for_every_h = r.unstable_for_every_h || p.unstable_for_every_h;
+    if (p.h_max && (!r.predicted_h_max || *p.h_max < *r.predicted_h_max)) {
+      r.predicted_h_max = p.h_max;
+      r.predicted_t = state.t;
+    }
+    const GrowthLimit g =
+        growth_h_max(*problem.system, state, info.name, method_options, p.h_max.value_or(0),
+                     setup.h_min, setup.t_end - problem.t0, options.measure);
+    r.state_growth.push_back(g.h_max);
+    r.growth_trials += g.trials;
+    if (!g.capped) growth_unbounded = false;
+    if (amplified_always) continue;
+    if (!g.h_max) {  // amplified down to h_min: the method's growth limit is null
+      amplified_always = true;
+      r.growth_h_max.reset();
+      r.growth_t = state.t;
+    } else if (!r.growth_h_max || *g.h_max < *r.growth_h_max) {
+      r.growth_h_max = g.h_max;
+      r.growth_t = state.t;
+    }
+  }
+  r.growth_capped = growth_unbounded;
+  if (r.unstable_for_every_h) r.predicted_h_max.reset();
 }
 
 /// One method on a problem: measured and predicted (fixed step), or its one run.
@@ -296,11 +358,10 @@ MethodStability method_stability(const Problem& problem, const MethodInfo& info,
   r.adaptive = info.adaptive;
   if (!info.adaptive && info.provider == Provider::ordo) {
     const std::unique_ptr<Stepper> stepper = make_stepper(info.name, method_options);
-    const PredictedLimit p = predict_h_max(*stepper, setup.spectrum);
-    r.predicted_h_max = p.h_max;
-    r.unstable_for_every_h = p.unstable_for_every_h;
-    const MeasuredLimit m = measure_h_max(problem, info.name, setup.criterion, setup.t_end,
-                                          options.measure, p.h_max.value_or(0), method_options);
+    trajectory_limits(problem, info, *stepper, setup, options, r);
+    const MeasuredLimit m =
+        measure_h_max(problem, info.name, setup.criterion, setup.t_end, options.measure,
+                      r.predicted_h_max.value_or(0), method_options);
     r.measured_h_max = m.h_max;
     r.measured_capped = m.capped;
     r.runs = m.runs;

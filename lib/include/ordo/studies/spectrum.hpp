@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "ordo/core/ode_system.hpp"
 
 namespace ordo {
@@ -38,6 +40,8 @@ struct RitzEstimate {
   int dim = 0;                             ///< Krylov dimension of the last cycle
   int cycles = 0;                          ///< cycles run
   bool exact = false;  ///< an invariant subspace was found (the values are exact)
+  /// The Ritz vectors of the last cycle (n x dim, unit columns), one per value.
+  Eigen::MatrixXcd vectors;
 };
 
 /// @brief Restarted Arnoldi with full (twice iterated Gram-Schmidt) reorthogonalisation.
@@ -91,6 +95,35 @@ struct Spectrum {
 /// - deterministic: the same system and state give the same estimate.
 Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
                            const SpectrumOptions& options = {});
+
+/// @name Eigenpairs of the Jacobian (the seeds of the growth limit, stability.hpp)
+///@{
+/// Systems up to this size get a dense eigen-decomposition (Eigen::EigenSolver on the dense J);
+/// larger ones the Ritz pairs of restarted Arnoldi. Measured on this machine (Release, one core,
+/// noisy): n = 762 (cloth N = 12) 1.0 s, n = 1524 (cloth N = 16) 7.5 s per state.
+inline constexpr Index dense_eigen_limit = 800;
+
+/// @brief An eigenvalue of J and its eigenvector (unit 2-norm).
+struct EigenPair {
+  std::complex<Real> lambda;
+  Eigen::VectorXcd vector;
+  Real residual = 0;  ///< Ritz pairs: relative residual (RitzEstimate::residuals); dense: 0
+};
+
+/// @brief The Jacobian at (t, y) as a dense matrix: the analytic one when the system has it,
+/// otherwise central differences column by column (step sqrt(eps) max(1, |y_j|)).
+Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y);
+
+/// @brief Eigenpairs of J at (t, y), one per conjugate pair (Im lambda >= 0).
+/// Contract:
+/// - sys.size() <= dense_limit: every eigenpair, from Eigen::EigenSolver on dense_jacobian();
+/// - otherwise the Ritz pairs of arnoldi() on J (analytic, or J v by a difference quotient)
+///   whose relative residual is <= 1e-6, and the one of largest |theta| (with its residual);
+/// - deterministic: the same system and state give the same pairs.
+std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
+                                           const SpectrumOptions& options = {},
+                                           Index dense_limit = dense_eigen_limit);
+///@}
 
 /// @brief The two eigenvalues of a mode: the roots of lambda^2 - gamma lambda - kappa = 0.
 std::vector<std::complex<Real>> mode_eigenvalues(const OscillatorMode& mode);

@@ -7,6 +7,7 @@
 
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,11 +43,14 @@ bool oscillator_stable(const Stepper& method, Real hw, Real zeta);
 ///         +infinity when no exit is found up to |z| = 8 stages^2 + 8
 /// Contract: a grid (geometric from 1e-9 to 1e-2, then steps of max(1e-3, 1e-3 s)) finds the
 /// first unstable point, bisection (80 halvings) the boundary before it.
-Real ray_limit(const Stepper& method, std::complex<Real> direction);
+/// @param[in] tolerance 0: the strict test dahlquist_stable(); tau > 0: the growth criterion's
+///            test |R(z)| <= max(1, |exp(z)|) (1 + tau) (growth_h_max's per-mode limit)
+Real ray_limit(const Stepper& method, std::complex<Real> direction, Real tolerance = 0);
 
 /// @brief The stability limit in h w on the oscillator with damping ratio zeta (oscillator
 /// model), as ray_limit(); +infinity when no exit is found up to h w = 100.
-Real oscillator_limit(const Stepper& method, Real zeta);
+/// @param[in] tolerance 0: oscillator_stable(); tau > 0: spectral radius of M <= 1 + tau
+Real oscillator_limit(const Stepper& method, Real zeta, Real tolerance = 0);
 
 /// @brief A predicted largest stable step.
 struct PredictedLimit {
@@ -135,6 +139,105 @@ MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
                             const StabilityCriterion& criterion, Real t_end,
                             const MeasureOptions& options, Real h_start = 0,
                             const IntegratorOptions& method_options = {});
+
+/// @brief The bracketing and bisection of measure_h_max() on any stability test.
+/// @param[in] is_stable the test at a step h
+/// @param[in] h_start the first step tried (0: h_cap / 1000), clamped to [h_min, h_cap]
+/// Contract: as measure_h_max(); capped when stable at h_cap; h_max null when unstable down to
+/// h_min; runs counts the calls of is_stable.
+MeasuredLimit search_h_max(const std::function<bool(Real)>& is_stable, Real h_start, Real h_min,
+                           Real h_cap, const MeasureOptions& options);
+///@}
+
+/// @name The growth limit (growth_limit.cpp)
+/// The largest fixed step at which one step of the method, linearised at a state y*, amplifies
+/// no seeded mode more than the exact flow does (docs/stability.md, "Growth limit").
+///@{
+/// The finite-difference step of the linearisation, relative to max(1, |y*|_inf): the central
+/// differences at eps and eps/2 are Richardson-combined, so the truncation error is O(eps^4) and
+/// the round-off u |Phi(y*)| / eps. Measured against M = I + h J (Euler, dense J) on the
+/// rope, membrane, soft body and cloth N = 8 at their five trajectory states, |h lambda_max| in
+/// [0.3, 3]: the largest error of |mu| is 2e-9 at 3e-4 (7e-9 at 1e-4 from round-off, 2e-8 at
+/// 1e-3 on the rope from truncation).
+inline constexpr Real growth_fd_step = 3e-4;
+/// tau: a mode is amplified when |mu| > max(1, |exp(h lambda)|) (1 + tau). 50x the largest
+/// finite-difference error measured (above), so round-off never trips it (a zero mode's mu = 1
+/// neither); small enough that Euler's limit on the cloth's stiffest mode at rest (|R| - 1 =
+/// 2 zeta^2 delta at h = (1 + delta) h*, zeta = 0.007) is resolved to delta = 1e-3. A mode whose
+/// excess amplification past its limit stays below tau (damping ratio below about 1e-3 for
+/// Euler: |R| - 1 = 2 zeta^2 delta) is seen only where it exceeds tau (docs/stability.md).
+inline constexpr Real growth_tolerance = 1e-7;
+/// The seeds of one state: this many modes with the smallest linear limits of the method, plus
+/// the one of largest |lambda| and the one of largest Re lambda.
+inline constexpr int growth_limiting_modes = 8;
+/// J has an eigenvalue the physics grows with when Re lambda > this times max |lambda| (a dense
+/// eigen-decomposition resolves the cloth's defective zero modes to about 1e-8 max |lambda|).
+inline constexpr Real physics_growth_floor = 1e-6;
+/// Eigenvalues with |lambda| <= this times max |lambda| are zero modes and limit nothing (a dense
+/// eigen-decomposition returns the cloth's defective x'' = 0 modes at about 1e-8 max |lambda|,
+/// off the imaginary axis by round-off).
+inline constexpr Real zero_mode_floor = 1e-6;
+/// The states along the trajectory beside t0.
+inline constexpr int trajectory_state_count = 4;
+
+/// @brief A state along the trajectory, with the spectrum estimate and eigenpairs of J there.
+struct TrajectoryState {
+  Real t = 0;
+  Vector y;
+  Spectrum spectrum;
+  std::vector<EigenPair> pairs;  ///< jacobian_eigenpairs() (Im lambda >= 0)
+  bool dense = false;            ///< pairs from a dense eigen-decomposition (else Ritz pairs)
+  std::complex<Real> max_real_eigenvalue = 0;  ///< of the pairs, the largest Re lambda
+  /// True when max Re lambda > physics_growth_floor max |lambda|: the exact flow grows.
+  bool physics_grows = false;
+};
+
+/// @brief (t0, y0) and trajectory_state_count states at t0 + (t_end - t0) i / count along the
+/// problem's trajectory, each with its spectrum and eigenpairs.
+/// Contract: the exact solution where the problem has one; else a tight adaptive run (cvode-bdf
+/// rtol 1e-8, atol 1e-10 max(1, |y0|_inf), or rk4-adaptive without SUNDIALS) landing on each
+/// time; a run that fails keeps the states reached before.
+std::vector<TrajectoryState> trajectory_states(const Problem& problem, Real t_end,
+                                               const SpectrumOptions& options,
+                                               Index dense_limit = dense_eigen_limit);
+
+/// @brief The largest amplification of one step over a subspace: the spectral radius of
+/// Q^T M Q, with M the stepper's one-step linearisation at (t, y) (M q by central differences
+/// at eps = growth_fd_step max(1, |y|_inf) and eps/2, Richardson-combined) and Q orthonormal
+/// columns.
+Real step_amplification(Stepper& stepper, const OdeSystem& sys, Real t, ConstVectorRef y,
+                        const Eigen::MatrixXd& Q, Real h);
+
+/// @brief The multiplier of one step on an eigenvector: mu = v^H M v / v^H v, M v = M Re v +
+/// i M Im v (M as step_amplification()). For a linear problem and a Runge-Kutta method M =
+/// R(h J), so mu = R(h lambda) exactly; linear in M, so an ill-conditioned (nearly defective)
+/// eigenvector does not amplify the finite-difference error.
+std::complex<Real> step_multiplier(Stepper& stepper, const OdeSystem& sys, Real t,
+                                   ConstVectorRef y, const Eigen::VectorXcd& v, Real h);
+
+/// @brief The growth limit at one state.
+struct GrowthLimit {
+  std::optional<Real> h_max;          ///< null when amplified down to h_min
+  bool capped = false;                ///< not amplified even at h_cap
+  int trials = 0;                     ///< steps h tried
+  int seeds = 0;                      ///< modes seeded
+};
+
+/// @brief The largest h in [h_min, h_cap] at which no seed is amplified more than the flow.
+/// Contract:
+/// - seeds: the growth_limiting_modes pairs of the state with the smallest per-mode limits under
+///   the growth criterion (ray_limit / oscillator_limit with tolerance tau, zero modes left out) by
+///   the method's stability model, plus the largest |lambda| and the largest Re lambda;
+/// - a seed's amplification: |step_multiplier()| on its eigenvector v (Dahlquist model and
+///   methods without a model), or for oscillator-model methods on second-order systems
+///   step_amplification() on span{[Re x; 0], [Im x; 0], [0; Re x], [0; Im x]}, x the position
+///   part of v (their M is not a function of J: the eigenvector of J is not one of M, but a
+///   mode's (x, v) plane is invariant under both when the damping is modal);
+/// - unstable at h when some seed's amplification > max(1, exp(h Re lambda))(1 + tau);
+///   a SolverError in a step counts as unstable; search_h_max() from h_start.
+GrowthLimit growth_h_max(const OdeSystem& sys, const TrajectoryState& state,
+                         const std::string& method, const IntegratorOptions& method_options,
+                         Real h_start, Real h_min, Real h_cap, const MeasureOptions& options);
 ///@}
 
 /// @name Studies
@@ -163,6 +266,15 @@ struct MethodStability {
   bool measured_capped = false;
   int runs = 0;
   std::optional<TrialRun> work;  ///< adaptive and implicit methods: their one run
+  /// The growth limit: the minimum over the trajectory states (null when amplified down to
+  /// h_min at some state, or for adaptive methods); growth_capped when no state limits it.
+  std::optional<Real> growth_h_max;
+  bool growth_capped = false;
+  std::optional<Real> growth_t;     ///< the state's time that set growth_h_max
+  std::optional<Real> predicted_t;  ///< the state's time that set predicted_h_max
+  /// Per trajectory state (as ProblemStability::states): predicted and growth limits.
+  std::vector<std::optional<Real>> state_predicted, state_growth;
+  int growth_trials = 0;  ///< steps h tried by the growth searches, all states
 };
 
 /// @brief All methods on one problem.
@@ -172,6 +284,8 @@ struct ProblemStability {
   StabilityCriterion criterion;
   Real t_end = 0;
   Real h_min = 0;  ///< the smallest step the searches try
+  /// t0 (spectrum is its estimate) and the states along the trajectory (trajectory_states()).
+  std::vector<TrajectoryState> states;
   std::vector<MethodStability> methods;
 };
 
