@@ -199,6 +199,10 @@ std::string ratio_text(Real a, Real b) { return table_number(a / b) + "x"; }
 /// and why (docs/stability.md, "Which number to use"); empty when they agree.
 std::string disagreement(const MethodStability& m) {
   const auto &M = m.measured_h_max, &P = m.predicted_h_max, &G = m.growth_h_max;
+  if (!m.adaptive && M && !G && !m.growth_capped && !m.measured_capped)
+    return "measured_h_max " + table_number(*M) +
+           " is a finite-time figure: a mode is amplified per step more than the flow at every "
+           "step down to h_min (growth_h_max null); no fixed step is stable for long runs";
   if (m.adaptive || !(differ(M, P) || differ(M, G) || differ(P, G))) return {};
   const std::string growth_at = G ? " (set at t = " + table_number(*m.growth_t) + ")" : "";
   if (differ(M, G) && *M > *G)
@@ -437,9 +441,12 @@ int cmd_stability(const Invocation& invocation) {
         "           [--format table|json|csv] [--plot FILE] [--jobs J]",
         "For each fixed-step method, the largest stable step h: measured by bracketing and\n"
         "bisection on runs judged by a growth bound (energy for particle scenes, the state\n"
-        "norm otherwise), and predicted from the method's stability function on the\n"
-        "estimated spectrum of the Jacobian at the initial state. Adaptive and implicit\n"
-        "methods report the steps and work they need instead. docs/stability.md.",
+        "norm otherwise); predicted from the method's stability function on the estimated\n"
+        "spectrum of the Jacobian; and growth_h_max, where one step of the method amplifies\n"
+        "a seeded eigenmode more than the exact flow does. Predicted and growth limits are\n"
+        "minima over t0 and four states along the trajectory; a line warns where two of\n"
+        "the three differ by more than 10%. Adaptive methods report the steps and work they\n"
+        "need instead. docs/stability.md.",
         options,
         "Methods: `ordo methods`. Exit status: 0 done, 1 failure, 2 bad input, 130 interrupted.\n");
     return exit_ok;

@@ -18,6 +18,16 @@ if(TARGET ordo_cli)
             -- $<TARGET_FILE:ordo_cli> stability --problem harmonic --param k=1e4
             --methods rk4,symplectic-euler,verlet --format json)
   set_tests_properties(validation.stability_cli_json PROPERTIES LABELS validation TIMEOUT 120)
+  # Issue 14: on the cloth, Euler's and midpoint's measured limits are finite-time figures, and
+  # the report says so in one line each.
+  add_test(NAME validation.stability_cli_finite_time_warning
+    COMMAND ${CMAKE_COMMAND} -DSTATUS=0
+            "-DSTDOUT=warning: euler: measured_h_max [0-9.e+-]+ is [0-9.]+x growth_h_max [^\n]*a finite-time figure[^\n]*\nwarning: midpoint: measured_h_max [^\n]*a finite-time figure"
+            -P ${PROJECT_SOURCE_DIR}/apps/ordo/check_cli.cmake
+            -- $<TARGET_FILE:ordo_cli> stability --problem cloth --param N=16
+            --methods euler,midpoint)
+  set_tests_properties(validation.stability_cli_finite_time_warning PROPERTIES LABELS validation
+                       TIMEOUT 120)
   # Bad input: status 2, one line naming the flag.
   function(stability_bad_input name regex)
     add_test(NAME validation.stability_cli_${name}
@@ -45,3 +55,6 @@ if(TARGET ordo_cli)
     ${h} --methods rk4 --format xml)
   stability_bad_input(methods_missing "^ordo stability: --methods: required" ${h})
 endif()
+
+# growth_h_max against dense eigen-decompositions at trajectory states (issue 14).
+ordo_add_test(FOLDER validation SOURCE test_growth_dense.cpp TIMEOUT 300)

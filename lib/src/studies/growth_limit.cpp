@@ -189,6 +189,37 @@ Vector linearised_step(Stepper& stepper, const OdeSystem& sys, Real t, ConstVect
   return (4 * central(eps / 2) - central(eps)) / 3;
 }
 
+/// The exact flow over one step h, to well below tau: RK4 in substeps of |h lambda_max| <= 0.02
+/// (its relative error per substep, |z|^5 / 120 ~ 3e-11, times at most a few hundred substeps
+/// near the explicit limits stays below 1e-8). Its linearisation is the flow's own variational
+/// map, which on a moving nonlinear state differs from exp(h J(y*)) by O(h^2 J' f).
+class FlowStepper final : public Stepper {
+ public:
+  explicit FlowStepper(Real lambda_max) : lambda_max_(lambda_max) {}
+  std::string_view name() const override { return "exact-flow"; }
+  int order() const override { return 4; }
+  int stages() const override { return 4; }
+  void init(const OdeSystem& sys) override {
+    rk4_->init(sys);
+    z_.resize(sys.size());
+  }
+  void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override {
+    const auto n = static_cast<std::int64_t>(std::ceil(std::abs(h) * lambda_max_ / 0.02));
+    const std::int64_t substeps = std::max<std::int64_t>(1, n);
+    const Real dt = h / static_cast<Real>(substeps);
+    y_next = y;
+    for (std::int64_t i = 0; i < substeps; ++i) {
+      rk4_->step(sys, t + static_cast<Real>(i) * dt, dt, y_next, z_);
+      y_next = z_;
+    }
+  }
+
+ private:
+  Real lambda_max_;
+  std::unique_ptr<Stepper> rk4_ = make_stepper("rk4");
+  Vector z_;
+};
+
 }  // namespace
 
 Real step_amplification(Stepper& stepper, const OdeSystem& sys, Real t, ConstVectorRef y,
@@ -219,15 +250,26 @@ GrowthLimit growth_h_max(const OdeSystem& sys, const TrajectoryState& state,
   stepper->init(sys);
   const std::vector<Seed> seeds = select_seeds(*stepper, sys, state);
   g.seeds = static_cast<int>(seeds.size());
+  Real lambda_max = 0;
+  for (const EigenPair& p : state.pairs) lambda_max = std::max(lambda_max, std::abs(p.lambda));
+  FlowStepper flow_stepper(lambda_max);
+  flow_stepper.init(sys);
+  auto amplification = [&](Stepper& s, const Seed& seed, Real h) {
+    return seed.basis.cols() > 0
+               ? step_amplification(s, sys, state.t, state.y, seed.basis, h)
+               : std::abs(step_multiplier(s, sys, state.t, state.y, seed.vector, h));
+  };
   auto not_amplified = [&](Real h) {
     try {
       for (const Seed& seed : seeds) {
-        const Real flow = std::max<Real>(1, std::exp(h * seed.lambda.real()));
-        const Real rho =
-            seed.basis.cols() > 0
-                ? step_amplification(*stepper, sys, state.t, state.y, seed.basis, h)
-                : std::abs(step_multiplier(*stepper, sys, state.t, state.y, seed.vector, h));
-        if (!(rho <= flow * (1 + growth_tolerance))) return false;
+        const Real rho = amplification(*stepper, seed, h);
+        if (rho <= std::max<Real>(1, std::exp(h * seed.lambda.real())) * (1 + growth_tolerance))
+          continue;
+        // Above the linear flow: confirm against the flow's own variational map (only here,
+        // it costs up to a few hundred RK4 substeps).
+        if (!(rho <= std::max<Real>(1, amplification(flow_stepper, seed, h)) *
+                         (1 + growth_tolerance)))
+          return false;
       }
     } catch (const SolverError&) {
       return false;

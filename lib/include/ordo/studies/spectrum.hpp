@@ -99,9 +99,10 @@ Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
 /// @name Eigenpairs of the Jacobian (the seeds of the growth limit, stability.hpp)
 ///@{
 /// Systems up to this size get a dense eigen-decomposition (Eigen::EigenSolver on the dense J);
-/// larger ones the Ritz pairs of restarted Arnoldi. Measured on this machine (Release, one core,
-/// noisy): n = 762 (cloth N = 12) 1.0 s, n = 1524 (cloth N = 16) 7.5 s per state.
-inline constexpr Index dense_eigen_limit = 800;
+/// larger ones the Ritz pairs of restarted Arnoldi. Measured with eigenvectors (Release, on a
+/// machine shared with other builds, so noisy): cloth n = 372 0.3 s, 588 1.3 s, 852 4.0 s,
+/// 1524 124 s per state, against 0.05-0.3 s for Arnoldi; a study takes five states.
+inline constexpr Index dense_eigen_limit = 600;
 
 /// @brief An eigenvalue of J and its eigenvector (unit 2-norm).
 struct EigenPair {
