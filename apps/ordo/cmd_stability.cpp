@@ -3,12 +3,12 @@
 // bracketing and bisection and predicted from the estimated spectrum, optionally over a
 // parameter sweep; the work of adaptive and implicit methods instead. Numerics: the library's
 // ordo/studies/stability.hpp. Options and output: docs/stability.md.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <algorithm>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -220,8 +220,8 @@ std::string disagreement(const MethodStability& m) {
            ") is " + ratio_text(*P, *G) + " growth_h_max " + table_number(*G) + growth_at +
            ": the spectrum estimate or the linear model misses the limiting mode; growth_h_max, "
            "measured on the stepper itself, is the stability limit";
-  return "predicted_h_max " + table_number(*P) + " is " + ratio_text(*P, *M) +
-         " measured_h_max " + table_number(*M) +
+  return "predicted_h_max " + table_number(*P) + " is " + ratio_text(*P, *M) + " measured_h_max " +
+         table_number(*M) +
          ": the linear model at the sampled states does not describe the run; measured_h_max is "
          "the limit over this t_end";
 }
@@ -236,9 +236,10 @@ std::vector<std::string> warnings(const ProblemStability& s, const std::string& 
         (!growing || state.max_real_eigenvalue.real() > growing->max_real_eigenvalue.real()))
       growing = &state;
   if (growing)
-    out.push_back("the physics itself grows" + where + ": J has eigenvalues with Re > 0, largest Re lambda " +
-                  table_number(growing->max_real_eigenvalue.real()) + " at t = " +
-                  table_number(growing->t) + "; growth_h_max allows the flow's exp(h lambda)");
+    out.push_back(
+        "the physics itself grows" + where + ": J has eigenvalues with Re > 0, largest Re lambda " +
+        table_number(growing->max_real_eigenvalue.real()) + " at t = " + table_number(growing->t) +
+        "; growth_h_max allows the flow's exp(h lambda)");
   for (const MethodStability& m : s.methods)
     if (const std::string line = disagreement(m); !line.empty())
       out.push_back(m.method + where + ": " + line);
@@ -252,8 +253,9 @@ json trajectory_json(const ProblemStability& s) {
                    {"lambda_max", json_number(state.spectrum.lambda_max)},
                    {"estimator", state.spectrum.estimator},
                    {"eigenpairs", state.dense ? "dense" : "arnoldi"},
-                   {"max_real_eigenvalue", {json_number(state.max_real_eigenvalue.real()),
-                                            json_number(state.max_real_eigenvalue.imag())}},
+                   {"max_real_eigenvalue",
+                    {json_number(state.max_real_eigenvalue.real()),
+                     json_number(state.max_real_eigenvalue.imag())}},
                    {"physics_grows", state.physics_grows}});
   return out;
 }
@@ -346,11 +348,9 @@ void print_rows(std::ostream& out, const ProblemStability& s, const std::string&
                             : "base");
     if (!m.adaptive) {
       out << std::setw(16) << cell(m.measured_h_max) << std::setw(16)
-          << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10)
-          << cell(m.predicted_t) << std::setw(16)
-          << (m.growth_capped ? "capped" : cell(m.growth_h_max)) << std::setw(10)
-          << cell(m.growth_t) << std::setw(10) << cell(m.ratio)
-          << std::setw(12)
+          << cell(m.predicted_h_max, m.unstable_for_every_h) << std::setw(10) << cell(m.predicted_t)
+          << std::setw(16) << (m.growth_capped ? "capped" : cell(m.growth_h_max)) << std::setw(10)
+          << cell(m.growth_t) << std::setw(10) << cell(m.ratio) << std::setw(12)
           << (m.measured_h_max ? table_number(*m.measured_h_max * s.spectrum.omega_max) : "n/a")
           << m.runs << (m.measured_capped ? "  (stable at h = t_end - t0)" : "") << '\n';
     } else {
@@ -494,8 +494,7 @@ int cmd_stability(const Invocation& invocation) {
   else if (request.format == Format::csv)
     print_csv(std::cout, request, base, sweep);
   else
-    print_table(std::cout, base_problem.name, base_problem.exact != nullptr, request, base,
-                sweep);
+    print_table(std::cout, base_problem.name, base_problem.exact != nullptr, request, base, sweep);
   std::cout.flush();
   if (plot_target) draw_plot(report, *plot_target, python, plot_stability_script);
   return exit_ok;

@@ -97,11 +97,11 @@ BOOST_AUTO_TEST_CASE(amplification_is_the_oscillator_matrix_on_damped) {
     stepper->init(*p.system);
     for (const Real h : {1e-3, 1e-2, 1.5e-2}) {
       const Real rho = ordo::step_amplification(*stepper, *p.system, p.t0, p.y0, Q, h);
-      const Real exact = Eigen::EigenSolver<Eigen::Matrix2d>(
-                             stepper->amplification_matrix(h * w, zeta), false)
-                             .eigenvalues()
-                             .cwiseAbs()
-                             .maxCoeff();
+      const Real exact =
+          Eigen::EigenSolver<Eigen::Matrix2d>(stepper->amplification_matrix(h * w, zeta), false)
+              .eigenvalues()
+              .cwiseAbs()
+              .maxCoeff();
       BOOST_TEST_CONTEXT(name << " h " << h) { BOOST_TEST(std::abs(rho - exact) <= 1e-9); }
     }
   }

@@ -60,7 +60,7 @@ struct Scene {
 // limit and the criterion's linear theory (|R| = 1 + tau on the dense eigenvalues), each within
 // 5%: not below the strict limit (no false alarm), not above the theory (no mode missed). It
 // lies below the theory where the stepper's variational map on the moving state exceeds the
-// flow's by more than tau (midpoint on the rope's undamped modes, 20-35%). The test says which
+// flow's by more than tau (midpoint on the rope's undamped modes, 9-26%). The test says which
 // states those are. Where J has an eigenvalue with Re > 0, the state must say the physics grows.
 BOOST_AUTO_TEST_CASE(growth_limit_is_the_dense_minimum) {
   const Scene scenes[] = {{"rope", {}},

@@ -72,8 +72,7 @@ Eigen::MatrixXd orthonormal_basis(const std::vector<Vector>& vectors) {
       for (const Vector& q : basis) v -= q.dot(v) * q;
     if (v.norm() > 1e-8 * norm0) basis.push_back(v.normalized());
   }
-  Eigen::MatrixXd Q(vectors.empty() ? 0 : vectors.front().size(),
-                    static_cast<Index>(basis.size()));
+  Eigen::MatrixXd Q(vectors.empty() ? 0 : vectors.front().size(), static_cast<Index>(basis.size()));
   for (std::size_t j = 0; j < basis.size(); ++j) Q.col(static_cast<Index>(j)) = basis[j];
   return Q;
 }
@@ -114,8 +113,8 @@ std::vector<Seed> select_seeds(const Stepper& method, const OdeSystem& sys,
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return limit[a] < limit[b]; });
-  std::vector<std::size_t> chosen(
-      order.begin(), order.begin() + std::min<std::size_t>(n, growth_limiting_modes));
+  std::vector<std::size_t> chosen(order.begin(),
+                                  order.begin() + std::min<std::size_t>(n, growth_limiting_modes));
   std::size_t largest = 0, most_growing = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (std::abs(state.pairs[i].lambda) > std::abs(state.pairs[largest].lambda)) largest = i;
@@ -123,8 +122,8 @@ std::vector<Seed> select_seeds(const Stepper& method, const OdeSystem& sys,
   }
   for (const std::size_t extra : {largest, most_growing})
     if (std::find(chosen.begin(), chosen.end(), extra) == chosen.end()) chosen.push_back(extra);
-  const bool oscillator = method.stability_model() == Stepper::StabilityModel::oscillator &&
-                          sys.is_second_order();
+  const bool oscillator =
+      method.stability_model() == Stepper::StabilityModel::oscillator && sys.is_second_order();
   std::vector<Seed> seeds;
   for (const std::size_t i : chosen)
     seeds.push_back({state.pairs[i].lambda, state.pairs[i].vector,
@@ -135,8 +134,7 @@ std::vector<Seed> select_seeds(const Stepper& method, const OdeSystem& sys,
 }  // namespace
 
 std::vector<TrajectoryState> trajectory_states(const Problem& problem, Real t_end,
-                                               const SpectrumOptions& options,
-                                               Index dense_limit) {
+                                               const SpectrumOptions& options, Index dense_limit) {
   const OdeSystem& sys = *problem.system;
   std::vector<TrajectoryState> states;
   states.push_back(make_state(sys, problem.t0, problem.y0, options, dense_limit));
@@ -233,8 +231,8 @@ Real step_amplification(Stepper& stepper, const OdeSystem& sys, Real t, ConstVec
   return Eigen::EigenSolver<Eigen::MatrixXd>(B, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
-std::complex<Real> step_multiplier(Stepper& stepper, const OdeSystem& sys, Real t,
-                                   ConstVectorRef y, const Eigen::VectorXcd& v, Real h) {
+std::complex<Real> step_multiplier(Stepper& stepper, const OdeSystem& sys, Real t, ConstVectorRef y,
+                                   const Eigen::VectorXcd& v, Real h) {
   const Vector re = v.real(), im = v.imag();
   Eigen::VectorXcd Mv = linearised_step(stepper, sys, t, y, re, h).cast<std::complex<Real>>();
   if (im.squaredNorm() > 0)
@@ -267,8 +265,8 @@ GrowthLimit growth_h_max(const OdeSystem& sys, const TrajectoryState& state,
           continue;
         // Above the linear flow: confirm against the flow's own variational map (only here,
         // it costs up to a few hundred RK4 substeps).
-        if (!(rho <= std::max<Real>(1, amplification(flow_stepper, seed, h)) *
-                         (1 + growth_tolerance)))
+        if (!(rho <=
+              std::max<Real>(1, amplification(flow_stepper, seed, h)) * (1 + growth_tolerance)))
           return false;
       }
     } catch (const SolverError&) {

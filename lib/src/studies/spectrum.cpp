@@ -322,7 +322,8 @@ Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y) {
   Eigen::MatrixXd J(n, n);
   Vector yp = y, fp(n), fm(n);
   for (Index j = 0; j < n; ++j) {
-    const Real e = std::sqrt(std::numeric_limits<Real>::epsilon()) * std::max<Real>(1, std::abs(y[j]));
+    const Real e =
+        std::sqrt(std::numeric_limits<Real>::epsilon()) * std::max<Real>(1, std::abs(y[j]));
     yp[j] = y[j] + e;
     sys.rhs(t, yp, fp);
     yp[j] = y[j] - e;
@@ -349,16 +350,15 @@ std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVe
     sys.jacobian_pattern(J);
     sys.jacobian(t, y, J);
   }
-  const RitzEstimate r = arnoldi(jacobian_operator(sys, t, y, sys.has_jacobian() ? &J : nullptr),
-                                 n, options);
+  const RitzEstimate r =
+      arnoldi(jacobian_operator(sys, t, y, sys.has_jacobian() ? &J : nullptr), n, options);
   std::size_t i_max = 0;
   for (std::size_t i = 0; i < r.values.size(); ++i)
     if (std::abs(r.values[i]) > std::abs(r.values[i_max])) i_max = i;
   for (std::size_t i = 0; i < r.values.size(); ++i)
-    if (r.values[i].imag() >= 0 &&
-        (i == i_max || r.exact || r.residuals[i] <= converged_residual))
-      out.push_back({r.values[i], r.vectors.col(static_cast<Index>(i)),
-                     r.exact ? 0.0 : r.residuals[i]});
+    if (r.values[i].imag() >= 0 && (i == i_max || r.exact || r.residuals[i] <= converged_residual))
+      out.push_back(
+          {r.values[i], r.vectors.col(static_cast<Index>(i)), r.exact ? 0.0 : r.residuals[i]});
   return out;
 }
 

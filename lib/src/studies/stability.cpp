@@ -346,7 +346,10 @@ void trajectory_limits(const Problem& problem, const MethodInfo& info, const Ste
     }
   }
   r.growth_capped = growth_unbounded;
-  if (r.unstable_for_every_h) r.predicted_h_max.reset();
+  if (r.unstable_for_every_h) {
+    r.predicted_h_max.reset();
+    r.predicted_t.reset();
+  }
 }
 
 /// One method on a problem: measured and predicted (fixed step), or its one run.

@@ -212,15 +212,15 @@ Real step_amplification(Stepper& stepper, const OdeSystem& sys, Real t, ConstVec
 /// i M Im v (M as step_amplification()). For a linear problem and a Runge-Kutta method M =
 /// R(h J), so mu = R(h lambda) exactly; linear in M, so an ill-conditioned (nearly defective)
 /// eigenvector does not amplify the finite-difference error.
-std::complex<Real> step_multiplier(Stepper& stepper, const OdeSystem& sys, Real t,
-                                   ConstVectorRef y, const Eigen::VectorXcd& v, Real h);
+std::complex<Real> step_multiplier(Stepper& stepper, const OdeSystem& sys, Real t, ConstVectorRef y,
+                                   const Eigen::VectorXcd& v, Real h);
 
 /// @brief The growth limit at one state.
 struct GrowthLimit {
-  std::optional<Real> h_max;          ///< null when amplified down to h_min
-  bool capped = false;                ///< not amplified even at h_cap
-  int trials = 0;                     ///< steps h tried
-  int seeds = 0;                      ///< modes seeded
+  std::optional<Real> h_max;  ///< null when amplified down to h_min
+  bool capped = false;        ///< not amplified even at h_cap
+  int trials = 0;             ///< steps h tried
+  int seeds = 0;              ///< modes seeded
 };
 
 /// @brief The largest h in [h_min, h_cap] at which no seed is amplified more than the flow.
