@@ -233,7 +233,10 @@ struct GrowthLimit {
 ///   step_amplification() on span{[Re x; 0], [Im x; 0], [0; Re x], [0; Im x]}, x the position
 ///   part of v (their M is not a function of J: the eigenvector of J is not one of M, but a
 ///   mode's (x, v) plane is invariant under both when the damping is modal);
-/// - unstable at h when some seed's amplification > max(1, exp(h Re lambda))(1 + tau);
+/// - unstable at h when some seed's amplification > max(1, exp(h Re lambda))(1 + tau) and >
+///   max(1, the same amplification by the exact flow)(1 + tau), the flow taken as RK4 in
+///   substeps of |h lambda_max| <= 0.02 (its variational map: on a moving nonlinear state it
+///   differs from exp(h J(y*)) by O(h^2 J' f));
 ///   a SolverError in a step counts as unstable; search_h_max() from h_start.
 GrowthLimit growth_h_max(const OdeSystem& sys, const TrajectoryState& state,
                          const std::string& method, const IntegratorOptions& method_options,
@@ -290,8 +293,10 @@ struct ProblemStability {
 };
 
 /// @brief Measures and predicts the limits of every method on one problem.
-/// Contract: the spectrum is estimated at (t0, y0); fixed-step methods are measured (starting
-/// from their prediction) and predicted; adaptive methods run once with options.method_options.
+/// Contract: the spectrum and eigenpairs are computed at t0 and at the trajectory states
+/// (trajectory_states()); fixed-step ordo methods get their predicted and growth limits at every
+/// state (the minima reported, with the times that set them) and are measured (starting from the
+/// minimum prediction); adaptive methods run once with options.method_options.
 ProblemStability study_stability(const Problem& problem, const std::vector<std::string>& methods,
                                  const StabilityOptions& options);
 
