@@ -240,9 +240,15 @@ std::vector<std::string> warnings(const ProblemStability& s, const std::string& 
         "the physics itself grows" + where + ": J has eigenvalues with Re > 0, largest Re lambda " +
         table_number(growing->max_real_eigenvalue.real()) + " at t = " + table_number(growing->t) +
         "; growth_h_max allows the flow's exp(h lambda)");
-  for (const MethodStability& m : s.methods)
-    if (const std::string line = disagreement(m); !line.empty())
-      out.push_back(m.method + where + ": " + line);
+  for (const MethodStability& m : s.methods) {
+    std::string line = disagreement(m);
+    if (!line.empty() && m.unstable_for_every_h && m.growth_h_max)
+      line +=
+          " (linear theory: no h is stable; growth_h_max is where one step's excess over the "
+          "flow reaches tau = " +
+          table_number(growth_tolerance) + ")";
+    if (!line.empty()) out.push_back(m.method + where + ": " + line);
+  }
   return out;
 }
 
