@@ -248,6 +248,13 @@ std::vector<std::string> warnings(const ProblemStability& s, const std::string& 
           " (linear theory: no h is stable; growth_h_max is where one step's excess over the "
           "flow reaches tau = " +
           table_number(growth_tolerance) + ")";
+    for (const TrajectoryState& state : s.states)
+      if (!line.empty() && m.growth_t && state.t == *m.growth_t && state.physics_grows)
+        line += " (at t = " + table_number(state.t) +
+                " the physics itself grows, Re lambda up to " +
+                table_number(state.max_real_eigenvalue.real()) +
+                ": there growth_h_max compares the step with a growing flow; every state's own "
+                "limits are in the JSON's methods[].states)";
     if (!line.empty()) out.push_back(m.method + where + ": " + line);
   }
   return out;

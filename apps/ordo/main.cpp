@@ -69,7 +69,7 @@ constexpr Command commands[] = {
     {"run", "integrate one problem with one method; summary, CSV trajectory", ordo::cli::cmd_run},
     {"converge", "measure the order of convergence of methods against a reference",
      ordo::cli::cmd_converge},
-    {"stability", "largest stable step of methods, measured and predicted from the spectrum",
+    {"stability", "largest stable step of methods: measured, predicted and per-step growth",
      ordo::cli::cmd_stability},
     {"bench", "work-precision diagram: error against time and work, cheapest method",
      ordo::cli::cmd_bench},

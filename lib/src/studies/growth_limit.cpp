@@ -38,6 +38,11 @@ TrajectoryState make_state(const OdeSystem& sys, Real t, const Vector& y,
     if (first || p.lambda.real() > s.max_real_eigenvalue.real()) s.max_real_eigenvalue = p.lambda;
     first = false;
   }
+  // Above the dense limit the seeds are the stiff end of the spectrum; whether the physics grows
+  // is decided on the soft end too, where a buckling sheet's growing modes are.
+  if (!s.dense)
+    for (const EigenPair& p : soft_eigenpairs(sys, t, y, lambda_max, options))
+      if (p.lambda.real() > s.max_real_eigenvalue.real()) s.max_real_eigenvalue = p.lambda;
   s.physics_grows = s.max_real_eigenvalue.real() > physics_growth_floor * lambda_max;
   return s;
 }

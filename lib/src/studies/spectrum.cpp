@@ -9,6 +9,7 @@
 #include <memory>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseLU>
 
 namespace ordo {
 namespace {
@@ -334,6 +335,39 @@ Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y) {
   return J;
 }
 
+namespace {
+
+/// The Ritz pairs of shift-invert Arnoldi on (J - sigma I)^{-1}: the eigenvalues of J nearest
+/// sigma, lambda = sigma + 1/theta, kept when their own residual ||J v - lambda v|| / (|lambda|
+/// ||v||) is <= converged_residual. Those are the soft, lightly damped modes near the imaginary
+/// axis and the growing ones of a buckling sheet, which Arnoldi on J itself (converging at the
+/// stiff end) never sees. Empty when the shifted matrix cannot be factored.
+std::vector<EigenPair> eigenpairs_near(const SparseMatrix& J, Real sigma,
+                                       const SpectrumOptions& options) {
+  const Index n = J.rows();
+  SparseMatrix shifted = J;
+  for (Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= sigma;
+  shifted.makeCompressed();
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.compute(shifted);
+  if (lu.info() != Eigen::Success) return {};
+  const RitzEstimate r =
+      arnoldi([&lu](const Vector& x, Vector& out) { out = lu.solve(x); }, n, options);
+  std::vector<EigenPair> out;
+  for (std::size_t i = 0; i < r.values.size(); ++i) {
+    if (!(std::abs(r.values[i]) > 0)) continue;
+    const std::complex<Real> lambda = sigma + 1.0 / r.values[i];
+    if (lambda.imag() < 0) continue;  // one per conjugate pair
+    const Eigen::VectorXcd v = r.vectors.col(static_cast<Index>(i));
+    const Eigen::VectorXcd Jv = J.cast<std::complex<Real>>() * v;
+    const Real residual = (Jv - lambda * v).norm() / (std::abs(lambda) * v.norm());
+    if (residual <= converged_residual) out.push_back({lambda, v, residual});
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
                                            const SpectrumOptions& options, Index dense_limit) {
   std::vector<EigenPair> out;
@@ -360,6 +394,16 @@ std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVe
       out.push_back(
           {r.values[i], r.vectors.col(static_cast<Index>(i)), r.exact ? 0.0 : r.residuals[i]});
   return out;
+}
+
+std::vector<EigenPair> soft_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
+                                       Real lambda_max, const SpectrumOptions& options) {
+  if (!sys.has_jacobian() || !(lambda_max > 0)) return {};
+  SparseMatrix J;
+  sys.jacobian_pattern(J);
+  sys.jacobian(t, y, J);
+  // just right of 0: zero modes are common at rest, so sigma = 0 would be singular
+  return eigenpairs_near(J, 1e-4 * lambda_max, options);
 }
 
 }  // namespace ordo

@@ -124,6 +124,15 @@ Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y);
 std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
                                            const SpectrumOptions& options = {},
                                            Index dense_limit = dense_eigen_limit);
+
+/// @brief The soft end of J's spectrum at (t, y): the Ritz pairs of shift-invert Arnoldi on
+/// (J - sigma I)^-1 (Eigen's SparseLU of the analytic Jacobian), sigma = 1e-4 lambda_max, kept
+/// when ||J v - lambda v|| / (|lambda| ||v||) <= 1e-6; one per conjugate pair. These are the
+/// eigenvalues nearest 0, where a buckling sheet's growing modes and its lightly damped
+/// transverse ones lie and which Arnoldi on J (converging at the stiff end) does not find.
+/// Empty without an analytic Jacobian or when J - sigma I cannot be factored.
+std::vector<EigenPair> soft_eigenpairs(const OdeSystem& sys, Real t, ConstVectorRef y,
+                                       Real lambda_max, const SpectrumOptions& options = {});
 ///@}
 
 /// @brief The two eigenvalues of a mode: the roots of lambda^2 - gamma lambda - kappa = 0.
