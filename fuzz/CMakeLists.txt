@@ -23,6 +23,9 @@ file(GLOB ordo_fuzz_lib_sources CONFIGURE_DEPENDS
 # Not the plugin loader: the readers do not load plugins, and it needs the generated
 # ordo/version.hpp of the main build.
 list(FILTER ordo_fuzz_lib_sources EXCLUDE REGEX "/problems/plugin[^/]*\\.cpp$")
+# Nor the dependency versions (core/versions.cpp): they read the SUNDIALS and KLU headers, which
+# this target does not see.
+list(FILTER ordo_fuzz_lib_sources EXCLUDE REGEX "/core/versions\\.cpp$")
 add_library(ordo_fuzz_lib STATIC ${ordo_fuzz_lib_sources})
 target_compile_features(ordo_fuzz_lib PUBLIC cxx_std_20)
 target_include_directories(ordo_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/lib/include

@@ -77,7 +77,8 @@ case "$mode" in
     ;;
   asan|tsan)
     # The presets name their build folder (build-asan/, build-tsan/) and read CMakePresets.json
-    # from the current directory. The asan test preset leaves out the labels bench and package;
+    # from the current directory. The asan test preset leaves out the labels bench, package and
+    # slow;
     # the tsan presets build and run only the label threads.
     cd "$here"
     # shellcheck disable=SC2086

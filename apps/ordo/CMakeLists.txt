@@ -112,6 +112,11 @@ foreach(line IN LISTS ordo_cli_samples)
   add_test(NAME apps.sample.${name} COMMAND ordo_cli ${args} WORKING_DIRECTORY ${ordo_cli_work_dir})
   set_tests_properties(apps.sample.${name} PROPERTIES LABELS apps TIMEOUT 300)
 endforeach()
+# The cloth sweep's growth study (five trajectory states of four stiff sheets) takes some 5 s in
+# Release but 290 s under the sanitizers: label slow, which the asan test preset leaves out (the
+# stability path is sanitized by the smaller stability tests).
+set_tests_properties(apps.sample.stability.problem.cloth.param.N=16.methods.rk4.verlet.sweep.k=1e2.1e5.4
+  PROPERTIES LABELS "apps;slow")
 
 # ordo_cli_check(<name> STATUS <n> [STDOUT re] [STDERR re] [JSON_KEYS a,b] [FILES a,b]
 #                [NO_FILES a,b] [CSV f] [CSV_HEADER re] [JSON_FILE f] [JSON_FILE_KEYS a,b]
