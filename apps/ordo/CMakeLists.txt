@@ -361,6 +361,12 @@ ordo_cli_check(max_order_not_cvode STATUS 2 ${bad}
 ordo_cli_check(max_order_range STATUS 2 ${bad}
   STDERR "^ordo run: --max-order: cvode-bdf has orders 1 to 5 \\(got 6\\)\n$"
   ARGS run --problem harmonic --method cvode-bdf --max-order 6 --out bad.csv)
+ordo_cli_check(substeps_not_xpbd STATUS 2 ${bad}
+  STDERR "^ordo run: --substeps: rk4 takes no substeps \\(only xpbd does\\)\n$"
+  ARGS ${ok_run} --substeps 4)
+ordo_cli_check(xpbd_needs_springs STATUS 2 ${bad}
+  STDERR "^ordo run: --method: xpbd needs a mass-spring scene \\(springs as constraints\\); harmonic has none\n$"
+  ARGS run --problem harmonic --method xpbd --dt 1e-2 --out bad.csv)
 ordo_cli_check(bench_max_order_unused STATUS 2
   STDERR "^ordo bench: --max-order: none of the listed methods has an order to limit \\(cvode-bdf, cvode-adams\\)\n$"
   ARGS bench --problem harmonic --methods rk4,arkode-dirk --max-order 2)

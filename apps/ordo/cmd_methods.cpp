@@ -24,6 +24,7 @@ std::vector<std::string> needs(const MethodInfo& info) {
   if (info.needs_second_order) out.emplace_back("second-order");
   if (info.needs_split) out.emplace_back("split");
   if (info.needs_jacobian) out.emplace_back("jacobian");
+  if (info.needs_distance_constraints) out.emplace_back("springs");
   return out;
 }
 
@@ -40,6 +41,7 @@ std::vector<std::string> takes(const MethodInfo& info) {
   if (info.takes_newton) out.emplace_back("newton");
   if (info.takes_table) out.emplace_back("table");
   if (info.takes_max_order) out.emplace_back("max-order");
+  if (info.takes_substeps) out.emplace_back("substeps");
   if (info.provider == Provider::sundials) out.emplace_back("nvector");
   return out;
 }
@@ -58,6 +60,7 @@ nlohmann::json methods_json() {
                     {"needs_second_order", info.needs_second_order},
                     {"needs_split", info.needs_split},
                     {"needs_jacobian", info.needs_jacobian},
+                    {"needs_distance_constraints", info.needs_distance_constraints},
                     {"linsols", linsol_names(info)},
                     {"takes", takes(info)},
                     {"description", info.description}});

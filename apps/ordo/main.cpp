@@ -20,6 +20,7 @@
 //   ordo run --problem cloth --method cvode-bdf --linsol klu
 //   ordo run --problem membrane --param N=8 --method implicit-euler-1 --dt 1e-2 --linsol reduced-cg
 //   ordo run --problem stiff-decay --method implicit-midpoint --dt 0.1 --format json
+//   ordo run --problem cloth --param N=8 --method xpbd --dt 1e-2 --substeps 20
 //   ordo converge --help
 //   ordo converge --problem kepler --methods euler,midpoint,rk4 --dt0 1e-2 --levels 5
 //   ordo converge --problem harmonic --methods rk4,verlet --dt0 1e-2 --levels 7 --refine 3

@@ -116,10 +116,11 @@ void add_method_options(po::options_description& options) {
   options.add_options()         //
       ("linsol", text("NAME"),  //
        "linear solver of implicit methods: dense, band, klu, gmres, reduced-klu, reduced-cg "
-       "(`ordo methods` lists each method's)")                                            //
-      ("ordering", text("amd|colamd"), "KLU's fill-reducing ordering (default amd)")      //
-      ("table", text("NAME"), "ARKODE Butcher table (arkode-erk, arkode-dirk)")           //
-      ("max-order", text("K"), "largest order of cvode-bdf (1-5) or cvode-adams (1-12)")  //
+       "(`ordo methods` lists each method's)")                                                    //
+      ("ordering", text("amd|colamd"), "KLU's fill-reducing ordering (default amd)")              //
+      ("table", text("NAME"), "ARKODE Butcher table (arkode-erk, arkode-dirk)")                   //
+      ("max-order", text("K"), "largest order of cvode-bdf (1-5) or cvode-adams (1-12)")          //
+      ("substeps", text("N"), "xpbd: substeps per step, one constraint sweep each (default 10)")  //
       ("nvector", text("ordo|serial"),
        "SUNDIALS methods' vectors: ordo's own (default) or NVECTOR_SERIAL, for runs that must "
        "match a raw SUNDIALS program to the bit")                                        //
@@ -202,6 +203,8 @@ void read_method_options(const po::variables_map& vm, IntegratorOptions& options
     options.nvector = parsed("--nvector", [&] { return parse_nvector_kind(*v); });
   if (const auto v = option_value(vm, "max-order"))
     options.max_order = parse_integer_in("--max-order", *v, 1, 12);  // each method's range: library
+  if (const auto v = option_value(vm, "substeps"))
+    options.substeps = parse_integer_in("--substeps", *v, 1, 1'000'000);
   if (const auto v = option_value(vm, "newton-tol")) {
     options.newton.tol = parse_real("--newton-tol", *v);
     if (!(options.newton.tol > 0)) reject("--newton-tol", "must be > 0", *v);
@@ -250,6 +253,7 @@ nlohmann::json method_options_json(const IntegratorOptions& o) {
       {"ordering", o.ordering ? nlohmann::json(to_string(*o.ordering)) : nlohmann::json()},
       {"table", o.table},
       {"max_order", o.max_order},
+      {"substeps", o.substeps},
       {"nvector", to_string(o.nvector)},
       {"atol_components", std::vector<Real>(o.atol_components.begin(), o.atol_components.end())},
       {"newton",

@@ -208,10 +208,13 @@ std::vector<std::string> check_entry(const ordo::MethodInfo& info, std::string* 
   return m;
 }
 
+/// The hand-written entries but the scene-only ones (xpbd: no problem with an exact solution has
+/// springs; tests/unit/test_xpbd.cpp checks its order, stages and structure on scenes).
 std::vector<std::string> hand_written() {
   std::vector<std::string> names;
   for (const auto& info : ordo::methods())
-    if (info.provider == ordo::Provider::ordo) names.push_back(info.name);
+    if (info.provider == ordo::Provider::ordo && !info.needs_distance_constraints)
+      names.push_back(info.name);
   return names;
 }
 

@@ -7,6 +7,8 @@
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "ordo/problems/problem.hpp"
 
@@ -14,10 +16,19 @@
 
 namespace bdata = boost::unit_test::data;
 
+namespace {
+/// The hand-written fixed-step explicit methods, the scene-only ones (xpbd) included.
+std::vector<std::string> explicit_methods() {
+  std::vector<std::string> names = ordo::stepper_names();
+  for (const auto& info : ordo::methods())
+    if (info.needs_distance_constraints) names.push_back(info.name);
+  return names;
+}
+}  // namespace
+
 BOOST_AUTO_TEST_SUITE(no_allocation)
 
-BOOST_DATA_TEST_CASE(step_does_not_allocate_after_init, bdata::make(ordo::stepper_names()),
-                     method) {
+BOOST_DATA_TEST_CASE(step_does_not_allocate_after_init, bdata::make(explicit_methods()), method) {
   const ordo::Problem p = ordo::make_problem("cloth", {{"N", "6"}, {"drag", "0.1"}});
   auto stepper = ordo::make_stepper(method);
   stepper->init(*p.system);

@@ -49,6 +49,17 @@ BOOST_AUTO_TEST_CASE(every_method_integrates_stiff_decay_or_harmonic) {
   // needs a split, which stiff-decay has), to the problem's end: the error must be small.
   for (const auto& info : ordo::methods()) {
     const bool second = info.needs_second_order;
+    // xpbd needs a scene (tests/unit/test_xpbd.cpp measures its errors): only that it runs.
+    if (info.needs_distance_constraints) {
+      const ordo::Problem rope = ordo::make_problem("rope", {{"N", "4"}});
+      ordo::IntegratorOptions options;
+      options.h = 1e-3;
+      auto integrator = ordo::make_integrator(info.name, options);
+      integrator->init(*rope.system, rope.t0, rope.y0);
+      integrator->advance_to(rope.t_end);
+      BOOST_TEST(integrator->state().allFinite(), info.name);
+      continue;
+    }
     ordo::ParamMap params;
     if (!second) params["lambda"] = "-10";  // mildly stiff: explicit fixed steps stay stable
     const ordo::Problem p = ordo::make_problem(second ? "harmonic" : "stiff-decay", params);

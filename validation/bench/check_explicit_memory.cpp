@@ -79,6 +79,7 @@ int main() {
   std::printf("%-18s %8s %10s %14s\n", "method", "pattern", "jacobian", "peak RSS kB");
   for (const MethodInfo& info : methods()) {
     if (info.kind != MethodKind::explicit_method) continue;
+    if (info.needs_distance_constraints) continue;  // the spy does not pass the springs on
     IntegratorOptions options;
     options.h = 1e-5;
     JacobianSpy spy(*p.system);

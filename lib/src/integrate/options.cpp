@@ -268,6 +268,7 @@ void IntegratorOptions::validate() const {
   require(newton.max_contraction > 0 && newton.max_contraction < 1, "newton.max_contraction",
           "must be in (0, 1)", newton.max_contraction);
   require(max_order >= 0, "max_order", "must be >= 1", max_order);
+  require(substeps >= 0, "substeps", "must be >= 1 (or 0: the method's default)", substeps);
   validate_sundials(sundials, h_max);
 }
 
@@ -296,6 +297,7 @@ const std::vector<std::string>& integrator_option_fields() {
                                                   "newton.max_contraction",
                                                   "table",
                                                   "max_order",
+                                                  "substeps",
                                                   "nvector",
 
                                                   "sundials.h_min",

@@ -20,6 +20,7 @@
 #include "ordo/steppers/rk4.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
+#include "ordo/steppers/xpbd.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
 #include "ordo/sundials/cvode_integrator.hpp"
 
@@ -39,6 +40,7 @@ struct MethodEntry {
   const char* description;
   StepperFactory stepper = nullptr;  ///< hand-written methods
   Control control = Control::fixed_step;
+  bool takes_substeps = false;             ///< hand-written: reads IntegratorOptions::substeps
   IntegratorFactory integrator = nullptr;  ///< SUNDIALS methods; the fields below are theirs
   MethodKind kind = MethodKind::explicit_method;
   int order = 0;
@@ -53,10 +55,13 @@ template <class S>
 std::unique_ptr<Stepper> stepper(const IntegratorOptions&) {
   return std::make_unique<S>();
 }
+/// A stepper that reads its options: the implicit ones (linsol, newton), xpbd (substeps).
 template <class S>
-std::unique_ptr<Stepper> newton_stepper(const IntegratorOptions& options) {
+std::unique_ptr<Stepper> configured_stepper(const IntegratorOptions& options) {
   return std::make_unique<S>(options);
 }
+template <class S>
+constexpr StepperFactory newton_stepper = configured_stepper<S>;
 /// A registry id as a template argument: explicit_rk<ralston_2_2, "ralston">.
 using detail::FixedString;
 /// The generic explicit RK stepper on a tableau, reporting the entry's name.
@@ -134,6 +139,9 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "xpbd",
+       .description = "XPBD: springs as compliant constraints, --substeps (10) with one sweep each",
+       .stepper = configured_stepper<Xpbd>, .takes_substeps = true},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
@@ -191,6 +199,8 @@ MethodInfo info_of(const MethodEntry& e) {
   info.stages = s->stages();
   info.fsal = s->fsal();
   info.needs_second_order = s->needs_second_order();
+  info.needs_distance_constraints = s->needs_distance_constraints();
+  info.takes_substeps = e.takes_substeps;
   if (s->is_implicit()) {
     info.kind = implicit;
     info.needs_jacobian = true;
@@ -271,7 +281,8 @@ SundialsOptions reduced_sundials_options(const MethodInfo& info, const Integrato
 std::vector<std::string> hand_written_fixed_step(MethodKind kind) {
   std::vector<std::string> names;
   for (const auto& info : methods())
-    if (info.provider == Provider::ordo && !info.adaptive && info.kind == kind)
+    if (info.provider == Provider::ordo && !info.adaptive && info.kind == kind &&
+        !info.needs_distance_constraints)
       names.push_back(info.name);
   return names;
 }
@@ -324,6 +335,8 @@ bool applies_to(const MethodInfo& info, const OdeSystem& sys, std::string* why) 
   if (info.needs_second_order && !sys.is_second_order())
     return fail("a second-order system x'' = a(t, x, v)");
   if (info.needs_split && !sys.has_split()) return fail("an explicit/implicit split of f");
+  if (info.needs_distance_constraints && !sys.has_distance_constraints())
+    return fail("a mass-spring scene (springs as constraints)");
   if (info.needs_jacobian && !has_analytic_jacobian(sys)) return fail("an analytic Jacobian");
   return true;
 }
@@ -357,6 +370,8 @@ void check_options(const MethodInfo& info, const IntegratorOptions& options) {
   }
   if (options.nvector != NVectorKind::ordo && info.provider != Provider::sundials)
     throw OptionError("nvector", m + " uses no N_Vector (only the SUNDIALS methods do)");
+  if (options.substeps != 0 && !info.takes_substeps)
+    throw OptionError("substeps", m + " takes no substeps (only xpbd does)");
   check_sundials_options(info, options);
   // The adapter checks what only it knows (its tables' names, its settings' keys and values):
   // made here, before any work, and dropped (no SUNDIALS memory exists before init()).
@@ -372,6 +387,7 @@ IntegratorOptions options_for(const MethodInfo& info, const IntegratorOptions& o
   if (!info.takes_newton) o.newton = defaults.newton;
   if (!info.takes_table) o.table = defaults.table;
   if (!info.takes_max_order) o.max_order = defaults.max_order;
+  if (!info.takes_substeps) o.substeps = defaults.substeps;
   if (info.provider != Provider::sundials) o.nvector = defaults.nvector;
   o.sundials = reduced_sundials_options(info, o);
   return o;
@@ -435,6 +451,8 @@ std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& nam
   if (shared.nvector != NVectorKind::ordo &&
       !any([](const MethodInfo& i) { return i.provider == Provider::sundials; }))
     unused("nvector", "is a SUNDIALS method");
+  if (shared.substeps != 0 && !any([](const MethodInfo& i) { return i.takes_substeps; }))
+    unused("substeps", "takes substeps (xpbd)");
   if (shared.sundials.preconditioner != Preconditioner::none &&
       shared.linsol != LinearSolver::gmres)
     throw OptionError("sundials.preconditioner", "a preconditioner needs linear solver gmres");

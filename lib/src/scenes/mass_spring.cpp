@@ -69,13 +69,16 @@ MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path
   for (const Spring& s : scene_.springs) {
     const Index sa = slot(s.a);
     const Index sb = slot(s.b);
+    if (sa < 0 && sb < 0) continue;  // both ends pinned: a constant, only in the energy
     if (sa >= 0 && sb >= 0) {
       ff_a_.push_back(3 * sa);
       ff_b_.push_back(3 * sb);
       ff_k_.push_back(s.k);
       ff_rest_.push_back(s.rest);
       ff_c_.push_back(s.damping);
-    } else if (sa >= 0 || sb >= 0) {
+      constraints_.push_back(
+          {.a = 3 * sa, .b = 3 * sb, .k = s.k, .rest = s.rest, .damping = s.damping});
+    } else {
       const Index free_end = sa >= 0 ? sa : sb;
       const Vector3& anchor =
           scene_.particles[static_cast<std::size_t>(sa >= 0 ? s.b : s.a)].position;
@@ -84,8 +87,12 @@ MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path
       fp_k_.push_back(s.k);
       fp_rest_.push_back(s.rest);
       fp_c_.push_back(s.damping);
-    } else {
-      continue;  // both ends pinned: a constant, only in the energy
+      constraints_.push_back({.a = 3 * free_end,
+                              .b = -1,
+                              .anchor = anchor,
+                              .k = s.k,
+                              .rest = s.rest,
+                              .damping = s.damping});
     }
     damped_ = damped_ || s.damping > 0;
   }

@@ -4,11 +4,24 @@
 // An integrator asks for a capability only when it needs it.
 #pragma once
 
+#include <span>
 #include <string_view>
 
 #include "ordo/core/types.hpp"
 
 namespace ordo {
+
+/// @brief A spring seen as a distance constraint C = |x_a - x_b| - rest by a position-based
+/// method (xpbd): compliance 1/k, damping coefficient c. The ends are 3-D points in the position
+/// half x of y = [x; v]: end a is free, end b free or fixed at `anchor`.
+struct DistanceConstraint {
+  Index a = 0;   ///< offset in x of the free end a (its 3 coordinates are x[a], x[a+1], x[a+2])
+  Index b = -1;  ///< offset in x of end b, or -1 when b is fixed at anchor
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< position of a fixed end b (b == -1)
+  Real k = 0;                                        ///< stiffness, >= 0 (0: no elastic force)
+  Real rest = 0;                                     ///< rest length, >= 0
+  Real damping = 0;  ///< damping coefficient c of the force c (relative velocity . u) u, >= 0
+};
 
 /// @brief A first-order ODE system y' = f(t, y) of fixed size n.
 ///
@@ -92,6 +105,17 @@ class OdeSystem {
   /// For forces from a potential and a dissipation function (springs, linear drag) M K and M C
   /// are symmetric, which the reduced CG solver relies on.
   virtual void mass_diagonal(VectorRef m) const { m.setOnes(); }
+  ///@}
+
+  /// @name Springs as distance constraints, for position-based methods (xpbd).
+  /// A second-order system with them has a split (has_split()) whose explicit part
+  /// f_E = [0; a_E(t, x, v)] is the acceleration of every force that is not one of the
+  /// constraints (a mass-spring scene: gravity and drag), so that
+  /// a = a_E + M^{-1} (the constraints' spring forces), M from mass_diagonal().
+  ///@{
+  virtual bool has_distance_constraints() const { return false; }
+  /// The constraints, one per spring with a free end; valid as long as the system.
+  virtual std::span<const DistanceConstraint> distance_constraints() const;
   ///@}
 
   /// @name A conserved or dissipated energy, for drift reports.

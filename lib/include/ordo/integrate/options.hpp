@@ -168,6 +168,9 @@ struct IntegratorOptions {
   /// cvode-bdf (1..5) and cvode-adams (1..12): the largest order CVODE may use (0 = the
   /// method's largest). BDF2 is A-stable, orders 3-5 are not stable on the whole imaginary axis.
   int max_order = 0;
+  /// xpbd: substeps per step (0 = the method's default, 10); each substep is one predict step
+  /// and one constraint sweep at h / substeps.
+  int substeps = 0;
   /// SUNDIALS methods: the N_Vector implementation (ordo's own, or NVECTOR_SERIAL).
   NVectorKind nvector = NVectorKind::ordo;
   SundialsOptions sundials;  ///< the SUNDIALS methods' typed options and pass-through

@@ -41,13 +41,16 @@ struct MethodInfo {
   /// min(p, 3) for the hand-written methods' Hermite interpolant, CVODE's largest order,
   /// ARKODE's interpolant degree for its default table.
   int dense_output_order = 0;
-  bool needs_second_order = false;    ///< needs y = [x; v] structure (symplectic methods)
-  bool needs_split = false;           ///< needs f = f_E + f_I (IMEX)
-  bool needs_jacobian = false;        ///< needs an analytic Jacobian (hand-written implicit)
+  bool needs_second_order = false;  ///< needs y = [x; v] structure (symplectic methods)
+  bool needs_split = false;         ///< needs f = f_E + f_I (IMEX)
+  bool needs_jacobian = false;      ///< needs an analytic Jacobian (hand-written implicit)
+  /// needs the system's springs as distance constraints (xpbd: a mass-spring scene)
+  bool needs_distance_constraints = false;
   std::vector<LinearSolver> linsols;  ///< linear solvers it accepts (implicit methods)
   bool takes_newton = false;          ///< reads IntegratorOptions::newton
   bool takes_table = false;           ///< reads IntegratorOptions::table (ARKODE tables)
   bool takes_max_order = false;       ///< reads IntegratorOptions::max_order (1..order)
+  bool takes_substeps = false;        ///< reads IntegratorOptions::substeps (xpbd)
   /// The fields of IntegratorOptions::sundials it reads, as SundialsOptions::set_fields() names
   /// them ("h_min", ..., "preconditioner" (with linsol gmres), "settings": the pass-through).
   std::vector<std::string> sundials_options;
@@ -65,7 +68,8 @@ const std::vector<MethodInfo>& methods();
 const MethodInfo& method_info(std::string_view name);
 
 /// @brief Can the method run on sys? False with the reason in *why when the method needs
-/// second-order structure, a split or an analytic Jacobian that sys lacks.
+/// second-order structure, a split, an analytic Jacobian or distance constraints (springs) that
+/// sys lacks, e.g. "xpbd needs a mass-spring scene (springs as constraints); kepler has none".
 bool applies_to(const MethodInfo& info, const OdeSystem& sys, std::string* why = nullptr);
 
 /// @brief Checks options against the method: the values themselves (IntegratorOptions::validate)
@@ -111,7 +115,9 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
 ///         methods' constructors for bad options (they read linsol, ordering and newton).
 std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options = {});
 
-/// Names of the hand-written fixed-step explicit methods, in the table's order.
+/// @brief Names of the hand-written fixed-step explicit methods, in the table's order, but for
+/// the position-based ones (xpbd: needs_distance_constraints), which run on scenes only: every
+/// name here runs on any system with the structure it needs (first or second order).
 std::vector<std::string> stepper_names();
 /// Names of the hand-written fixed-step implicit methods (NewtonStepper), in the table's order.
 std::vector<std::string> implicit_stepper_names();

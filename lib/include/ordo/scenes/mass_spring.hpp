@@ -96,6 +96,11 @@ class MassSpringSystem final : public SecondOrderSystem {
   /// The Jacobian of f_I (J without the drag term), with the pattern of jacobian_pattern().
   void implicit_jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const override;
 
+  /// True: the springs with a free end, in scene order (the free end as end a); rhs_explicit()
+  /// is gravity and drag, the forces that are not springs.
+  bool has_distance_constraints() const override { return true; }
+  std::span<const DistanceConstraint> distance_constraints() const override { return constraints_; }
+
   bool has_energy() const override { return true; }
   Real energy(Real t, ConstVectorRef y) const override;
 
@@ -177,6 +182,7 @@ class MassSpringSystem final : public SecondOrderSystem {
   // Springs from a free particle (offset fp_a_) to a pinned one at fp_anchor_ (3 per spring).
   std::vector<Index> fp_a_;
   std::vector<Real> fp_anchor_, fp_k_, fp_rest_, fp_c_;
+  std::vector<DistanceConstraint> constraints_;  ///< the springs with a free end, scene order
 };
 
 /// @brief A Problem around a scene: system MassSpringSystem(scene, name), y0 its initial state,

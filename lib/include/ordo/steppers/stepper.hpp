@@ -48,6 +48,9 @@ class Stepper {
   /// Evaluations of f per step (the work model).
   virtual int stages() const = 0;
   virtual bool needs_second_order() const { return false; }
+  /// True for position-based methods that need the system's springs as distance constraints
+  /// (OdeSystem::has_distance_constraints()); init() throws std::invalid_argument without them.
+  virtual bool needs_distance_constraints() const { return false; }
   /// True for the methods that solve a nonlinear system per step (NewtonStepper).
   virtual bool is_implicit() const { return false; }
   /// True when the last stage's evaluation is the next step's first (first same as last).
