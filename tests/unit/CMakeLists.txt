@@ -14,5 +14,6 @@ if(NOT ORDO_SANITIZE)  # the allocation check interposes malloc (as test_no_allo
   target_compile_definitions(unit_test_implicit_steppers PRIVATE ORDO_TEST_COUNT_MALLOC=1)
 endif()
 ordo_add_test(FOLDER unit SOURCE test_step_doubling_tolerances.cpp)
+ordo_add_test(FOLDER unit SOURCE test_adaptive_integrator.cpp)
 ordo_add_test(FOLDER unit SOURCE test_dense_output.cpp)
 ordo_add_test(FOLDER unit SOURCE test_events.cpp)

@@ -127,8 +127,9 @@ void check_order(std::vector<std::string>& m, std::ostringstream& report,
 }
 
 /// @brief What the stepper made by `make` does, against what `info` says of it.
-/// - name: a fixed-step entry is named as its stepper; a step-doubling entry is its stepper's
-///   name + "-adaptive" (and make_integrator() of a real entry reports the entry's name);
+/// - name: a fixed-step entry and one adaptive on its own error estimate are named as their
+///   stepper; a step-doubling entry is its stepper's name + "-adaptive" (and make_integrator()
+///   of a real entry reports the entry's name);
 /// - order: entry, stepper's order() and the observed order (observed_order()) on kepler and on
 ///   stiff-decay (lambda = -1: linear, non-autonomous, so wrong stage times c_i show) or, for the
 ///   methods that need second-order structure, harmonic; within order_tolerance;
@@ -145,7 +146,8 @@ std::vector<std::string> check_stepper(const ordo::MethodInfo& info, const Facto
   std::vector<std::string> m;
   const auto stepper = make();
   const std::string name(stepper->name());
-  expect(m, "name", info.name, info.adaptive ? name + adaptive_suffix : name);
+  const bool doubled = info.adaptive && !info.own_error_estimate;
+  expect(m, "name", info.name, doubled ? name + adaptive_suffix : name);
   expect(m, "declared order", info.order, stepper->order());
   expect(m, "declared stages", info.stages, stepper->stages());
   expect(m, "declared fsal", info.fsal, stepper->fsal());
@@ -193,7 +195,7 @@ std::vector<std::string> check_stepper(const ordo::MethodInfo& info, const Facto
 /// step-doubling entry, the stepper it doubles), and the name of its integrator.
 std::vector<std::string> check_entry(const ordo::MethodInfo& info, std::string* report = nullptr) {
   std::string stepper_name = info.name;
-  if (info.adaptive) {
+  if (info.adaptive && !info.own_error_estimate) {
     const std::size_t cut = info.name.rfind(adaptive_suffix);
     if (cut == std::string::npos || cut + std::string(adaptive_suffix).size() != info.name.size())
       return {"name: the step-doubling entry " + info.name + " does not end in -adaptive"};

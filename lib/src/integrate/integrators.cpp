@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/weighted_norm.hpp"
+#include "integrate/step_size_control.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/core/interrupt.hpp"
@@ -35,15 +36,7 @@ void Integrator::attach_events(const Events& events) {
                          "its events on the dense output)");
 }
 
-namespace {
-/// Throws std::invalid_argument unless t lies in [t0, t1].
-void check_in_step(std::string_view method, Real t, Real t0, Real t1) {
-  if (t >= t0 && t <= t1) return;
-  throw std::invalid_argument(std::string(method) + ": interpolate(" + format_number(t, 17) +
-                              ") outside the last step [" + format_number(t0, 17) + ", " +
-                              format_number(t1, 17) + "]");
-}
-}  // namespace
+using detail::check_in_step;
 
 void Integrator::advance_to(Real t_out) {
   check_step_budget(t_out);
@@ -93,12 +86,19 @@ void FixedStepIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0)
   wall_s_ = 0;
 }
 
-int FixedStepIntegrator::dense_output_order() const { return std::min(stepper_->order(), 3); }
+int FixedStepIntegrator::dense_output_order() const {
+  const int own = stepper_->interpolant_order();
+  return own > 0 ? own : std::min(stepper_->order(), 3);
+}
 
 void FixedStepIntegrator::interpolate(Real t, VectorRef y) {
   check_in_step(name(), t, t_start_, t_);
   if (t_start_ == t_) {
     y = y_;
+    return;
+  }
+  if (stepper_->interpolant_order() > 0) {
+    stepper_->interpolate((t - t_start_) / (t_ - t_start_), y);
     return;
   }
   dense_.evaluate(*sys_, t_start_, y_next_, t_, y_, t, y);
@@ -188,32 +188,15 @@ Real StepDoublingIntegrator::wrms_difference(const Vector& a, const Vector& b) c
 }
 
 Real StepDoublingIntegrator::initial_step(Real t_stop) {
-  // Hairer, Norsett, Wanner I, sec. II.4: h0 from ||y0|| / ||f0||, refined by one Euler step.
-  const Index n = y_.size();
-  const int p = stepper_->order();
-  Vector f0(n), f1(n);
+  Vector f0(y_.size()), f1(y_.size());
   sys_->rhs(t_, y_, f0);
-  auto norm = [&](const Vector& v) {
-    return detail::weighted_rms(v, y_.cwiseAbs(), options_.rtol, atol_);
-  };
-  const Real d0 = norm(y_), d1 = norm(f0);
-  Real h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-  // Norms that overflow (rtol = atol = 1e-300 makes every weight 1e300) give inf / inf: fall
-  // back to the estimate for tiny norms, and let the error control shrink it from there.
-  if (!(h0 > 0) || !std::isfinite(h0)) h0 = 1e-6;
-  h0 = std::min(h0, t_stop - t_);
-  y_half_ = y_ + h0 * f0;
-  sys_->rhs(t_ + h0, y_half_, f1);
-  extra_evals_ += 2;
-  const Real d2 = norm(f1 - f0) / h0;
-  const Real dmax = std::max(d1, d2);
-  const Real h1 = dmax <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / dmax, 1.0 / (p + 1));
-  const Real h = std::min(100 * h0, h1);
-  return h > 0 && std::isfinite(h) ? h : h0;
+  ++extra_evals_;
+  return detail::starting_step(*sys_, t_, y_, f0, t_stop, stepper_->order(), options_.rtol, atol_,
+                               y_half_, f1, extra_evals_);
 }
 
 Real StepDoublingIntegrator::do_step(Real t_stop) {
-  check_attainable_accuracy();
+  detail::check_attainable_accuracy(name_, t_, y_, options_.rtol, options_.atol);
   if (h_ <= 0) h_ = initial_step(t_stop);
   if (options_.h_max > 0) h_ = std::min(h_, options_.h_max);
   const int p = stepper_->order();
@@ -248,7 +231,7 @@ Real StepDoublingIntegrator::do_step(Real t_stop) {
     ++failed_;
     last_rejected_ = true;
     h_ = h * std::clamp(factor, shrink_min, 1.0);
-    check_step_size(h, err);
+    detail::check_step_size(name_, t_, h_, h, err, options_.atol);
   }
 }
 
@@ -271,37 +254,6 @@ void StepDoublingIntegrator::restart(Real t, ConstVectorRef y) {
   h_ = options_.h_init;  // 0: estimated afresh, as after init()
   last_rejected_ = false;
   dense_.invalidate();
-}
-
-void StepDoublingIntegrator::check_attainable_accuracy() const {
-  // CVODE's test (tolsf, CV_TOO_MUCH_ACC), in the max norm (its RMS would square ratios of
-  // up to 1e284): roundoff in y alone, eps |y|, must be within the tolerance, else steps shrink
-  // until their differences round to 0 and the budget runs out.
-  Real tolsf = 0;
-  for (Index i = 0; i < y_.size(); ++i) {
-    const Real size = std::abs(y_[i]);
-    tolsf = std::max(tolsf, std::numeric_limits<Real>::epsilon() * size /
-                                (options_.atol + options_.rtol * size));
-  }
-  if (!(tolsf > 1)) return;
-  throw SolverError(name_ + ": the tolerances (rtol " + format_number(options_.rtol, 3) +
-                    ", atol " + format_number(options_.atol, 3) +
-                    ") are below the rounding error of the state at t = " + format_number(t_, 6) +
-                    ": scale them up by at least " + format_number(tolsf, 3));
-}
-
-void StepDoublingIntegrator::check_step_size(Real h_tried, Real err) const {
-  // h_ is NaN only when the error was: factor = safety * err^(-1/(p+1)) with err = inf gives 0,
-  // and 0 * clamp(...) is 0, so a NaN or a zero both mean the step size cannot go on shrinking.
-  const Real floor = 1e-14 * std::max(std::abs(t_), Real(1));
-  if (h_ > floor) return;
-  const std::string estimate =
-      std::isfinite(err) ? "error estimate " + format_number(err, 3) : "no finite error estimate";
-  throw SolverError(
-      name_ + ": step size underflow at t = " + format_number(t_, 6) +
-      ": the step h = " + format_number(h_tried, 6) + " was rejected (" + estimate +
-      ") and the next would be below " + format_number(floor, 3) +
-      (options_.atol == 0 ? " (atol = 0: a component near 0 needs ever smaller steps)" : ""));
 }
 
 IntegrationStats StepDoublingIntegrator::stats() const {

@@ -8,6 +8,7 @@
 
 #include "core/fixed_string.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/integrate/adaptive_integrator.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
@@ -29,8 +30,9 @@ namespace {
 using StepperFactory = std::unique_ptr<Stepper> (*)(const IntegratorOptions&);
 using IntegratorFactory = std::unique_ptr<Integrator> (*)(const IntegratorOptions&);
 
-/// How a hand-written method controls its step.
-enum class Control { fixed_step, step_doubling };
+/// How a hand-written method controls its step: a fixed step, step doubling around any method,
+/// or the method's own error estimate (an embedded pair, AdaptiveIntegrator).
+enum class Control { fixed_step, step_doubling, embedded };
 
 /// @brief One method. A hand-written method names its stepper (and its control); a SUNDIALS
 /// method names its integrator and declares what cannot be read off an adapter.
@@ -134,6 +136,11 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "bs3",
+       .description = "Bogacki-Shampine 3(2) pair, FSAL, PI step control (ode23, RK23)",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3">, .control = Control::embedded},
+      {.name = "bs3-fixed", .description = "Bogacki-Shampine third-order method at a fixed step",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3-fixed">},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
@@ -186,7 +193,8 @@ MethodInfo info_of(const MethodEntry& e) {
       FixedStepIntegrator(e.stepper(IntegratorOptions{}), 1.0).dense_output_order();
   const std::unique_ptr<Stepper> s = e.stepper(IntegratorOptions{});
   info.provider = Provider::ordo;
-  info.adaptive = e.control == Control::step_doubling;
+  info.adaptive = e.control != Control::fixed_step;
+  info.own_error_estimate = e.control == Control::embedded;
   info.order = s->order();
   info.stages = s->stages();
   info.fsal = s->fsal();
@@ -452,13 +460,15 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
   if (e.integrator) return e.integrator(options);
   if (e.control == Control::step_doubling)
     return std::make_unique<StepDoublingIntegrator>(e.stepper(options), options);
+  if (e.control == Control::embedded)
+    return std::make_unique<AdaptiveIntegrator>(e.stepper(options), options);
   return std::make_unique<FixedStepIntegrator>(e.stepper(options), options.h, options.max_steps);
 }
 
 std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options) {
   const MethodInfo& info = method_info(name);
   const MethodEntry& e = entry_of(info);
-  if (!e.stepper || e.control != Control::fixed_step)
+  if (!e.stepper || e.control == Control::step_doubling)
     throw OptionError("method", info.name + " is not a hand-written fixed-step method");
   return e.stepper(options);
 }

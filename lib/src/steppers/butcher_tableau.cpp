@@ -45,6 +45,8 @@ bool ButcherTableau::validate(std::string* why) const {
   const int s = stages();
   if (s < 1 || A.rows() != s || A.cols() != s || c.size() != s) return fail("inconsistent sizes");
   if (order < 1 || order > 4) return fail("order must be in 1..4 to be checked");
+  if (has_embedding() && (b_embedded.size() != s || embedded_order < 1 || embedded_order >= order))
+    return fail("the embedding needs s weights and an order in 1..order-1");
   constexpr double tol = 1e-14;
   for (int i = 0; i < s; ++i) {
     for (int j = diagonally_implicit ? i + 1 : i; j < s; ++j)
@@ -53,26 +55,34 @@ bool ButcherTableau::validate(std::string* why) const {
                                         : "A is not strictly lower triangular");
     if (std::abs(c(i) - A.row(i).sum()) > tol) return fail("row-sum condition c_i = sum_j a_ij");
   }
-  const Vector Ac = A * c;
+  const Vector Ac = A * c, c2 = c.cwiseProduct(c), c3 = c2.cwiseProduct(c);
+  const Vector cAc = c.cwiseProduct(Ac), Ac2 = A * c2, AAc = A * Ac;
   struct Condition {
     int order;
-    double lhs, rhs;
+    const Vector* phi;  // sum_i w_i phi_i = rhs; nullptr: phi_i = 1
+    double rhs;
     const char* text;
   };
   const Condition conditions[] = {
-      {1, b.sum(), 1.0, "sum b_i = 1"},
-      {2, b.dot(c), 1.0 / 2, "sum b_i c_i = 1/2"},
-      {3, b.dot(c.cwiseProduct(c)), 1.0 / 3, "sum b_i c_i^2 = 1/3"},
-      {3, b.dot(Ac), 1.0 / 6, "sum b_i a_ij c_j = 1/6"},
-      {4, b.dot(c.cwiseProduct(c).cwiseProduct(c)), 1.0 / 4, "sum b_i c_i^3 = 1/4"},
-      {4, b.dot(c.cwiseProduct(Ac)), 1.0 / 8, "sum b_i c_i a_ij c_j = 1/8"},
-      {4, b.dot(A * c.cwiseProduct(c)), 1.0 / 12, "sum b_i a_ij c_j^2 = 1/12"},
-      {4, b.dot(A * Ac), 1.0 / 24, "sum b_i a_ij a_jk c_k = 1/24"},
+      {1, nullptr, 1.0, "sum b_i = 1"},
+      {2, &c, 1.0 / 2, "sum b_i c_i = 1/2"},
+      {3, &c2, 1.0 / 3, "sum b_i c_i^2 = 1/3"},
+      {3, &Ac, 1.0 / 6, "sum b_i a_ij c_j = 1/6"},
+      {4, &c3, 1.0 / 4, "sum b_i c_i^3 = 1/4"},
+      {4, &cAc, 1.0 / 8, "sum b_i c_i a_ij c_j = 1/8"},
+      {4, &Ac2, 1.0 / 12, "sum b_i a_ij c_j^2 = 1/12"},
+      {4, &AAc, 1.0 / 24, "sum b_i a_ij a_jk c_k = 1/24"},
   };
-  for (const auto& cond : conditions)
-    if (cond.order <= order && std::abs(cond.lhs - cond.rhs) > tol)
-      return fail(std::string("order condition ") + cond.text + " fails");
-  return true;
+  const auto holds = [&](const Vector& w, int p, const char* which) {
+    for (const auto& cond : conditions) {
+      const double lhs = cond.phi ? w.dot(*cond.phi) : w.sum();
+      if (cond.order <= p && std::abs(lhs - cond.rhs) > tol)
+        return fail(std::string(which) + "order condition " + cond.text + " fails");
+    }
+    return true;
+  };
+  return holds(b, order, "") &&
+         (!has_embedding() || holds(b_embedded, embedded_order, "embedded "));
 }
 
 const ButcherTableau& euler_1_1() {
@@ -108,6 +118,21 @@ const ButcherTableau& rk4_4_4() {
   return t;
 }
 
+const ButcherTableau& bogacki_shampine_4_3_2() {
+  static const ButcherTableau t = [] {
+    ButcherTableau bs = make("bogacki_shampine_4_3_2", 3,
+                             {0.0, 0.0, 0.0, 0.0,      //
+                              1.0 / 2, 0.0, 0.0, 0.0,  //
+                              0.0, 3.0 / 4, 0.0, 0.0,  //
+                              2.0 / 9, 1.0 / 3, 4.0 / 9, 0.0},
+                             {2.0 / 9, 1.0 / 3, 4.0 / 9, 0.0});
+    bs.b_embedded = (Vector(4) << 7.0 / 24, 1.0 / 4, 1.0 / 3, 1.0 / 8).finished();
+    bs.embedded_order = 2;
+    return bs;
+  }();
+  return t;
+}
+
 const ButcherTableau& trbdf2_3_2() {
   static const ButcherTableau t = [] {
     const double d = 1 - std::sqrt(2.0) / 2, w = std::sqrt(2.0) / 4;
@@ -121,7 +146,8 @@ const ButcherTableau& trbdf2_3_2() {
 }
 
 std::vector<const ButcherTableau*> tableaux() {
-  return {&euler_1_1(), &midpoint_2_2(), &ralston_2_2(), &ssprk3_3_3(), &rk4_4_4()};
+  return {&euler_1_1(),  &midpoint_2_2(), &ralston_2_2(),
+          &ssprk3_3_3(), &rk4_4_4(),      &bogacki_shampine_4_3_2()};
 }
 
 std::vector<const ButcherTableau*> dirk_tableaux() { return {&trbdf2_3_2()}; }

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Explicit Euler, the explicit midpoint rule, classical RK4 and the generic tableau-driven ERK.
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -79,17 +81,54 @@ ExplicitRk::ExplicitRk(ButcherTableau tableau, std::string name)
 void ExplicitRk::init(const OdeSystem& sys) {
   size_stages(sys);
   y_stage_.resize(sys.size());
+  y_cache_.resize(fsal() ? sys.size() : 0);
+  cache_valid_ = false;
   rhs_evals_ = 0;
 }
 
-void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+void ExplicitRk::stages_from(const OdeSystem& sys, int first, Real t, Real h, ConstVectorRef y) {
   const int s = tableau_.stages();
-  for (int i = 0; i < s; ++i) {
+  for (int i = first; i < s; ++i) {
     stage_base(i, h, y, y_stage_);
     sys.rhs(t + tableau_.c(i) * h, y_stage_, k_.col(i));
   }
+  rhs_evals_ += s - first;
+}
+
+void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
+  // FSAL: the last stage of the previous step is f(t, y) when this step starts where it ended.
+  // The driver computes t_{n+1} as t0 + (n+1) h, which may differ from the t_n + h cached here by
+  // an ulp or two of t: the cached stage is accepted within that (as velocity Verlet does).
+  const int s = tableau_.stages();
+  const Real t_slack = 4 * std::numeric_limits<Real>::epsilon() * (std::abs(t) + std::abs(h));
+  int first = 0;
+  if (cache_valid_ && std::abs(t - t_cache_) <= t_slack && y == y_cache_) {
+    k_.col(0) = k_.col(s - 1);
+    first = 1;
+  }
+  stages_from(sys, first, t, h, y);
   combine(h, y, y_next);
-  rhs_evals_ += s;
+  if (fsal()) {
+    y_cache_ = y_next;
+    t_cache_ = t + h;
+    cache_valid_ = true;
+  }
+}
+
+void ExplicitRk::step_with_error(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
+                                 ConstVectorRef f0, VectorRef y_next, VectorRef f_next,
+                                 VectorRef error) {
+  if (!tableau_.has_embedding()) Stepper::step_with_error(sys, t, h, y, f0, y_next, f_next, error);
+  cache_valid_ = false;  // the driver hands over f(t, y) itself
+  k_.col(0) = f0;
+  stages_from(sys, 1, t, h, y);
+  combine(h, y, y_next);
+  error.setZero();
+  for (int i = 0; i < tableau_.stages(); ++i) {
+    const Real w = tableau_.b(i) - tableau_.b_embedded(i);
+    if (w != 0.0) error += (h * w) * k_.col(i);
+  }
+  if (fsal()) f_next = k_.col(tableau_.stages() - 1);
 }
 
 }  // namespace ordo

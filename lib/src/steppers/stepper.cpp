@@ -20,4 +20,13 @@ Eigen::Matrix2d Stepper::oscillator_increment(Real, Real) const {
                          "' declares no oscillator amplification matrix");
 }
 
+void Stepper::step_with_error(const OdeSystem&, Real, Real, ConstVectorRef, ConstVectorRef,
+                              VectorRef, VectorRef, VectorRef) {
+  throw std::logic_error("method '" + std::string(name()) + "' has no error estimate");
+}
+
+void Stepper::interpolate(Real, VectorRef) const {
+  throw std::logic_error("method '" + std::string(name()) + "' has no interpolant of its own");
+}
+
 }  // namespace ordo

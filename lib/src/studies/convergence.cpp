@@ -14,6 +14,7 @@
 
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
+#include "ordo/integrate/adaptive_integrator.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
@@ -651,14 +652,21 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
   const auto integrator = make_integrator(info.name, o);
   const bool has_ref = options_.reference.kind != ReferenceKind::richardson;
   std::vector<TraceRecord>* trace = run.traced ? &out.trace : nullptr;
-  // Step doubling reports every attempt itself; other methods are traced step by step.
-  auto* doubling = trace ? dynamic_cast<StepDoublingIntegrator*>(integrator.get()) : nullptr;
-  if (doubling)
-    doubling->set_attempt_callback([trace](Real t, Real h, Real err, bool accepted) {
-      trace->push_back({t, h, err, accepted, 0});
-    });
+  // The hand-written adaptive drivers report every attempt themselves; other methods are
+  // traced step by step.
+  const auto record = [trace](Real t, Real h, Real err, bool accepted) {
+    trace->push_back({t, h, err, accepted, 0});
+  };
+  bool attempts_traced = false;
+  if (auto* d = trace ? dynamic_cast<StepDoublingIntegrator*>(integrator.get()) : nullptr) {
+    d->set_attempt_callback(record);
+    attempts_traced = true;
+  } else if (auto* a = trace ? dynamic_cast<AdaptiveIntegrator*>(integrator.get()) : nullptr) {
+    a->set_attempt_callback(record);
+    attempts_traced = true;
+  }
   StudyObserver obs(w.problem, has_ref ? &w.reference() : nullptr, *integrator,
-                    doubling ? nullptr : trace);
+                    attempts_traced ? nullptr : trace);
   integrator->init(*w.problem.system, w.problem.t0, w.problem.y0);
   obs.reset_time(w.problem.t0);
   RunResult rr;

@@ -59,10 +59,6 @@ class StepDoublingIntegrator final : public Integrator {
  private:
   Real wrms_difference(const Vector& a, const Vector& b) const;
   Real initial_step(Real t_stop);
-  /// Throws SolverError when eps |y| exceeds the tolerances (CVODE's CV_TOO_MUCH_ACC test).
-  void check_attainable_accuracy() const;
-  /// Throws SolverError when the step size after a rejection is below 1e-14 max(|t|, 1).
-  void check_step_size(Real h_tried, Real err) const;
 
   std::unique_ptr<Stepper> stepper_;
   IntegratorOptions options_;

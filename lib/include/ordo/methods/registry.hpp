@@ -34,9 +34,12 @@ struct MethodInfo {
   Provider provider = Provider::ordo;
   MethodKind kind = MethodKind::explicit_method;
   bool adaptive = false;  ///< false: fixed step (needs IntegratorOptions::h)
-  int order = 0;          ///< global order (the largest order for variable-order methods)
-  int stages = 0;         ///< hand-written: f evaluations per step (explicit) or stages; else 0
-  bool fsal = false;      ///< hand-written: first same as last
+  /// Adaptive on the method's own error estimate (AdaptiveIntegrator; hand-written embedded
+  /// pairs, Rosenbrock, Radau) rather than by step doubling or SUNDIALS.
+  bool own_error_estimate = false;
+  int order = 0;      ///< global order (the largest order for variable-order methods)
+  int stages = 0;     ///< hand-written: f evaluations per step (explicit) or stages; else 0
+  bool fsal = false;  ///< hand-written: first same as last
   /// The order of its dense output with default options (Integrator::dense_output_order()):
   /// min(p, 3) for the hand-written methods' Hermite interpolant, CVODE's largest order,
   /// ARKODE's interpolant degree for its default table.
@@ -106,7 +109,9 @@ std::vector<std::pair<std::string, std::string>> method_settings(const MethodInf
 std::unique_ptr<Integrator> make_integrator(std::string_view name,
                                             const IntegratorOptions& options);
 
-/// @brief A new stepper of a hand-written method (a fixed-step entry of the table).
+/// @brief A new stepper of a hand-written method: a fixed-step entry of the table, or one
+/// adaptive on its own error estimate (MethodInfo::own_error_estimate; its stepper also steps
+/// at a fixed step).
 /// @throws OptionError on "method" for a name that is not one; OptionError from the implicit
 ///         methods' constructors for bad options (they read linsol, ordering and newton).
 std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options = {});

@@ -24,14 +24,23 @@ struct ButcherTableau {
   Vector b;
   Vector c;
   bool diagonally_implicit = false;  ///< false: explicit, A must be strictly lower triangular
+  /// The weights of an embedded method (empty: none), whose solution y + h sum_i bhat_i k_i is
+  /// of order embedded_order; y_{n+1} - yhat_{n+1} is the error estimate of an adaptive step.
+  Vector b_embedded;
+  int embedded_order = 0;
 
   int stages() const { return static_cast<int>(b.size()); }
+  bool has_embedding() const { return b_embedded.size() > 0; }
   /// True when b_i = a_si (the last stage is the solution: R(-inf) = 0 for an A-stable DIRK).
   bool stiffly_accurate() const;
+  /// True for an explicit tableau whose last stage is evaluated at the solution (b_i = a_si):
+  /// its last evaluation is the next step's first (FSAL).
+  bool first_same_as_last() const { return !diagonally_implicit && stiffly_accurate(); }
   /// @return true when c_i = sum_j a_ij, A is strictly lower triangular (explicit) or lower
   ///         triangular (diagonally_implicit) and the order conditions hold (to 1e-14) up to
   ///         order() (order() <= 4); otherwise false with the first failed condition in *why.
   ///         The conditions are those of general Runge-Kutta methods, so they hold for DIRKs too.
+  ///         An embedding is checked the same way at embedded_order (< order).
   bool validate(std::string* why = nullptr) const;
 };
 
@@ -52,6 +61,11 @@ const ButcherTableau& ralston_2_2();
 /// Gottlieb, Shu, Math. Comp. 67, 1998).
 const ButcherTableau& ssprk3_3_3();
 const ButcherTableau& rk4_4_4();  ///< classical Runge-Kutta (Kutta 1901)
+/// Bogacki and Shampine's 3(2) pair (MATLAB's ode23, scipy's RK23, ARKODE's
+/// ARKODE_BOGACKI_SHAMPINE_4_2_3): 4 stages, FSAL, c = (0, 1/2, 3/4, 1), a21 = 1/2, a32 = 3/4,
+/// a4 = b = (2/9, 1/3, 4/9, 0), bhat = (7/24, 1/4, 1/3, 1/8) (Bogacki, Shampine, Appl. Math.
+/// Lett. 2, 1989).
+const ButcherTableau& bogacki_shampine_4_3_2();
 /// TR-BDF2 as a three-stage ESDIRK (ARKODE's ARKODE_TRBDF2_3_3_2 without its embedding), with
 /// d = 1 - sqrt(2)/2: c = (0, 2d, 1), a21 = a22 = d, a31 = a32 = sqrt(2)/4, a33 = d,
 /// b = (sqrt(2)/4, sqrt(2)/4, d). Order 2, stiffly accurate, L-stable (Bank et al., IEEE Trans.

@@ -85,6 +85,35 @@ class Stepper {
   }
   ///@}
 
+  /// @name Error estimate and own interpolant (the adaptive methods, AdaptiveIntegrator)
+  /// A method with an error estimate (an embedded pair, Rosenbrock, Radau) declares
+  /// error_order() > 0 and implements step_with_error(); AdaptiveIntegrator then controls its
+  /// step. A method with a continuous extension of its own declares interpolant_order() > 0 and
+  /// implements interpolate(theta); the drivers use it instead of the cubic Hermite one.
+  ///@{
+  /// @brief The order q of the error estimate: the estimate of a step of size h is O(h^{q+1})
+  /// (per step) or O(h^q) (per unit step, error_per_unit_step()). 0: the method has none.
+  virtual int error_order() const { return 0; }
+  /// True when the estimate is of the error per unit step (divided by h); false: per step.
+  virtual bool error_per_unit_step() const { return false; }
+  /// @brief One step that also estimates its local error.
+  /// @param[in] f0 f(t, y), supplied by the driver (the method does not evaluate it again)
+  /// @param[out] y_next the solution of the method (the higher-order one: local extrapolation)
+  /// @param[out] f_next when fsal(): f(t + h, y_next), the next step's f0; else untouched
+  /// @param[out] error the local error estimate, a vector whose weighted norm the driver takes
+  /// y, f0, y_next, f_next and error must not alias; no allocation. SolverError as step().
+  /// The default throws std::logic_error (no estimate).
+  virtual void step_with_error(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
+                               ConstVectorRef f0, VectorRef y_next, VectorRef f_next,
+                               VectorRef error);
+  /// @brief The order of the method's own continuous extension (0: none; the drivers then use
+  /// the cubic Hermite interpolant).
+  virtual int interpolant_order() const { return 0; }
+  /// @brief y(t + theta h) of the last step taken (step() or step_with_error()), theta in
+  /// [0, 1]. Only where interpolant_order() > 0; the default throws std::logic_error.
+  virtual void interpolate(Real theta, VectorRef y) const;
+  ///@}
+
  protected:
   std::int64_t rhs_evals_ = 0;
 };
