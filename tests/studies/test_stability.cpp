@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE stability
 #include "ordo/studies/stability.hpp"
 
+#include <algorithm>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <complex>
@@ -39,7 +40,8 @@ class ComplexDecay final : public ordo::OdeSystem {
   std::complex<Real> l_;
 };
 
-const char* const oscillator_methods[] = {"symplectic-euler", "const-accel", "verlet"};
+const char* const oscillator_methods[] = {"symplectic-euler", "const-accel", "verlet", "yoshida4",
+                                          "yoshida6",         "blanes-moan", "rkn4"};
 
 /// Every explicit method with a Dahlquist-model R(z) and its tableau (the tableau-driven methods
 /// run on theirs; the hand-written ones must agree with theirs). A copy: a tableau stepper's own
@@ -120,7 +122,10 @@ BOOST_AUTO_TEST_CASE(amplification_matrix_is_the_step) {
           }
           const Eigen::Matrix2d m = stepper->amplification_matrix(h * w, zeta);
           BOOST_TEST_CONTEXT(name << " zeta " << zeta << " h " << h << " damped " << damped_form) {
-            BOOST_TEST((m - stepped).cwiseAbs().maxCoeff() <= 1e-14);
+            // Round-off relative to the entries: the compositions' negative substeps give M
+            // entries of 10-100 at zeta = 2.
+            BOOST_TEST((m - stepped).cwiseAbs().maxCoeff() <=
+                       1e-14 * std::max(1.0, m.cwiseAbs().maxCoeff()));
           }
         }
       }

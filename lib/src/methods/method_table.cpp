@@ -11,6 +11,7 @@
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "ordo/steppers/composition.hpp"
 #include "ordo/steppers/constant_acceleration.hpp"
 #include "ordo/steppers/dirk.hpp"
 #include "ordo/steppers/explicit_euler.hpp"
@@ -18,6 +19,7 @@
 #include "ordo/steppers/explicit_rk.hpp"
 #include "ordo/steppers/implicit_steppers.hpp"
 #include "ordo/steppers/rk4.hpp"
+#include "ordo/steppers/rkn.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -68,6 +70,11 @@ std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
 template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
+}
+/// The generic splitting stepper on a coefficient list (its name is the list's).
+template <const SplittingCoefficients& (*C)()>
+std::unique_ptr<Stepper> composition(const IntegratorOptions&) {
+  return std::make_unique<CompositionStepper>(C());
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
@@ -134,6 +141,18 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "yoshida4",
+       .description = "Forest-Ruth / Yoshida triple jump of velocity Verlet (symplectic, order 4)",
+       .stepper = composition<yoshida4_coefficients>},
+      {.name = "yoshida6",
+       .description = "Yoshida's 7-substep composition of velocity Verlet, solution A (order 6)",
+       .stepper = composition<yoshida6_coefficients>},
+      {.name = "blanes-moan",
+       .description = "Blanes-Moan optimised 6-stage splitting S6 (symplectic, order 4)",
+       .stepper = composition<blanes_moan_coefficients>},
+      {.name = "rkn4",
+       .description = "Nystrom's 3-stage fourth-order Runge-Kutta-Nystrom method for x'' = a",
+       .stepper = stepper<Rkn4>},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
