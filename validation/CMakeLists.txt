@@ -6,4 +6,5 @@
 add_subdirectory(convergence)
 add_subdirectory(stability)
 add_subdirectory(events)
+add_subdirectory(longrun)
 add_subdirectory(bench)

@@ -38,7 +38,11 @@ BOOST_AUTO_TEST_CASE(lists_the_methods_with_their_orders) {
                                                {"implicit-euler", 1},
                                                {"implicit-euler-1", 1},
                                                {"implicit-midpoint", 2},
-                                               {"trbdf2", 2}};
+                                               {"trbdf2", 2},
+                                               {"yoshida4", 4},
+                                               {"yoshida6", 6},
+                                               {"blanes-moan", 4},
+                                               {"rkn4", 4}};
   BOOST_TEST(ordo::methods().size() >= expected.size());
   for (const auto& [name, order] : expected)
     BOOST_TEST(ordo::method_info(name).order == order, name);

@@ -10,6 +10,7 @@
 
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/problems/problem.hpp"
+#include "ordo/steppers/composition.hpp"
 #include "ordo/steppers/explicit_rk.hpp"
 #include "test_systems.hpp"
 
@@ -62,6 +63,21 @@ Vector formula_step(const std::string& method, const ordo::OdeSystem& sys, Real 
   } else if (method == "verlet") {
     const Vector x1 = x + h * v + h * h / 2 * a;
     out << x1, v + h / 2 * (a + acc(t + h, x1, v + h * a));
+  } else if (method == "rkn4") {  // Nystrom's RKN4 (HNW I, II.14), Kutta's stage velocities
+    const Vector k2 = acc(t + h / 2, x + h / 2 * v + h * h / 8 * a, v + h / 2 * a);
+    const Vector k3 = acc(t + h, x + h * v + h * h / 2 * k2, v + h * (2 * k2 - a));
+    out << x + h * v + h * h / 6 * (a + 2 * k2), v + h / 6 * (a + 4 * k2 + k3);
+  } else if (method == "yoshida4") {
+    // Verlet substeps g1 h, g0 h, g1 h with the half kicks between them merged; with damping the
+    // middle kicks evaluate a at their predicted midpoint velocity, the last at the predicted end.
+    const Real g1 = 1 / (2 - std::cbrt(2.0)), g0 = 1 - 2 * g1;
+    const Real b1 = (g1 + g0) / 2;  // the merged kicks
+    const Vector v1 = v + g1 / 2 * h * a, x1 = x + g1 * h * v1;
+    const Vector a1 = acc(t + g1 * h, x1, v1 + b1 / 2 * h * a);
+    const Vector v2 = v1 + b1 * h * a1, x2 = x1 + g0 * h * v2;
+    const Vector a2 = acc(t + (g1 + g0) * h, x2, v2 + b1 / 2 * h * a1);
+    const Vector v3 = v2 + b1 * h * a2, x3 = x2 + g1 * h * v3;
+    out << x3, v3 + g1 / 2 * h * acc(t + h, x3, v3 + g1 / 2 * h * a2);
   } else {
     return Vector();
   }
@@ -111,8 +127,11 @@ BOOST_DATA_TEST_CASE(one_step_matches_the_formula, bdata::make(ordo::stepper_nam
     const Vector want = formula_step(method, sys, 0.25, 0.1, y);
     if (want.size() == 0) {
       // A method run by the generic tableau stepper is its tableau (checked by validate(),
-      // ARKODE's order check and unit.method_table); a hand-written class needs its formula here.
-      BOOST_TEST(dynamic_cast<const ordo::ExplicitRk*>(stepper.get()) != nullptr,
+      // ARKODE's order check and unit.method_table), one on the generic splitting stepper its
+      // coefficient list (the stepper is checked by yoshida4's formula above); a hand-written
+      // class needs its formula here.
+      BOOST_TEST((dynamic_cast<const ordo::ExplicitRk*>(stepper.get()) != nullptr ||
+                  dynamic_cast<const ordo::CompositionStepper*>(stepper.get()) != nullptr),
                  method << ": a hand-written stepper without its formula in formula_step()");
       continue;
     }
@@ -171,8 +190,8 @@ BOOST_DATA_TEST_CASE(error_shrinks_by_two_to_the_p_on_harmonic_and_kepler,
   // 5 % of the first, e(h) / e(h/2) = 2^p within 10 %. The step counts were chosen in that range
   // for each order (rk4 coarser so that its error stays far above round-off: ~1e-9 on kepler).
   const int p = ordo::make_stepper(method)->order();
-  const std::int64_t n_harmonic = p == 4 ? 200 : 2000;
-  const std::int64_t n_kepler = p == 4 ? 400 : 4000;
+  const std::int64_t n_harmonic = p == 6 ? 100 : p == 4 ? 200 : 2000;
+  const std::int64_t n_kepler = p == 6 ? 200 : p == 4 ? 400 : 4000;
   for (const auto& [name, n] :
        {std::pair<std::string, std::int64_t>{"harmonic", n_harmonic}, {"kepler", n_kepler}}) {
     const ordo::Problem problem = ordo::make_problem(name);

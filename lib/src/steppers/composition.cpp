@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "steppers/require_second_order.hpp"
+
 namespace ordo {
 namespace {
 
@@ -105,11 +107,7 @@ CompositionStepper::CompositionStepper(SplittingCoefficients coefficients)
 }
 
 void CompositionStepper::init(const OdeSystem& sys) {
-  if (!sys.is_second_order())
-    throw std::invalid_argument("method '" + c_.name +
-                                "' needs a second-order system (y = [x; v]); '" +
-                                std::string(sys.name()) + "' is not one");
-  const Index n = sys.size() / 2;
+  const Index n = detail::require_second_order(*this, sys);
   a_.resize(n);
   velocity_dependent_ = sys.acceleration_depends_on_velocity();
   v_pred_.resize(velocity_dependent_ ? n : 0);

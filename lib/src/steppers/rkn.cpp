@@ -2,16 +2,12 @@
 // Nystrom's fourth-order Runge-Kutta-Nystrom method.
 #include "ordo/steppers/rkn.hpp"
 
-#include <stdexcept>
-#include <string>
+#include "steppers/require_second_order.hpp"
 
 namespace ordo {
 
 void Rkn4::init(const OdeSystem& sys) {
-  if (!sys.is_second_order())
-    throw std::invalid_argument("method 'rkn4' needs a second-order system (y = [x; v]); '" +
-                                std::string(sys.name()) + "' is not one");
-  const Index n = sys.size() / 2;
+  const Index n = detail::require_second_order(*this, sys);
   for (Vector* w : {&k1_, &k2_, &k3_, &x_stage_, &v_stage_}) w->resize(n);
   rhs_evals_ = 0;
 }

@@ -9,17 +9,10 @@
 #include "ordo/steppers/constant_acceleration.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
+#include "steppers/require_second_order.hpp"
 
 namespace ordo {
-namespace {
-Index require_second_order(const Stepper& stepper, const OdeSystem& sys) {
-  if (!sys.is_second_order())
-    throw std::invalid_argument("method '" + std::string(stepper.name()) +
-                                "' needs a second-order system (y = [x; v]); '" +
-                                std::string(sys.name()) + "' is not one");
-  return sys.size() / 2;
-}
-}  // namespace
+using detail::require_second_order;
 
 // Amplification on x'' = -w^2 x - 2 zeta w x' in the variables (X, V) = (x, v/w), s = h w.
 // With h a / w = -s X - 2 zeta s V the updates below follow from each method's formula
