@@ -8,9 +8,12 @@
 #   /usr/bin/python3 validation/scripts/plot_energy_drift.py --ordo build/apps/ordo/ordo \
 #       --methods rk4,rkn4,verlet,yoshida4,yoshida6,blanes-moan,implicit-midpoint \
 #       --output docs/img/energy-drift-kepler.png
-# The method list is an option: add methods (gauss4, a fixed-step dopri5, ...) by name.
+# The method list is an option: add methods (gauss4, dopri5, ...) by name. Fixed-step methods run
+# with --dt 2 pi / --steps-per-period; adaptive ones (`ordo methods`: adaptive) with --rtol and
+# --atol instead, their rows then interpolated on the method's dense output.
 import argparse
 import csv
+import json
 import math
 import os
 import shutil
@@ -62,12 +65,25 @@ def per_period_error(csv_path, samples_per_period):
     return [max(errors[k:k + samples_per_period]) for k in range(0, len(errors), samples_per_period)]
 
 
-def run_method(ordo, method, args, directory):
+def method_table(ordo):
+    """{name: adaptive} of `ordo methods --format json`."""
+    try:
+        done = subprocess.run([ordo, "methods", "--format", "json"], capture_output=True, text=True)
+    except OSError as e:
+        sys.exit(f"plot_energy_drift: --ordo: cannot run {ordo}: {e}")
+    if done.returncode != 0:
+        sys.exit(f"plot_energy_drift: --ordo: {ordo} methods failed: {done.stderr.strip()}")
+    return {m["name"]: m["adaptive"] for m in json.loads(done.stdout)["methods"]}
+
+
+def run_method(ordo, method, adaptive, args, directory):
     period = 2 * math.pi  # semi-major axis 1 for every e (docs/problems.md)
     t_end = args.periods * period
     out = os.path.join(directory, f"{method}.csv")
+    step = (["--rtol", repr(args.rtol), "--atol", repr(args.atol)] if adaptive
+            else ["--dt", repr(period / args.steps_per_period)])
     cmd = [ordo, "run", "--problem", "kepler", "--param", f"e={args.e}", "--method", method,
-           "--dt", repr(period / args.steps_per_period), "--t-end", repr(t_end), "--out", out,
+           *step, "--t-end", repr(t_end), "--out", out,
            "--times", f"0:{t_end!r}:{args.periods * args.samples_per_period + 1}"]
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
@@ -85,6 +101,8 @@ def main():
     ap.add_argument("--steps-per-period", type=int, default=200, help="h = 2 pi / this (200)")
     ap.add_argument("--samples-per-period", type=int, default=20,
                     help="output rows per period (default 20; divides --steps-per-period)")
+    ap.add_argument("--rtol", type=float, default=1e-8, help="adaptive methods (default 1e-8)")
+    ap.add_argument("--atol", type=float, default=1e-10, help="adaptive methods (default 1e-10)")
     ap.add_argument("--output", required=True, help="image file (.png, .svg, .pdf)")
     args = ap.parse_args()
     if args.periods < 1 or args.steps_per_period < 1 or args.samples_per_period < 1:
@@ -101,18 +119,28 @@ def main():
     plt = import_pyplot()
     ordo = find_ordo(args.ordo)
 
+    table = method_table(ordo)
+    unknown = [m for m in methods if m not in table]
+    if unknown:
+        sys.exit(f"plot_energy_drift: --methods: unknown method {unknown[0]!r} (ordo methods lists"
+                 " them)")
+    adaptive = {m for m in methods if table[m]}
+
     fig, ax = plt.subplots(figsize=(8, 5))
     with tempfile.TemporaryDirectory() as directory:
         for method in methods:
-            errors = run_method(ordo, method, args, directory)
+            errors = run_method(ordo, method, method in adaptive, args, directory)
             k = list(range(1, len(errors) + 1))
-            first, last = max(errors[:100]), max(errors[-100:])
-            print(f"{method:18s} max|H-H0| first 100 periods {first:.3e}, last 100 {last:.3e},"
+            w = min(100, len(errors))
+            first, last = max(errors[:w]), max(errors[-w:])
+            print(f"{method:18s} max|H-H0| first {w} periods {first:.3e}, last {w} {last:.3e},"
                   f" ratio {last / first:.2f}")
-            ax.loglog(k, errors, label=method)
+            label = f"{method} (rtol {args.rtol:g})" if method in adaptive else method
+            ax.loglog(k, errors, label=label)
     ax.set_xlabel("period")
     ax.set_ylabel("max |H - H0| within the period")
-    ax.set_title(f"kepler e = {args.e}, h = T/{args.steps_per_period}, {args.periods} periods")
+    ax.set_title(f"kepler e = {args.e}, h = T/{args.steps_per_period} (fixed-step methods),"
+                 f" {args.periods} periods")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     fig.tight_layout()
