@@ -53,7 +53,7 @@ const SplittingCoefficients& yoshida4_coefficients();
 const SplittingCoefficients& yoshida6_coefficients();
 
 /// @brief Blanes & Moan's optimised fourth-order splitting S6 (the PRK method of Blanes & Moan,
-/// J. Comput. Appl. Math. 142 (2002) 313, Table 2), drift first:
+/// J. Comput. Appl. Math. 142 (2002) 313), drift first:
 ///   drifts a1 a2 a3 a4 a3 a2 a1, kicks b1 b2 b3 b3 b2 b1 between them, with
 ///   a1 = 0.0792036964311957, a2 = 0.353172906049774, a3 = -0.0420650803577195,
 ///   a4 = 1 - 2 (a1 + a2 + a3), b1 = 0.209515106613362, b2 = -0.143851773179818,
