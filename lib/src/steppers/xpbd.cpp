@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ordo/core/errors.hpp"
+#include "steppers/require_second_order.hpp"
 
 namespace ordo {
 namespace {
@@ -58,10 +59,9 @@ void Xpbd::init(const OdeSystem& sys) {
     throw std::invalid_argument("method 'xpbd' needs " + std::string(what) + "; '" +
                                 std::string(sys.name()) + "' has none");
   };
-  if (!sys.is_second_order()) fail("a second-order system (y = [x; v])");
+  const Index n = detail::require_second_order(*this, sys);
   if (!sys.has_distance_constraints()) fail("a mass-spring scene (springs as constraints)");
   if (!sys.has_split()) fail("the split f_E = [0; non-spring acceleration]");
-  const Index n = sys.size() / 2;
   Vector m(n);
   sys.mass_diagonal(m);
   projections_.clear();
