@@ -17,13 +17,16 @@ namespace ordo {
 /// A step of h is n substeps of dt = h/n from (x, v) at t_s = t + s h/n:
 /// 1. predict with the forces that are not springs: v += dt a_E(t_s, x, v) (the system's
 ///    f_E = [0; a_E], gravity and drag for a scene), x_p = x, x += dt v;
-/// 2. one Gauss-Seidel sweep over the springs in the system's order: spring (k, rest r,
-///    damping c) is the constraint C = |x_a - x_b| - r with compliance alpha = 1/k and damping
-///    beta = c (alpha~ = alpha/dt^2, gamma = alpha~ beta dt^2 / dt = alpha beta / dt). With
-///    lambda = 0 at the single iteration, u = (x_a - x_b)/|x_a - x_b|, w = w_a + w_b (inverse
-///    masses, 0 for a fixed end) and XPBD's update multiplied through by k dt^2 (finite for
-///    k = 0):  dlambda = -(k dt^2 C + c dt u.((x_a - x_pa) - (x_b - x_pb))) / ((k dt^2 + c dt) w
-///    + 1), x_a += w_a dlambda u, x_b -= w_b dlambda u;
+/// 2. one Gauss-Seidel sweep over the springs, in a greedy colouring order fixed by init() (the
+///    system's order within a colour: consecutive projections rarely share a particle and do
+///    not wait for each other; docs/methods.md measures what the order costs on chains). Spring
+///    (k, rest r, damping c) is the constraint C = |x_a - x_b| - r with compliance alpha = 1/k
+///    and damping beta = c (alpha~ = alpha/dt^2, gamma = alpha~ beta dt^2 / dt = alpha beta / dt).
+///    With lambda = 0 at the single iteration, u = (x_a - x_b)/|x_a - x_b|, w = w_a + w_b
+///    (inverse masses, 0 for a fixed end) and XPBD's update multiplied through by k dt^2 (finite
+///    for k = 0):
+///      dlambda = -(k dt^2 C + c dt u.((x_a - x_pa) - (x_b - x_pb))) / ((k dt^2 + c dt) w + 1),
+///      x_a += w_a dlambda u,  x_b -= w_b dlambda u;
 /// 3. v = (x - x_p)/dt.
 ///
 /// Order 1 in dt = h/n (not in h alone): on one linear spring a substep is exactly backward
@@ -81,7 +84,7 @@ class Xpbd final : public Stepper {
   void project(VectorRef x) const;
 
   int substeps_;
-  std::vector<Projection> projections_;  ///< the system's constraints, in its order
+  std::vector<Projection> projections_;  ///< the system's constraints, in colouring order
   Real prepared_dt_ = 0;                 ///< the substep the coefficients are for
   Vector x_prev_;                        ///< positions at the start of the substep
   Vector f_explicit_;                    ///< f_E = [0; a_E]
