@@ -210,7 +210,9 @@ std::string disagreement(const MethodStability& m) {
     return "measured_h_max " + table_number(*M) + " is " + ratio_text(*M, *G) + " growth_h_max " +
            table_number(*G) + growth_at +
            ": a finite-time figure, the unstable mode grew too little by t_end to cross the "
-           "bound; growth_h_max is the step's stability limit";
+           "bound, or the search stepped over a band of unstable steps below it (stable steps "
+           "that are not one interval, as for compositions); growth_h_max is the step's "
+           "stability limit";
   if (differ(M, G))
     return "measured_h_max " + table_number(*M) + " is " + ratio_text(*M, *G) + " growth_h_max " +
            table_number(*G) + growth_at +

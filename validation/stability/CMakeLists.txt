@@ -58,3 +58,7 @@ endif()
 
 # growth_h_max against dense eigen-decompositions at trajectory states (issue 14).
 ordo_add_test(FOLDER validation SOURCE test_growth_dense.cpp TIMEOUT 300)
+
+# Every hand-written fixed-step method's measured limit on harmonic against its declared model
+# (issue 17).
+ordo_add_test(FOLDER validation SOURCE test_stability_every_method.cpp TIMEOUT 300)

@@ -244,6 +244,7 @@ TrialRun run_trial(const Problem& problem, const std::string& method,
 
 MeasuredLimit search_h_max(const std::function<bool(Real)>& is_stable, Real h_start, Real h_min,
                            Real h_cap, const MeasureOptions& options) {
+  constexpr int fine_expansions = 4;  // 1.25^4 = 2.4: the first boundary is rarely further
   MeasuredLimit m;
   auto stable = [&](Real h) {
     ++m.runs;
@@ -254,14 +255,18 @@ MeasuredLimit search_h_max(const std::function<bool(Real)>& is_stable, Real h_st
   Real lo = 0, hi = 0;
   if (stable(h)) {
     lo = h;
-    while (hi == 0) {
+    // Up from h_start (usually the prediction) in steps of 1.25 first, then 2: a method whose
+    // stable set is not one interval (compositions such as yoshida6 have bands of instability
+    // past their first boundary and stable steps beyond them) would otherwise be bracketed
+    // across a band, and bisection would find a later boundary instead of the first.
+    for (int expansions = 0; hi == 0; ++expansions) {
       if (lo >= h_cap) {
         m.capped = true;
         m.h_max = lo;
         return m;
       }
       if (m.runs >= options.max_runs) break;
-      h = std::min(2 * lo, h_cap);
+      h = std::min((expansions < fine_expansions ? 1.25 : 2.0) * lo, h_cap);
       (stable(h) ? lo : hi) = h;
     }
   } else {

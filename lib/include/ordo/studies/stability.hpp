@@ -131,9 +131,11 @@ struct MeasuredLimit {
 /// @brief Brackets and bisects the largest stable fixed step.
 /// @param[in] h_start the first step tried (the prediction, when there is one); 0: (t_end -
 ///            t0) / 1000
-/// Contract: doubles (or halves) h from h_start until a stable and an unstable step bracket the
-/// limit, then bisects geometrically to rel_tol. Assumes stability is monotone in h (one
-/// transition); a run that fails in the solver counts as unstable.
+/// Contract: raises h from h_start by factors of 1.25 four times, then 2 (or halves it) until a
+/// stable and an unstable step bracket the limit, then bisects geometrically to rel_tol. Within
+/// a bracket stability is assumed monotone in h (one transition): a band of instability
+/// narrower than the 1.25 steps past the first boundary can be missed (growth_h_max, which
+/// measures the step itself, sees it); a run that fails in the solver counts as unstable.
 /// @param[in] method_options the method's options; h is set per run
 MeasuredLimit measure_h_max(const Problem& problem, const std::string& method,
                             const StabilityCriterion& criterion, Real t_end,
