@@ -18,6 +18,7 @@
 #include "ordo/steppers/explicit_rk.hpp"
 #include "ordo/steppers/implicit_steppers.hpp"
 #include "ordo/steppers/rk4.hpp"
+#include "ordo/steppers/rosenbrock.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -68,6 +69,11 @@ std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
 template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
+}
+/// The generic Rosenbrock stepper on a table, reporting the entry's name.
+template <const RosenbrockTableau& (*T)(), FixedString name>
+std::unique_ptr<Stepper> rosenbrock(const IntegratorOptions& options) {
+  return std::make_unique<Rosenbrock>(T(), name.c_str(), options);
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
@@ -134,6 +140,12 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "ros34pw2-fixed",
+       .description = "ROS34PW2 Rosenbrock W-method, order 3, at a fixed step (one LU per step)",
+       .stepper = rosenbrock<ros34pw2_tableau, "ros34pw2-fixed">},
+      {.name = "rodas4-fixed",
+       .description = "RODAS4 Rosenbrock method, order 4, 6 stages, at a fixed step (one LU per step)",
+       .stepper = rosenbrock<rodas4_tableau, "rodas4-fixed">},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,

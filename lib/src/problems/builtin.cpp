@@ -352,4 +352,33 @@ void StiffDecay::exact(Real t, VectorRef y) const { y[0] = std::cos(t); }
 
 Vector StiffDecay::initial_state() const { return Vector::Ones(1); }
 
+// ---------------------------------------------------------------------------------------------
+void Robertson::rhs(Real, ConstVectorRef y, VectorRef ydot) const {
+  const Real slow = 0.04 * y[0];
+  const Real middle = 1e4 * y[1] * y[2];
+  const Real fast = 3e7 * y[1] * y[1];
+  ydot[0] = -slow + middle;
+  ydot[1] = slow - middle - fast;
+  ydot[2] = fast;
+}
+
+void Robertson::jacobian_pattern(SparseMatrix& J) const {
+  // Column 0: rows 0, 1; column 1: rows 0, 1, 2; column 2: rows 0, 1.
+  detail::set_pattern(J, 3, {0, 2, 5, 7}, {0, 1, 0, 1, 2, 0, 1});
+}
+
+void Robertson::jacobian(Real, ConstVectorRef y, SparseMatrix& J) const {
+  detail::require_pattern(J, 3, 7, "robertson");
+  Real* val = J.valuePtr();
+  val[0] = -0.04;                    // (0, 0)
+  val[1] = 0.04;                     // (1, 0)
+  val[2] = 1e4 * y[2];               // (0, 1)
+  val[3] = -1e4 * y[2] - 6e7 * y[1];  // (1, 1)
+  val[4] = 6e7 * y[1];               // (2, 1)
+  val[5] = 1e4 * y[1];               // (0, 2)
+  val[6] = -1e4 * y[1];              // (1, 2)
+}
+
+Vector Robertson::initial_state() const { return Vector{{1.0, 0.0, 0.0}}; }
+
 }  // namespace ordo

@@ -82,6 +82,25 @@ Problem make_stiff_decay(const ResolvedParams& p) {
   return wrap("stiff-decay", std::make_shared<StiffDecay>(p.at("lambda")), 1.0, p);
 }
 
+Problem make_robertson(const ResolvedParams& p) {
+  auto sys = std::make_shared<Robertson>();
+  Problem problem;
+  problem.name = "robertson";
+  problem.y0 = sys->initial_state();
+  problem.t0 = 0;
+  problem.t_end = p.at("t_end");
+  problem.system = std::move(sys);
+  problem.measure = ErrorMeasure::max_norm;
+  problem.params = p;
+  problem.component_names = {"y1", "y2", "y3"};
+  // y2 stays below 4e-5: an absolute tolerance that resolves it (problems.md).
+  problem.default_atol = Vector{{1e-10, 1e-14, 1e-10}};
+  problem.invariants = {{"mass", 1, [](Real, ConstVectorRef y, VectorRef value) {
+                           value[0] = Robertson::total_mass(y);
+                         }}};
+  return problem;
+}
+
 Scene rope_scene(const ResolvedParams& p) {
   return make_rope(RopeParams{as_index(p.at("N")), p.at("k"), p.at("c"), p.at("drag")});
 }
@@ -137,6 +156,10 @@ std::vector<ProblemEntry> build_entries() {
                "y' = lambda (y - cos t) - sin t, stiff for lambda << -1; IMEX split",
                {{"lambda", -1e4, ParamKind::non_positive}},
                make_stiff_decay});
+  e.push_back({"robertson",
+               "Robertson's stiff kinetics, y(0) = (1, 0, 0); invariant y1 + y2 + y3 = 1",
+               {{"t_end", 1e5, ParamKind::positive}},
+               make_robertson});
   e.push_back({"rope",
                "a rope of N particles pinned at one end, released horizontal (a scene)",
                {count_param("N", 20, 2, max_rope_n), k, c, drag},

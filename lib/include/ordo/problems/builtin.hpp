@@ -21,6 +21,11 @@
 //              Invariants: H = |p|^2/2 - 1/|q| = -1/2, L = q1 p2 - q2 p1 = sqrt(1-e^2).
 // stiff-decay  y' = lambda (y - cos t) - sin t;  y(0) = 1, t in [0, 1];  y = cos t.
 //              IMEX split f_I = lambda y, f_E = -lambda cos t - sin t.
+// robertson    y1' = -0.04 y1 + 1e4 y2 y3,  y2' = 0.04 y1 - 1e4 y2 y3 - 3e7 y2^2,  y3' = 3e7 y2^2;
+//              y(0) = (1, 0, 0), t in [0, t_end = 1e5].  No closed form; y1 + y2 + y3 = 1 is
+//              conserved (the rates sum to zero).  Stiff: eigenvalues down to about -1e4 once y2
+//              reaches its quasi-steady ~3.6e-5 (t ~ 1e-2).  Robertson (1966); Hairer, Wanner,
+//              Solving ODEs II, sec. IV.1 and IV.10.
 // Source: docs/problems.md (the project's standard problems); the damped forms are the textbook
 // solutions of the linear oscillator, e.g. Hairer, Norsett & Wanner, Solving ODEs I, sec. I.13.
 #pragma once
@@ -182,6 +187,25 @@ class StiffDecay final : public OdeSystem, public ExactSolution {
 
  private:
   Real lambda_;
+};
+
+/// @brief robertson: the three-species chemical kinetics of Robertson (stiff, autonomous).
+///
+/// Jacobian (sparse, 7 stored entries, J(2, 2) = 0 is not stored):
+///   [ -0.04   1e4 y3              1e4 y2  ]
+///   [  0.04  -1e4 y3 - 6e7 y2    -1e4 y2  ]
+///   [  0      6e7 y2              0       ]
+class Robertson final : public OdeSystem {
+ public:
+  Index size() const override { return 3; }
+  std::string_view name() const override { return "robertson"; }
+  void rhs(Real t, ConstVectorRef y, VectorRef ydot) const override;
+  bool has_jacobian() const override { return true; }
+  void jacobian_pattern(SparseMatrix& J) const override;
+  void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const override;
+  /// y1 + y2 + y3 (1 on the exact solution).
+  static Real total_mass(ConstVectorRef y) { return y[0] + y[1] + y[2]; }
+  Vector initial_state() const;
 };
 
 }  // namespace ordo
