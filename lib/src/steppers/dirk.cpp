@@ -32,7 +32,7 @@ void Dirk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRe
       ++rhs_evals_;
       continue;
     }
-    solve_stage(sys, t, h, t_i, gamma, base_, 1);  // z = gamma f(t_i, base_i + z)
+    solve_stage(sys, t, h, t_i, gamma, base_, 1, i);  // z = gamma f(t_i, base_i + z)
     k_.col(i) = z_ / gamma;
   }
   combine(h, y, y_next);

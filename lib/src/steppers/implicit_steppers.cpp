@@ -59,8 +59,14 @@ void NewtonStepper::init(const OdeSystem& sys) {
   r_.setZero(n);
   f_.setZero(n);
   y_stage_.setZero(n);
+  z_trial_.setZero(n);
+  r_trial_.setZero(n);
+  last_z_.setZero(n, stages());
+  last_h_.assign(static_cast<std::size_t>(stages()), Real(0));
   rhs_evals_ = 0;
   newton_iterations_ = 0;
+  backtracks_ = 0;
+  damped_steps_ = 0;
 }
 
 LinearSolver NewtonStepper::linsol() const {
@@ -83,7 +89,8 @@ std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const
                  std::to_string(newton_options_.iterations_per_setup));
   s.emplace_back("newton_max_contraction", format_number(newton_options_.max_contraction, digits));
   s.emplace_back("newton",
-                 "simplified Newton from z = 0, Jacobian at the start of each implicit stage");
+                 "simplified Newton from the previous step's increment scaled by the step ratio, "
+                 "Jacobian at the start of each implicit stage, Armijo backtracking on |residual|");
   return s;
 }
 
@@ -116,42 +123,92 @@ void NewtonStepper::linear_solve(Real gamma, Real y_norm) {
   newton_->solve(r_, dz_, gamma, tol);
 }
 
+void NewtonStepper::residual_at(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y,
+                                ConstVectorRef z, VectorRef r) {
+  y_stage_ = y + z;
+  sys.rhs(t_f, y_stage_, f_);
+  ++rhs_evals_;
+  r = gamma * f_ - z;  // minus the residual of z - gamma f(t_f, y + z) = 0
+}
+
+void NewtonStepper::predict(int stage, Real h) {
+  const auto i = static_cast<std::size_t>(stage);
+  if (i < last_h_.size() && last_h_[i] > 0 && std::isfinite(last_h_[i])) {
+    z_ = (h / last_h_[i]) * last_z_.col(stage);  // z ~ gamma f: proportional to h
+  } else {
+    z_.setZero();
+  }
+}
+
+void NewtonStepper::remember(int stage, Real h) {
+  const auto i = static_cast<std::size_t>(stage);
+  if (i >= last_h_.size()) return;
+  last_z_.col(stage) = z_;
+  last_h_[i] = h;
+}
+
+bool NewtonStepper::line_search(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y) {
+  // Armijo backtracking on the 2-norm of the residual: the full step z + dz is taken when it
+  // reduces |r| by at least the fraction armijo of a linear decrease; otherwise lambda halves.
+  const Real r_norm = r_.norm();
+  Real lambda = 1;
+  for (int b = 0;; ++b) {
+    z_trial_ = z_ + lambda * dz_;
+    residual_at(sys, t_f, gamma, y, z_trial_, r_trial_);
+    const Real trial_norm = r_trial_.norm();
+    const bool decreased = trial_norm <= (1 - armijo * lambda) * r_norm;
+    if (decreased || b == max_backtracks || !std::isfinite(r_norm)) {
+      z_.swap(z_trial_);
+      r_.swap(r_trial_);
+      if (lambda < 1) ++damped_steps_;
+      return decreased;
+    }
+    lambda *= 0.5;
+    ++backtracks_;
+  }
+}
+
 void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma,
-                                ConstVectorRef y, Real scale) {
-  z_.setZero();
+                                ConstVectorRef y, Real scale, int stage) {
+  predict(stage, h);
   setup(t_f, y, gamma, t, h);
+  residual_at(sys, t_f, gamma, y, z_, r_);
   int on_matrix = 0;    // iterations on the current Newton matrix
   Real previous = 0;    // scale |dz|_inf of the previous iteration (0: none yet)
   Real correction = 0;  // scale |dz|_inf of this iteration
-  Real y_norm = y.lpNorm<Eigen::Infinity>();
+  Real y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
   for (int k = 1; k <= newton_options_.max_iterations; ++k) {
     throw_if_interrupted();  // a large system's iteration may take long
-    y_stage_ = y + z_;
-    sys.rhs(t_f, y_stage_, f_);
-    ++rhs_evals_;
     ++newton_iterations_;
-    r_ = gamma * f_ - z_;  // minus the residual of z - gamma f(t_f, y + z) = 0
     linear_solve(gamma, y_norm);
-    z_ += dz_;
     ++on_matrix;
     correction = scale * dz_.lpNorm<Eigen::Infinity>();
-    y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
+    y_norm = (y + scale * (z_ + dz_)).lpNorm<Eigen::Infinity>();
     if (!std::isfinite(correction) || !std::isfinite(y_norm))
       throw SolverError(std::string(name()) + ": Newton iterate is not finite at t = " +
                         format_number(t, digits) + " (h = " + format_number(h, digits) + ")");
-    const Real size = 1 + y_norm;
-    if (correction <= newton_options_.tol * size) return;
     const Real theta = previous > 0 ? correction / previous : 0;
     // At the round-off floor the corrections stop contracting: what is left is noise. The floor
     // is relative to the terms the residual gamma f - z cancels, z as well as y + z: a DIRK stage
     // whose base carries a large explicit stage (TR-BDF2 at h |lambda| >> 1) has |z| >> |y + z|.
-    const Real terms = 1 + std::max(y_norm, scale * z_.lpNorm<Eigen::Infinity>());
-    if (theta > newton_options_.max_contraction && correction <= roundoff_ulps * eps * terms)
+    const Real terms = 1 + std::max(y_norm, scale * (z_ + dz_).lpNorm<Eigen::Infinity>());
+    if (correction <= newton_options_.tol * (1 + y_norm) ||
+        (theta > newton_options_.max_contraction && correction <= roundoff_ulps * eps * terms)) {
+      z_ += dz_;
+      remember(stage, h);
       return;
-    if (theta > newton_options_.max_contraction ||
+    }
+    // The next iterate, damped when the full step does not reduce the residual. Below
+    // sqrt(newton.tol) the iteration is in its region of convergence and the residual near its
+    // round-off, which no longer decreases monotonically: the full step is taken.
+    const bool decreased =
+        correction <= std::sqrt(newton_options_.tol) * (1 + y_norm)
+            ? (residual_at(sys, t_f, gamma, y, z_ += dz_, r_), true)
+            : line_search(sys, t_f, gamma, y);
+    y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
+    if (!decreased || theta > newton_options_.max_contraction ||
         on_matrix >= newton_options_.iterations_per_setup) {
-      y_stage_ = y + z_;
-      setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate
+      setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate (y_stage_)
       on_matrix = 0;
     }
     previous = correction;
@@ -166,7 +223,7 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
 // ------------------------------------------------------------------------------- the methods
 
 void ImplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) {
-  solve_stage(sys, t, h, t + h, h, y, 1);  // z = h f(t + h, y + z)
+  solve_stage(sys, t, h, t + h, h, y, 1, 0);  // z = h f(t + h, y + z)
   y_next = y + z_;
 }
 
@@ -182,7 +239,7 @@ void LinearlyImplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVect
 
 void ImplicitMidpoint::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
                             VectorRef y_next) {
-  solve_stage(sys, t, h, t + h / 2, h / 2, y, 2);  // Y = y + z, z = h/2 f(t + h/2, Y)
+  solve_stage(sys, t, h, t + h / 2, h / 2, y, 2, 0);  // Y = y + z, z = h/2 f(t + h/2, Y)
   y_next = y + 2 * z_;                             // 2 Y - y
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "ordo/linear/newton_system.hpp"
 #include "ordo/steppers/stepper.hpp"
@@ -54,25 +55,48 @@ class NewtonStepper : public Stepper {
   const NewtonOptions& newton_options() const { return newton_options_; }
   /// The linear solver in use (dense, klu, reduced_klu, reduced_cg); `automatic` before init().
   LinearSolver linsol() const;
-  /// Newton iterations since init() (equal to rhs_evals() for the Newton methods).
+  /// Newton iterations since init() (equal to rhs_evals() for the Newton methods when no step
+  /// was damped: each backtrack costs one more f evaluation).
   std::int64_t newton_iterations() const { return newton_iterations_; }
+  /// Halvings of the Newton step by the line search since init().
+  std::int64_t newton_backtracks() const { return backtracks_; }
+  /// Newton steps taken damped (lambda < 1) since init().
+  std::int64_t newton_damped_steps() const { return damped_steps_; }
+  /// The Armijo fraction of the line search in solve_stage().
+  static constexpr Real armijo = 1e-4;
+  /// The most halvings of one Newton step (lambda >= 2^-max_backtracks).
+  static constexpr int max_backtracks = 8;
 
  protected:
   /// @brief Solves z = gamma f(t_f, y + z) by simplified Newton and returns with z_ holding z.
   /// @param[in] scale the solution is y + scale z: its correction, scale |dz|_inf, is tested
-  /// Contract: the Newton matrix I - gamma J is set up at (t_f, y) and re-set up at the current
-  /// iterate when the contraction theta = |dz_k| / |dz_{k-1}| exceeds newton.max_contraction or
-  /// after iterations_per_setup iterations on one matrix. Converged when scale |dz|_inf <=
-  /// newton.tol (1 + |y + scale z|_inf), or when a correction below the round-off floor no longer
-  /// contracts.
+  /// @param[in] stage the stage's index in the step (0 for a one-stage method): its predictor
+  /// Contract:
+  /// - Predictor: the iteration starts from the z this stage converged to in the previous step,
+  ///   times h / h_previous (z ~ gamma f is proportional to h; its error is O(h^2) where z = 0's
+  ///   is O(h)); from z = 0 on the first step after init().
+  /// - The Newton matrix I - gamma J is set up at (t_f, y) and re-set up at the current iterate
+  ///   when the contraction theta = |dz_k| / |dz_{k-1}| exceeds newton.max_contraction, after
+  ///   iterations_per_setup iterations on one matrix, or after a damped step.
+  /// - Damping: a step dz that is not converged is taken in full only when it reduces the 2-norm
+  ///   of the residual r = gamma f(t_f, y + z) - z by the Armijo fraction,
+  ///   |r(z + lambda dz)| <= (1 - armijo lambda) |r(z)|; otherwise lambda halves, at most
+  ///   max_backtracks times (each trial costs one f evaluation; the last trial is taken).
+  ///   Where the full steps converge (every easy problem), the iterates, iterations and f
+  ///   evaluations are those of the undamped iteration from the same start.
+  /// - Converged when scale |dz|_inf <= newton.tol (1 + |y + scale z|_inf), or when a correction
+  ///   below the round-off floor no longer contracts.
   void solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma, ConstVectorRef y,
-                   Real scale);
+                   Real scale, int stage);
   /// Sets up I - gamma J with J at (t_jac, y_jac); SolverError naming (t, h) when it is singular.
   void setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h);
   /// The linear solve of one Newton step: (I - gamma J) dz_ = r_, J of the last setup.
   void linear_solve(Real gamma, Real y_norm);
 
   NewtonSystem& newton() { return *newton_; }
+  /// r = gamma f(t_f, y + z) - z, with f_ and y_stage_ = y + z at z (one f evaluation).
+  void residual_at(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y, ConstVectorRef z,
+                   VectorRef r);
   /// False for a method that takes one linearised step instead of iterating (its Newton
   /// settings then do not apply and are not reported).
   virtual bool iterates() const { return true; }
@@ -83,6 +107,21 @@ class NewtonStepper : public Stepper {
   std::unique_ptr<NewtonSystem> newton_;
   Vector z_, dz_, r_, f_, y_stage_;
   std::int64_t newton_iterations_ = 0;
+
+ private:
+  /// z_ = the predictor of the stage (see solve_stage()).
+  void predict(int stage, Real h);
+  /// Stores the converged z_ of the stage for the next step's predictor.
+  void remember(int stage, Real h);
+  /// Moves z_ to z_ + lambda dz_ (the line search of solve_stage()), with r_, f_ and y_stage_
+  /// at the new iterate. @return false when no lambda reduced the residual.
+  bool line_search(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y);
+
+  Vector z_trial_, r_trial_;
+  Eigen::MatrixXd last_z_;    ///< n x stages(): each stage's converged z of the last step
+  std::vector<Real> last_h_;  ///< the step of last_z_'s columns (0: none)
+  std::int64_t backtracks_ = 0;
+  std::int64_t damped_steps_ = 0;
 };
 
 /// @brief Backward (implicit) Euler: y_{n+1} = y_n + h f(t_n + h, y_{n+1}).
