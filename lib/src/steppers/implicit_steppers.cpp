@@ -60,7 +60,7 @@ void NewtonStepper::init(const OdeSystem& sys) {
   f_.setZero(n);
   y_stage_.setZero(n);
   z_trial_.setZero(n);
-  r_trial_.setZero(n);
+  dz_trial_.setZero(n);
   last_z_.setZero(n, stages());
   last_h_.assign(static_cast<std::size_t>(stages()), Real(0));
   rhs_evals_ = 0;
@@ -90,7 +90,7 @@ std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const
   s.emplace_back("newton_max_contraction", format_number(newton_options_.max_contraction, digits));
   s.emplace_back("newton",
                  "simplified Newton from the previous step's increment scaled by the step ratio, "
-                 "Jacobian at the start of each implicit stage, Armijo backtracking on |residual|");
+                 "Jacobian at the start of each implicit stage, damped by Deuflhard's natural monotonicity test");
   return s;
 }
 
@@ -119,8 +119,12 @@ void NewtonStepper::linear_solve(Real gamma, Real y_norm) {
   // Newton tolerance: A = I - gamma J has ||A^{-1}|| <= 1 for the damped spring systems it
   // serves, so the error of dz is below that too, and Newton's test is not disturbed. Direct
   // solvers ignore the tolerance.
+  linear_solve_into(gamma, y_norm, dz_);
+}
+
+void NewtonStepper::linear_solve_into(Real gamma, Real y_norm, Vector& dz) {
   const Real tol = std::max(0.1 * newton_options_.tol * (1 + y_norm), 1e-12 * r_.norm());
-  newton_->solve(r_, dz_, gamma, tol);
+  newton_->solve(r_, dz, gamma, tol);
 }
 
 void NewtonStepper::residual_at(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y,
@@ -147,21 +151,25 @@ void NewtonStepper::remember(int stage, Real h) {
   last_h_[i] = h;
 }
 
-bool NewtonStepper::line_search(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y) {
-  // Armijo backtracking on the 2-norm of the residual: the full step z + dz is taken when it
-  // reduces |r| by at least the fraction armijo of a linear decrease; otherwise lambda halves.
-  const Real r_norm = r_.norm();
+Real NewtonStepper::damped_step(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y,
+                                Real scale, Real y_norm) {
+  // Deuflhard's natural monotonicity test (affine invariant: the level function is the size of
+  // the simplified Newton correction, not of the residual, whose x and v parts of a stiff
+  // spring system differ by orders of magnitude): lambda is accepted when
+  // |M^{-1} r(z + lambda dz)| <= (1 - lambda / 4) |dz|, else halved. The trial correction for
+  // lambda = 1 is the next iteration's: an undamped iteration costs nothing extra.
+  const Real dz_norm = scale * dz_.lpNorm<Eigen::Infinity>();
   Real lambda = 1;
   for (int b = 0;; ++b) {
     z_trial_ = z_ + lambda * dz_;
-    residual_at(sys, t_f, gamma, y, z_trial_, r_trial_);
-    const Real trial_norm = r_trial_.norm();
-    const bool decreased = trial_norm <= (1 - armijo * lambda) * r_norm;
-    if (decreased || b == max_backtracks || !std::isfinite(r_norm)) {
+    residual_at(sys, t_f, gamma, y, z_trial_, r_);
+    linear_solve_into(gamma, y_norm, dz_trial_);
+    const Real ratio = scale * dz_trial_.lpNorm<Eigen::Infinity>() / dz_norm;
+    if (ratio <= 1 - lambda / 4 || b == max_backtracks || !std::isfinite(ratio)) {
       z_.swap(z_trial_);
-      r_.swap(r_trial_);
+      dz_.swap(dz_trial_);
       if (lambda < 1) ++damped_steps_;
-      return decreased;
+      return lambda < 1 ? -ratio : ratio;  // negative: damped
     }
     lambda *= 0.5;
     ++backtracks_;
@@ -171,23 +179,21 @@ bool NewtonStepper::line_search(const OdeSystem& sys, Real t_f, Real gamma, Cons
 void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma,
                                 ConstVectorRef y, Real scale, int stage) {
   predict(stage, h);
-  setup(t_f, y, gamma, t, h);
   residual_at(sys, t_f, gamma, y, z_, r_);
-  int on_matrix = 0;    // iterations on the current Newton matrix
-  Real previous = 0;    // scale |dz|_inf of the previous iteration (0: none yet)
-  Real correction = 0;  // scale |dz|_inf of this iteration
+  setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the predicted stage y + z
   Real y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
+  linear_solve(gamma, y_norm);
+  int on_matrix = 1;    // solves on the current Newton matrix
+  Real correction = 0;  // scale |dz|_inf of this iteration
+  Real theta = 0;       // |dz_k| / |dz_{k-1}| (0: none yet)
   for (int k = 1; k <= newton_options_.max_iterations; ++k) {
     throw_if_interrupted();  // a large system's iteration may take long
     ++newton_iterations_;
-    linear_solve(gamma, y_norm);
-    ++on_matrix;
     correction = scale * dz_.lpNorm<Eigen::Infinity>();
     y_norm = (y + scale * (z_ + dz_)).lpNorm<Eigen::Infinity>();
     if (!std::isfinite(correction) || !std::isfinite(y_norm))
       throw SolverError(std::string(name()) + ": Newton iterate is not finite at t = " +
                         format_number(t, digits) + " (h = " + format_number(h, digits) + ")");
-    const Real theta = previous > 0 ? correction / previous : 0;
     // At the round-off floor the corrections stop contracting: what is left is noise. The floor
     // is relative to the terms the residual gamma f - z cancels, z as well as y + z: a DIRK stage
     // whose base carries a large explicit stage (TR-BDF2 at h |lambda| >> 1) has |z| >> |y + z|.
@@ -198,20 +204,28 @@ void NewtonStepper::solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, 
       remember(stage, h);
       return;
     }
-    // The next iterate, damped when the full step does not reduce the residual. Below
-    // sqrt(newton.tol) the iteration is in its region of convergence and the residual near its
-    // round-off, which no longer decreases monotonically: the full step is taken.
-    const bool decreased =
-        correction <= std::sqrt(newton_options_.tol) * (1 + y_norm)
-            ? (residual_at(sys, t_f, gamma, y, z_ += dz_, r_), true)
-            : line_search(sys, t_f, gamma, y);
-    y_norm = (y + scale * z_).lpNorm<Eigen::Infinity>();
-    if (!decreased || theta > newton_options_.max_contraction ||
-        on_matrix >= newton_options_.iterations_per_setup) {
-      setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate (y_stage_)
-      on_matrix = 0;
+    if (k == newton_options_.max_iterations) break;
+    // The next iterate, damped when the full step does not pass the monotonicity test. Below
+    // sqrt(newton.tol) the iteration is in its region of convergence and the test would only
+    // see round-off: the full step is taken.
+    bool damped = false;
+    if (correction <= std::sqrt(newton_options_.tol) * (1 + y_norm)) {
+      z_ += dz_;
+      residual_at(sys, t_f, gamma, y, z_, r_);
+      linear_solve(gamma, y_norm);
+      theta = scale * dz_.lpNorm<Eigen::Infinity>() / correction;
+    } else {
+      theta = damped_step(sys, t_f, gamma, y, scale, y_norm);
+      damped = theta < 0;
+      theta = std::abs(theta);
     }
-    previous = correction;
+    ++on_matrix;
+    if (damped || theta > newton_options_.max_contraction ||
+        on_matrix > newton_options_.iterations_per_setup) {
+      setup(t_f, y_stage_, gamma, t, h);  // the Jacobian at the current iterate (y_stage_)
+      linear_solve(gamma, y_norm);        // this iteration's correction on the new matrix
+      on_matrix = 1;
+    }
   }
   throw SolverError(std::string(name()) + ": Newton did not converge at t = " +
                     format_number(t, digits) + ", |dy| = " + format_number(correction, digits) +

@@ -62,8 +62,6 @@ class NewtonStepper : public Stepper {
   std::int64_t newton_backtracks() const { return backtracks_; }
   /// Newton steps taken damped (lambda < 1) since init().
   std::int64_t newton_damped_steps() const { return damped_steps_; }
-  /// The Armijo fraction of the line search in solve_stage().
-  static constexpr Real armijo = 1e-4;
   /// The most halvings of one Newton step (lambda >= 2^-max_backtracks).
   static constexpr int max_backtracks = 8;
 
@@ -75,15 +73,19 @@ class NewtonStepper : public Stepper {
   /// - Predictor: the iteration starts from the z this stage converged to in the previous step,
   ///   times h / h_previous (z ~ gamma f is proportional to h; its error is O(h^2) where z = 0's
   ///   is O(h)); from z = 0 on the first step after init().
-  /// - The Newton matrix I - gamma J is set up at (t_f, y) and re-set up at the current iterate
-  ///   when the contraction theta = |dz_k| / |dz_{k-1}| exceeds newton.max_contraction, after
-  ///   iterations_per_setup iterations on one matrix, or after a damped step.
-  /// - Damping: a step dz that is not converged is taken in full only when it reduces the 2-norm
-  ///   of the residual r = gamma f(t_f, y + z) - z by the Armijo fraction,
-  ///   |r(z + lambda dz)| <= (1 - armijo lambda) |r(z)|; otherwise lambda halves, at most
-  ///   max_backtracks times (each trial costs one f evaluation; the last trial is taken).
-  ///   Where the full steps converge (every easy problem), the iterates, iterations and f
-  ///   evaluations are those of the undamped iteration from the same start.
+  /// - The Newton matrix I - gamma J is set up at the predicted stage (t_f, y + z_0) and re-set
+  ///   up at the current iterate (and the correction solved again) when the contraction
+  ///   theta = |dz_k| / |dz_{k-1}| exceeds newton.max_contraction, after iterations_per_setup
+  ///   solves on one matrix, or after a damped step.
+  /// - Damping (Deuflhard's natural monotonicity test, affine invariant): a step dz above
+  ///   sqrt(newton.tol) (1 + |y|) is taken in full only when the next simplified Newton
+  ///   correction shrinks, scale |M^{-1} r(z + lambda dz)|_inf <= (1 - lambda/4) scale |dz|_inf
+  ///   with r(z) = gamma f(t_f, y + z) - z and M the current matrix; otherwise lambda halves, at
+  ///   most max_backtracks times (each trial costs one f evaluation and one solve; the last
+  ///   trial is taken), and the matrix is re-set up at the damped iterate. The trial correction
+  ///   of lambda = 1 is the next iteration's, so where the full steps contract (every easy
+  ///   problem) the iterates, iterations and f evaluations are those of the undamped
+  ///   iteration from the same start.
   /// - Converged when scale |dz|_inf <= newton.tol (1 + |y + scale z|_inf), or when a correction
   ///   below the round-off floor no longer contracts.
   void solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma, ConstVectorRef y,
@@ -113,11 +115,15 @@ class NewtonStepper : public Stepper {
   void predict(int stage, Real h);
   /// Stores the converged z_ of the stage for the next step's predictor.
   void remember(int stage, Real h);
-  /// Moves z_ to z_ + lambda dz_ (the line search of solve_stage()), with r_, f_ and y_stage_
-  /// at the new iterate. @return false when no lambda reduced the residual.
-  bool line_search(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y);
+  /// Moves z_ to z_ + lambda dz_ (the damping of solve_stage()), with r_, f_, y_stage_ at the
+  /// new iterate and dz_ its correction on the same matrix. @return the contraction
+  /// |dz_new| / |dz_old|, negated when the step was damped (lambda < 1).
+  Real damped_step(const OdeSystem& sys, Real t_f, Real gamma, ConstVectorRef y, Real scale,
+                   Real y_norm);
+  /// dz = the solve of (I - gamma J) dz = r_ (linear_solve() into another vector).
+  void linear_solve_into(Real gamma, Real y_norm, Vector& dz);
 
-  Vector z_trial_, r_trial_;
+  Vector z_trial_, dz_trial_;
   Eigen::MatrixXd last_z_;    ///< n x stages(): each stage's converged z of the last step
   std::vector<Real> last_h_;  ///< the step of last_z_'s columns (0: none)
   std::int64_t backtracks_ = 0;
