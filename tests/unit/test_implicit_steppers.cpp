@@ -8,10 +8,12 @@
 #define BOOST_TEST_MODULE implicit_steppers
 #include "ordo/steppers/implicit_steppers.hpp"
 
+#include <Eigen/LU>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -451,6 +453,71 @@ BOOST_AUTO_TEST_CASE(newton_failure_is_a_solver_error) {
     const std::string what = e.what();
     BOOST_TEST_MESSAGE(what);
     BOOST_TEST(what.rfind("implicit-euler: Newton", 0) == 0u, what);
+  }
+}
+
+/// The fixed-step run of run() with the Newton counters of its stepper.
+const ordo::NewtonStepper& newton_of(const ordo::FixedStepIntegrator& integrator) {
+  return dynamic_cast<const ordo::NewtonStepper&>(integrator.stepper());
+}
+
+BOOST_AUTO_TEST_CASE(newton_damping_converges_on_the_stiff_rope_and_membrane) {
+  // rope N=40, k=1e7, c=1: the undamped iteration from z = 0 with the Jacobian at y0 diverged at
+  // t ~ 0.43 for every h >= 2e-3 tried (2e-3, 2.5e-3, 2.8e-3, 3e-3, 3.6e-3, 4e-3, 4.5e-3, 5e-3;
+  // the residual grew 100-fold within three iterations, fresh Jacobians or not). With the
+  // predictor and the natural monotonicity test these run to t = 1, and the damping is what
+  // does it (damped steps occur). The membrane N=16 failed at h = 0.05, 0.1, 0.25.
+  const ordo::Problem rope =
+      ordo::make_problem("rope", {{"N", "40"}, {"k", "1e7"}, {"c", "1"}});
+  for (const Real h : {2e-3, 3e-3, 3.6e-3}) {
+    const auto n = static_cast<std::int64_t>(std::llround(1.0 / h));
+    BOOST_TEST_CONTEXT("rope, h = " << h) {
+      std::unique_ptr<ordo::FixedStepIntegrator> integrator;
+      BOOST_CHECK_NO_THROW(integrator = std::make_unique<ordo::FixedStepIntegrator>(
+                               run("implicit-midpoint", *rope.system, 0, rope.y0, 1.0, n)));
+      if (!integrator) continue;
+      BOOST_TEST(integrator->state().allFinite());
+      BOOST_TEST(newton_of(*integrator).newton_damped_steps() > 0);
+    }
+  }
+  const ordo::Problem sheet = ordo::make_problem("membrane", {{"N", "16"}});
+  for (const std::int64_t n : {20, 10, 4}) {  // h = 0.05, 0.1, 0.25
+    BOOST_TEST_CONTEXT("membrane, n = " << n) {
+      BOOST_CHECK_NO_THROW(run("implicit-midpoint", *sheet.system, 0, sheet.y0, 1.0, n));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(predictor_and_damping_leave_easy_runs_unchanged) {
+  // On an easy problem the full Newton steps contract: no step is damped, and the result is the
+  // converged implicit solution. On the linear harmonic oscillator the midpoint rule is the
+  // Cayley map (I - hA/2)^{-1} (I + hA/2), to the Newton tolerance (1e-12 relative per step,
+  // 1000 steps: 1e-10). On kepler the predictor saves an iteration per step: 2 f evaluations
+  // per step (measured 5001 for 2500 steps; 3 per step from z = 0).
+  const ordo::Problem spring = ordo::make_problem("harmonic");
+  const std::int64_t steps = 1000;
+  const auto midpoint = run("implicit-midpoint", *spring.system, 0, spring.y0, 10.0, steps);
+  const Real h = 10.0 / steps;
+  Eigen::Matrix2d A;
+  A << 0, 1, -1, 0;
+  const Eigen::Matrix2d cayley = (Eigen::Matrix2d::Identity() - h / 2 * A)
+                                     .inverse() *
+                                 (Eigen::Matrix2d::Identity() + h / 2 * A);
+  Eigen::Vector2d y = spring.y0;
+  for (std::int64_t i = 0; i < steps; ++i) y = cayley * y;
+  BOOST_TEST((midpoint.state() - y).lpNorm<Eigen::Infinity>() < 1e-10);
+  BOOST_TEST(newton_of(midpoint).newton_damped_steps() == 0);
+
+  const ordo::Problem orbit = ordo::make_problem("kepler");
+  for (const std::string& method : implicit_methods) {
+    if (method == "implicit-euler-1") continue;  // no iteration
+    const auto k = run(method, *orbit.system, 0, orbit.y0, 2.5, 2500);
+    const ordo::NewtonStepper& newton = newton_of(k);
+    BOOST_TEST(newton.newton_damped_steps() == 0, method);
+    BOOST_TEST(newton.newton_backtracks() == 0, method);
+    const int implicit_stages = method == "trbdf2" ? 2 : 1;
+    BOOST_TEST(newton.newton_iterations() <= 2 * 2500 * implicit_stages + implicit_stages,
+               method << ": " << newton.newton_iterations() << " iterations");
   }
 }
 
