@@ -467,8 +467,7 @@ BOOST_AUTO_TEST_CASE(newton_damping_converges_on_the_stiff_rope_and_membrane) {
   // the residual grew 100-fold within three iterations, fresh Jacobians or not). With the
   // predictor and the natural monotonicity test these run to t = 1, and the damping is what
   // does it (damped steps occur). The membrane N=16 failed at h = 0.05, 0.1, 0.25.
-  const ordo::Problem rope =
-      ordo::make_problem("rope", {{"N", "40"}, {"k", "1e7"}, {"c", "1"}});
+  const ordo::Problem rope = ordo::make_problem("rope", {{"N", "40"}, {"k", "1e7"}, {"c", "1"}});
   for (const Real h : {2e-3, 3e-3, 3.6e-3}) {
     const auto n = static_cast<std::int64_t>(std::llround(1.0 / h));
     BOOST_TEST_CONTEXT("rope, h = " << h) {
@@ -500,8 +499,7 @@ BOOST_AUTO_TEST_CASE(predictor_and_damping_leave_easy_runs_unchanged) {
   const Real h = 10.0 / steps;
   Eigen::Matrix2d A;
   A << 0, 1, -1, 0;
-  const Eigen::Matrix2d cayley = (Eigen::Matrix2d::Identity() - h / 2 * A)
-                                     .inverse() *
+  const Eigen::Matrix2d cayley = (Eigen::Matrix2d::Identity() - h / 2 * A).inverse() *
                                  (Eigen::Matrix2d::Identity() + h / 2 * A);
   Eigen::Vector2d y = spring.y0;
   for (std::int64_t i = 0; i < steps; ++i) y = cayley * y;

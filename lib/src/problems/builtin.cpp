@@ -370,13 +370,13 @@ void Robertson::jacobian_pattern(SparseMatrix& J) const {
 void Robertson::jacobian(Real, ConstVectorRef y, SparseMatrix& J) const {
   detail::require_pattern(J, 3, 7, "robertson");
   Real* val = J.valuePtr();
-  val[0] = -0.04;                    // (0, 0)
-  val[1] = 0.04;                     // (1, 0)
-  val[2] = 1e4 * y[2];               // (0, 1)
+  val[0] = -0.04;                     // (0, 0)
+  val[1] = 0.04;                      // (1, 0)
+  val[2] = 1e4 * y[2];                // (0, 1)
   val[3] = -1e4 * y[2] - 6e7 * y[1];  // (1, 1)
-  val[4] = 6e7 * y[1];               // (2, 1)
-  val[5] = 1e4 * y[1];               // (0, 2)
-  val[6] = -1e4 * y[1];              // (1, 2)
+  val[4] = 6e7 * y[1];                // (2, 1)
+  val[5] = 1e4 * y[1];                // (0, 2)
+  val[6] = -1e4 * y[1];               // (1, 2)
 }
 
 Vector Robertson::initial_state() const { return Vector{{1.0, 0.0, 0.0}}; }

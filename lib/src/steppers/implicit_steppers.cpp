@@ -90,7 +90,8 @@ std::vector<std::pair<std::string, std::string>> NewtonStepper::settings() const
   s.emplace_back("newton_max_contraction", format_number(newton_options_.max_contraction, digits));
   s.emplace_back("newton",
                  "simplified Newton from the previous step's increment scaled by the step ratio, "
-                 "Jacobian at the start of each implicit stage, damped by Deuflhard's natural monotonicity test");
+                 "Jacobian at the start of each implicit stage, damped by Deuflhard's natural "
+                 "monotonicity test");
   return s;
 }
 
@@ -107,8 +108,9 @@ void NewtonStepper::linear_stats(IntegrationStats& stats) const {
   stats.factor_nonzeros = std::max(stats.factor_nonzeros, s.factor_nonzeros);
 }
 
-void NewtonStepper::setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h) {
-  if (!newton_->setup(t_jac, y_jac, gamma))
+void NewtonStepper::setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h,
+                          bool reuse_jacobian) {
+  if (!newton_->setup(t_jac, y_jac, gamma, reuse_jacobian))
     throw SolverError(std::string(name()) + ": the Newton matrix I - gamma J is singular at t = " +
                       format_number(t, digits) + " (h = " + format_number(h, digits) +
                       ", gamma = " + format_number(gamma, digits) + ")");
@@ -254,7 +256,7 @@ void LinearlyImplicitEuler::step(const OdeSystem& sys, Real t, Real h, ConstVect
 void ImplicitMidpoint::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
                             VectorRef y_next) {
   solve_stage(sys, t, h, t + h / 2, h / 2, y, 2, 0);  // Y = y + z, z = h/2 f(t + h/2, Y)
-  y_next = y + 2 * z_;                             // 2 Y - y
+  y_next = y + 2 * z_;                                // 2 Y - y
 }
 
 // Stability functions, R(z) - 1 written without the cancellation of R(z) - 1 near z = 0.

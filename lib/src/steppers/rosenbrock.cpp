@@ -69,8 +69,8 @@ bool RosenbrockTableau::validate(std::string* why) const {
     return false;
   };
   const int s = stages();
-  if (s < 1 || b_hat.size() != s || alpha.rows() != s || alpha.cols() != s ||
-      Gamma.rows() != s || Gamma.cols() != s)
+  if (s < 1 || b_hat.size() != s || alpha.rows() != s || alpha.cols() != s || Gamma.rows() != s ||
+      Gamma.cols() != s)
     return fail("alpha, Gamma, b and b_hat must have the stages' sizes");
   if (!(gamma > 0)) return fail("gamma must be positive");
   for (int i = 0; i < s; ++i) {
@@ -88,8 +88,8 @@ bool RosenbrockTableau::validate(std::string* why) const {
 
 RosenbrockCoefficients transformed(const RosenbrockTableau& t) {
   const int s = t.stages();
-  const Eigen::MatrixXd inv = t.Gamma.triangularView<Eigen::Lower>().solve(
-      Eigen::MatrixXd::Identity(s, s));
+  const Eigen::MatrixXd inv =
+      t.Gamma.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(s, s));
   RosenbrockCoefficients c;
   c.gamma = t.gamma;
   c.a = t.alpha * inv;
@@ -109,8 +109,8 @@ const RosenbrockTableau& ros34pw2_tableau() {
     r.order = 3;
     r.embedded_order = 2;
     r.gamma = 4.3586652150845900e-01;
-    r.alpha = lower(4, {8.7173304301691801e-01, 8.4457060015369423e-01, -1.1299064236484185e-01,
-                        0, 0, 1});
+    r.alpha = lower(
+        4, {8.7173304301691801e-01, 8.4457060015369423e-01, -1.1299064236484185e-01, 0, 0, 1});
     r.Gamma = lower(4, {-8.7173304301691801e-01, -9.0338057013044082e-01, 5.4180672388095326e-02,
                         2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01});
     r.Gamma.diagonal().setConstant(r.gamma);
@@ -129,16 +129,16 @@ const RosenbrockTableau& rodas4_tableau() {
     // c = diag(1/gamma) - Gamma^{-1}); stage 6 is y + sum_{j<5} a_5j U_j + U_5, and the
     // solutions are y + that + U_6 (order 4) and the stage itself (order 3).
     const int s = 6;
-    Eigen::MatrixXd a = lower(
-        s, {1.544000000000000, 0.9466785280815826, 0.2557011698983284, 3.314825187068521,
-            2.896124015972201, 0.9986419139977817, 1.221224509226641, 6.019134481288629,
-            12.53708332932087, -0.6878860361058950, 1.221224509226641, 6.019134481288629,
-            12.53708332932087, -0.6878860361058950, 1});
-    const Eigen::MatrixXd c = lower(
-        s, {-5.668800000000000, -2.430093356833875, -0.2063599157091915, -0.1073529058151375,
-            -9.594562251023355, -20.47028614809616, 7.496443313967647, -10.24680431464352,
-            -33.99990352819905, 11.70890893206160, 8.083246795921522, -7.981132988064893,
-            -31.52159432874371, 16.31930543123136, -6.058818238834054});
+    Eigen::MatrixXd a =
+        lower(s, {1.544000000000000, 0.9466785280815826, 0.2557011698983284, 3.314825187068521,
+                  2.896124015972201, 0.9986419139977817, 1.221224509226641, 6.019134481288629,
+                  12.53708332932087, -0.6878860361058950, 1.221224509226641, 6.019134481288629,
+                  12.53708332932087, -0.6878860361058950, 1});
+    const Eigen::MatrixXd c =
+        lower(s, {-5.668800000000000, -2.430093356833875, -0.2063599157091915, -0.1073529058151375,
+                  -9.594562251023355, -20.47028614809616, 7.496443313967647, -10.24680431464352,
+                  -33.99990352819905, 11.70890893206160, 8.083246795921522, -7.981132988064893,
+                  -31.52159432874371, 16.31930543123136, -6.058818238834054});
     RosenbrockTableau r;
     r.name = "rodas4";
     r.order = 4;
@@ -184,6 +184,8 @@ void Rosenbrock::init(const OdeSystem& sys) {
   U_.setZero(sys.size(), tableau_.stages());
   f0_.setZero(sys.size());
   f_t_.setZero(sys.size());
+  jacobian_y_.setZero(sys.size());
+  jacobian_valid_ = false;
 }
 
 std::vector<std::pair<std::string, std::string>> Rosenbrock::settings() const {
@@ -202,7 +204,15 @@ void Rosenbrock::stages_from(const OdeSystem& sys, Real t, Real h, ConstVectorRe
   sys.rhs(t + delta, y, f_t_);
   ++rhs_evals_;
   f_t_ = (f_t_ - f0_) / delta;
-  setup(t, y, gamma_h, t, h);
+  // A step retried from the same (t, y) after a rejection keeps its Jacobian: only the matrix
+  // I - h gamma J changes with h.
+  const bool same_point = jacobian_valid_ && t == jacobian_t_ && y == jacobian_y_;
+  setup(t, y, gamma_h, t, h, same_point);
+  if (!same_point) {
+    jacobian_t_ = t;
+    jacobian_y_ = y;
+    jacobian_valid_ = true;
+  }
   const Real y_norm = y.lpNorm<Eigen::Infinity>();
   for (int i = 0; i < s; ++i) {
     if (i == 0) {

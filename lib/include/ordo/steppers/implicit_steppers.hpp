@@ -90,8 +90,10 @@ class NewtonStepper : public Stepper {
   ///   below the round-off floor no longer contracts.
   void solve_stage(const OdeSystem& sys, Real t, Real h, Real t_f, Real gamma, ConstVectorRef y,
                    Real scale, int stage);
-  /// Sets up I - gamma J with J at (t_jac, y_jac); SolverError naming (t, h) when it is singular.
-  void setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h);
+  /// Sets up I - gamma J with J at (t_jac, y_jac) (reuse_jacobian: the J of the last setup);
+  /// SolverError naming (t, h) when it is singular.
+  void setup(Real t_jac, ConstVectorRef y_jac, Real gamma, Real t, Real h,
+             bool reuse_jacobian = false);
   /// The linear solve of one Newton step: (I - gamma J) dz_ = r_, J of the last setup.
   void linear_solve(Real gamma, Real y_norm);
 

@@ -80,7 +80,9 @@ std::complex<Real> rosenbrock_stability_increment(const RosenbrockTableau& table
 /// Contract (in addition to NewtonStepper's):
 /// - One NewtonSystem setup per step, at (t_n, y_n) with gamma_NS = h gamma (one Jacobian
 ///   evaluation and one factorisation), then one linear solve per stage; no Newton iteration, so
-///   step() never fails to converge (a singular matrix throws SolverError).
+///   step() never fails to converge (a singular matrix throws SolverError). A step from the
+///   same (t_n, y_n) as the last (a retry after a rejected step) reuses the Jacobian and only
+///   refactors.
 /// - f_t by the forward difference (f(t + delta, y) - f(t, y)) / delta,
 ///   delta = sqrt(eps) max(|t|, h): one more f evaluation per step. On an autonomous system the
 ///   difference is exactly zero (f(t + delta, y) and f(t, y) are the same numbers).
@@ -124,6 +126,9 @@ class Rosenbrock final : public NewtonStepper {
   std::string name_;
   Eigen::MatrixXd U_;  ///< n x s
   Vector f0_, f_t_;
+  Vector jacobian_y_;  ///< the y of the last Jacobian
+  Real jacobian_t_ = 0;
+  bool jacobian_valid_ = false;
 };
 
 }  // namespace ordo
