@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <string_view>
 
 #include "ordo/core/ode_system.hpp"
@@ -42,6 +43,35 @@ class ForcedDecay final : public OdeSystem {
   static Real exact(Real t, Real y0) {
     return (y0 + 0.5) * std::exp(-t) + (std::sin(t) - std::cos(t)) / 2;
   }
+};
+
+/// y' = [[a, -b], [b, a]] y: the real form of y' = lambda y, lambda = a + i b; J constant (a
+/// dense 2 x 2 pattern). One step of a method multiplies y = (1, 0) by R(h lambda).
+class ComplexDecay final : public OdeSystem {
+ public:
+  explicit ComplexDecay(std::complex<Real> lambda) : l_(lambda) {}
+  Index size() const override { return 2; }
+  std::string_view name() const override { return "complex-decay"; }
+  void rhs(Real, ConstVectorRef y, VectorRef ydot) const override {
+    ydot[0] = l_.real() * y[0] - l_.imag() * y[1];
+    ydot[1] = l_.imag() * y[0] + l_.real() * y[1];
+  }
+  bool has_jacobian() const override { return true; }
+  void jacobian_pattern(SparseMatrix& J) const override {
+    J.resize(2, 2);
+    for (Index j = 0; j < 2; ++j)
+      for (Index i = 0; i < 2; ++i) J.insert(i, j) = 1;
+    J.makeCompressed();
+  }
+  void jacobian(Real, ConstVectorRef, SparseMatrix& J) const override {
+    J.coeffRef(0, 0) = l_.real();
+    J.coeffRef(0, 1) = -l_.imag();
+    J.coeffRef(1, 0) = l_.imag();
+    J.coeffRef(1, 1) = l_.real();
+  }
+
+ private:
+  std::complex<Real> l_;
 };
 
 }  // namespace ordo::test

@@ -22,6 +22,7 @@
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/studies/stability.hpp"
+#include "test_systems.hpp"
 
 #ifdef ORDO_TEST_COUNT_MALLOC
 #include "malloc_counter.hpp"
@@ -52,28 +53,7 @@ void dense_pattern(ordo::SparseMatrix& J, ordo::Index n) {
   J.makeCompressed();
 }
 
-/// y' = [[a, -b], [b, a]] y: the real form of y' = lambda y, lambda = a + i b; J constant.
-class ComplexDecay final : public ordo::OdeSystem {
- public:
-  explicit ComplexDecay(std::complex<Real> lambda) : l_(lambda) {}
-  ordo::Index size() const override { return 2; }
-  std::string_view name() const override { return "complex-decay"; }
-  void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
-    ydot[0] = l_.real() * y[0] - l_.imag() * y[1];
-    ydot[1] = l_.imag() * y[0] + l_.real() * y[1];
-  }
-  bool has_jacobian() const override { return true; }
-  void jacobian_pattern(ordo::SparseMatrix& J) const override { dense_pattern(J, 2); }
-  void jacobian(Real, ordo::ConstVectorRef, ordo::SparseMatrix& J) const override {
-    J.coeffRef(0, 0) = l_.real();
-    J.coeffRef(0, 1) = -l_.imag();
-    J.coeffRef(1, 0) = l_.imag();
-    J.coeffRef(1, 1) = l_.real();
-  }
-
- private:
-  std::complex<Real> l_;
-};
+using ordo::test::ComplexDecay;
 
 /// y' = -y + sin t, non-autonomous: y(t) = (y0 + 1/2) e^{-t} + (sin t - cos t) / 2. A method
 /// that evaluated f at the wrong time would lose its order.

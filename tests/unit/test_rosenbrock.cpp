@@ -15,6 +15,7 @@
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/builtin.hpp"
 #include "ordo/problems/problem.hpp"
+#include "test_systems.hpp"
 
 using ordo::Real;
 using ordo::Vector;
@@ -36,33 +37,7 @@ Real global_error(const std::string& method, const ordo::Problem& p, std::int64_
   return ordo::measure_error(p, integrator.state(), exact);
 }
 
-/// y' = [[a, -b], [b, a]] y, the real form of y' = lambda y; J constant and dense.
-class ComplexDecay final : public ordo::OdeSystem {
- public:
-  explicit ComplexDecay(std::complex<Real> lambda) : l_(lambda) {}
-  ordo::Index size() const override { return 2; }
-  std::string_view name() const override { return "complex-decay"; }
-  void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
-    ydot[0] = l_.real() * y[0] - l_.imag() * y[1];
-    ydot[1] = l_.imag() * y[0] + l_.real() * y[1];
-  }
-  bool has_jacobian() const override { return true; }
-  void jacobian_pattern(ordo::SparseMatrix& J) const override {
-    J.resize(2, 2);
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) J.insert(i, j) = 1;
-    J.makeCompressed();
-  }
-  void jacobian(Real, ordo::ConstVectorRef, ordo::SparseMatrix& J) const override {
-    J.coeffRef(0, 0) = l_.real();
-    J.coeffRef(1, 0) = l_.imag();
-    J.coeffRef(0, 1) = -l_.imag();
-    J.coeffRef(1, 1) = l_.real();
-  }
-
- private:
-  std::complex<Real> l_;
-};
+using ordo::test::ComplexDecay;
 
 }  // namespace
 
