@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/integrate/integrator.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/builtin.hpp"
 #include "ordo/problems/problem.hpp"
@@ -134,6 +135,77 @@ BOOST_AUTO_TEST_CASE(linear_solvers_agree) {
       ordo::IntegratorOptions o;
       o.linsol = ordo::parse_linear_solver(linsol);
       BOOST_TEST(global_error(method, damped, 100, o) == dense, tt::tolerance(1e-9));
+    }
+  }
+}
+
+/// The final state and counters of an adaptive run of method on p at rtol (atol: the problem's
+/// recommendation, else atol = rtol).
+struct AdaptiveRun {
+  Vector y;
+  ordo::IntegrationStats stats;
+};
+AdaptiveRun adaptive(const std::string& method, const ordo::Problem& p, Real rtol) {
+  ordo::IntegratorOptions o;
+  o.rtol = rtol;
+  o.atol = rtol;
+  if (p.default_atol.size() > 0) o.atol_components = p.default_atol;
+  auto integrator = ordo::make_integrator(method, o);
+  integrator->init(*p.system, p.t0, p.y0);
+  integrator->advance_to(p.t_end);
+  return {integrator->state(), integrator->stats()};
+}
+
+BOOST_AUTO_TEST_CASE(adaptive_error_is_proportional_to_tolerance) {
+  // With rtol = atol = tol the global error of a controlled run is about C tol: measured
+  // C = 0.13-0.35 (rodas4) and 2-4.7 (ros34pw2) over tol = 1e-4 .. 1e-9 on kepler and damped,
+  // slopes d log(error) / d log(tol) 0.94-1.0. Checked: error <= 10 tol at 1e-6 and 1e-9, and
+  // the slope between them within [0.85, 1.15].
+  for (const char* method : {"rodas4", "ros34pw2"}) {
+    for (const char* name : {"kepler", "damped"}) {
+      const ordo::Problem p = ordo::make_problem(name);
+      Vector exact(p.y0.size());
+      p.exact->exact(p.t_end, exact);
+      const Real e6 = ordo::measure_error(p, adaptive(method, p, 1e-6).y, exact);
+      const Real e9 = ordo::measure_error(p, adaptive(method, p, 1e-9).y, exact);
+      BOOST_TEST_CONTEXT(method << " on " << name << ": errors " << e6 << ", " << e9) {
+        BOOST_TEST(e6 <= 10 * 1e-6);
+        BOOST_TEST(e9 <= 10 * 1e-9);
+        const Real slope = std::log(e6 / e9) / std::log(1e3);
+        BOOST_TEST((slope >= 0.85 && slope <= 1.15), "slope " << slope);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(robertson_to_1e5_at_every_tolerance) {
+  // Reference: cvode-bdf at rtol 1e-12, atol 1e-22 (an independent method; at t = 1e11 the same
+  // settings agree with the reference of the Test Set for IVP Solvers, y1 = 2.083340149701255e-8,
+  // y2 = 8.333360770334713e-14, to 7e-11 relative). Measured relative errors per component:
+  // rodas4 1e-7, 1.4e-9, 9e-11, 3.6e-11 at rtol 1e-4, 1e-6, 1e-8, 1e-10 (the last is the
+  // reference's own accuracy), ros34pw2 4.2e-5, 6.1e-7, 1.2e-8, 2.8e-9. Checked: relative error
+  // <= 10 rtol (rodas4), 50 rtol (ros34pw2), plus 1e-9 for the reference. The mass y1 + y2 + y3
+  // is a linear invariant (e^T f = 0, so e^T J = 0 and e^T f_t = 0): every stage keeps it, to
+  // round-off (measured drift <= 1.3e-14).
+  const ordo::Problem p = ordo::make_problem("robertson");
+  ordo::IntegratorOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-22;
+  auto cvode = ordo::make_integrator("cvode-bdf", o);
+  cvode->init(*p.system, p.t0, p.y0);
+  cvode->advance_to(p.t_end);
+  const Vector ref = cvode->state();
+  for (const auto& [method, factor] :
+       {std::pair<std::string, Real>{"rodas4", 10}, {"ros34pw2", 50}}) {
+    for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+      const AdaptiveRun run = adaptive(method, p, rtol);
+      const Real relative = (run.y - ref).cwiseQuotient(ref).lpNorm<Eigen::Infinity>();
+      BOOST_TEST(relative <= factor * rtol + 1e-9, method << " at rtol " << rtol
+                                                          << ": relative error " << relative << ", "
+                                                          << run.stats.steps << " steps");
+      BOOST_TEST(std::abs(ordo::Robertson::total_mass(run.y) - 1) < 1e-13);
+      // A rejected step is retried from the same (t, y) with the same Jacobian.
+      BOOST_TEST(run.stats.jac_evals == run.stats.steps, method << " at rtol " << rtol);
     }
   }
 }

@@ -105,8 +105,9 @@ class Rosenbrock final : public NewtonStepper {
   /// One step from y with f0 = f(t, y) given; error = y_{n+1} - y_hat_{n+1} (order
   /// embedded_order + 1 locally).
   void step_with_error(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, ConstVectorRef f0,
-                       VectorRef y_next, VectorRef f_next, VectorRef error);
-  int error_order() const { return tableau_.embedded_order; }
+                       VectorRef y_next, VectorRef f_next, VectorRef error) override;
+  /// The embedded order: the estimate is O(h^{embedded_order + 1}) per step.
+  int error_order() const override { return tableau_.embedded_order; }
   StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
   std::complex<Real> stability_increment(std::complex<Real> z) const override {
     return rosenbrock_stability_increment(tableau_, z);
