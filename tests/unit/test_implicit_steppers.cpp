@@ -532,9 +532,11 @@ BOOST_AUTO_TEST_CASE(bad_options_and_systems_are_input_errors) {
 BOOST_AUTO_TEST_CASE(step_does_not_allocate_after_the_first) {
   // The first step makes KLU's first factorisation (its symbolic analysis and numeric memory);
   // after that steps allocate nothing, with every linear solver (on the cloth, as
-  // tests/unit/test_no_allocation.cpp checks the explicit methods).
+  // tests/unit/test_no_allocation.cpp checks the explicit methods); the Rosenbrock methods too.
   const ordo::Problem p = ordo::make_problem("cloth", {{"N", "6"}, {"drag", "0.1"}});
-  for (const auto& method : implicit_methods) {
+  std::vector<std::string> methods = implicit_methods;
+  methods.insert(methods.end(), rosenbrock_methods.begin(), rosenbrock_methods.end());
+  for (const auto& method : methods) {
     for (const auto& linsol : linsols) {
       auto stepper = ordo::make_stepper(method, with_linsol(linsol));
       stepper->init(*p.system);
