@@ -123,20 +123,73 @@ BOOST_AUTO_TEST_CASE(non_autonomous_term_keeps_the_order) {
 
 BOOST_AUTO_TEST_CASE(linear_solvers_agree) {
   // dense, klu and (on a second-order system) the reduced solvers solve the same matrix
-  // I - h gamma J: the results agree to the round-off of the solves (1e-12 relative).
+  // I - h gamma J: the states agree to the round-off of the direct solves (1e-13 over 100 steps
+  // of a state of size 1) and to reduced-cg's tolerance, 0.1 newton.tol (1 + |y|) per solve
+  // (1e-10 after 100 steps of 6 solves).
   const ordo::Problem damped = ordo::make_problem("damped");
+  const auto final_state = [&](const std::string& method, const char* linsol) {
+    ordo::IntegratorOptions o;
+    o.linsol = ordo::parse_linear_solver(linsol);
+    ordo::FixedStepIntegrator integrator(ordo::make_stepper(method, o), damped.t_end / 100);
+    integrator.init(*damped.system, damped.t0, damped.y0);
+    integrator.advance_to(damped.t_end);
+    return Vector(integrator.state());
+  };
   for (const std::string& method : methods) {
-    const Real dense = global_error(method, damped, 100, [] {
-      ordo::IntegratorOptions o;
-      o.linsol = ordo::LinearSolver::dense;
-      return o;
-    }());
-    for (const char* linsol : {"klu", "reduced-klu"}) {
-      ordo::IntegratorOptions o;
-      o.linsol = ordo::parse_linear_solver(linsol);
-      BOOST_TEST(global_error(method, damped, 100, o) == dense, tt::tolerance(1e-9));
+    const Vector dense = final_state(method, "dense");
+    for (const char* linsol : {"klu", "reduced-klu", "reduced-cg"}) {
+      const Real tol = std::string(linsol) == "reduced-cg" ? 1e-10 : 1e-13;
+      BOOST_TEST((final_state(method, linsol) - dense).lpNorm<Eigen::Infinity>() < tol,
+                 method << " with " << linsol);
     }
   }
+}
+
+/// A system whose Jacobian is wrong by a factor: f of the inner system, J = scale df/dy.
+class ScaledJacobian final : public ordo::OdeSystem {
+ public:
+  ScaledJacobian(const ordo::OdeSystem& inner, Real scale) : inner_(inner), scale_(scale) {}
+  ordo::Index size() const override { return inner_.size(); }
+  std::string_view name() const override { return "scaled-jacobian"; }
+  void rhs(Real t, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
+    inner_.rhs(t, y, ydot);
+  }
+  bool has_jacobian() const override { return true; }
+  void jacobian_pattern(ordo::SparseMatrix& J) const override { inner_.jacobian_pattern(J); }
+  void jacobian(Real t, ordo::ConstVectorRef y, ordo::SparseMatrix& J) const override {
+    inner_.jacobian(t, y, J);
+    J *= scale_;
+  }
+
+ private:
+  const ordo::OdeSystem& inner_;
+  Real scale_;
+};
+
+BOOST_AUTO_TEST_CASE(ros34pw2_is_a_w_method_and_rodas4_is_not) {
+  // A W-method keeps its order with any matrix W in place of J (Rang and Angermann 2005): with
+  // J/2 on kepler ros34pw2's observed order stays within 0.15 of 3 (measured 2.99). rodas4,
+  // built on the exact Jacobian, is first order with W != J: the second-order W condition
+  // sum_i b_i alpha_i = 1/2 does not hold for it (0.468; only sum b (alpha + Gamma) does), so
+  // its observed order is 1.03; checked below 1.5.
+  const ordo::Problem p = ordo::make_problem("kepler");
+  const ScaledJacobian wrong(*p.system, 0.5);
+  Vector exact(p.y0.size());
+  p.exact->exact(p.t_end, exact);
+  const auto error = [&](const std::string& method, std::int64_t n) {
+    ordo::FixedStepIntegrator integrator(ordo::make_stepper(method),
+                                         (p.t_end - p.t0) / static_cast<Real>(n));
+    integrator.init(wrong, p.t0, p.y0);
+    integrator.advance_to(p.t_end);
+    return (integrator.state() - exact).lpNorm<Eigen::Infinity>();
+  };
+  const auto order = [&](const std::string& method) {
+    return std::log(error(method, 400) / error(method, 800)) / std::log(2.0);
+  };
+  const Real w = order("ros34pw2-fixed"), r = order("rodas4-fixed");
+  BOOST_TEST_MESSAGE("with J/2: ros34pw2 order " << w << ", rodas4 order " << r);
+  BOOST_TEST(std::abs(w - 3) < 0.15, "ros34pw2 with J/2: observed order " << w);
+  BOOST_TEST(r < 1.5, "rodas4 with J/2: observed order " << r);
 }
 
 /// The final state and counters of an adaptive run of method on p at rtol (atol: the problem's
