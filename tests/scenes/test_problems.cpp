@@ -73,8 +73,8 @@ BOOST_AUTO_TEST_SUITE(problems)
 
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
   const std::vector<std::string> expected{"harmonic", "damped",      "projectile", "bouncing-ball",
-                                          "kepler",   "stiff-decay", "rope",       "cloth",
-                                          "membrane", "softbody"};
+                                          "kepler",   "stiff-decay", "robertson",  "rope",
+                                          "cloth",    "membrane",    "softbody"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 
@@ -321,6 +321,32 @@ BOOST_AUTO_TEST_CASE(analytic_jacobians_match_central_differences) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(robertson_is_the_textbook_system) {
+  // problems.md: y(0) = (1, 0, 0), t in [0, 1e5], no exact solution, the mass y1 + y2 + y3
+  // declared as an invariant; f sums to zero (the mass is conserved) and the analytic Jacobian
+  // matches central differences at states of the trajectory (f is quadratic: the differences are
+  // exact up to round-off, 1e-9 relative to max |J|).
+  const auto p = ordo::make_problem("robertson");
+  BOOST_TEST(p.y0 == (Vector{{1.0, 0.0, 0.0}}));
+  BOOST_TEST(p.t0 == 0.0);
+  BOOST_TEST(p.t_end == 1e5);
+  BOOST_TEST(ordo::make_problem("robertson", {{"t_end", "40"}}).t_end == 40.0);
+  BOOST_TEST((p.exact == nullptr));
+  BOOST_TEST(!p.system->is_second_order());
+  BOOST_REQUIRE(p.invariants.size() == 1u);
+  BOOST_TEST(p.invariants[0].name == "mass");
+  for (const Vector& y : {Vector{{0.9, 3e-5, 0.1 - 3e-5}}, Vector{{0.018, 7.3e-8, 0.982}}}) {
+    Vector f(3), mass(1);
+    p.system->rhs(0, y, f);
+    BOOST_TEST(std::abs(f.sum()) <= 8 * eps * f.cwiseAbs().maxCoeff());
+    p.invariants[0].value(0, y, mass);
+    BOOST_TEST(mass[0] == y.sum());
+    const auto J = ordo::test::analytic_jacobian(*p.system, 0, y);
+    const auto fd = ordo::test::fd_jacobian(*p.system, 0, y, 1e-6);
+    BOOST_TEST(ordo::test::relative_max_difference(J, fd) <= 1e-9);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(jacobian_refill_rejects_a_foreign_pattern) {
   const auto p = ordo::make_problem("kepler");
   ordo::SparseMatrix J(4, 4);
@@ -370,7 +396,7 @@ BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
   BOOST_TEST(msg ==
              "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, "
              "bouncing-ball, kepler, "
-             "stiff-decay, rope, cloth, membrane, softbody)");
+             "stiff-decay, robertson, rope, cloth, membrane, softbody)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_parameter_names_the_flag_and_the_known_ones) {
