@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/steppers/stepper.hpp"
 
 namespace ordo::test {
 
@@ -73,5 +74,16 @@ class ComplexDecay final : public OdeSystem {
  private:
   std::complex<Real> l_;
 };
+
+/// One step of stepper on y' = lambda y, z = h lambda, from y0 = 1 (ComplexDecay): y1 as a
+/// complex number, R(z) for a method with a Dahlquist-model stability function.
+inline std::complex<Real> one_step_factor(Stepper& stepper, std::complex<Real> z, Real h) {
+  const ComplexDecay sys(z / h);
+  stepper.init(sys);
+  Vector y(2), y1(2);
+  y << 1, 0;
+  stepper.step(sys, 0, h, y, y1);
+  return {y1[0], y1[1]};
+}
 
 }  // namespace ordo::test

@@ -124,13 +124,7 @@ Real global_error(const std::string& method, const ordo::Problem& p, std::int64_
 
 /// One step's amplification on y' = lambda y, z = h lambda, with y0 = 1: y1 as a complex number.
 std::complex<Real> one_step_factor(const std::string& method, std::complex<Real> z, Real h) {
-  const ComplexDecay sys(z / h);
-  auto stepper = ordo::make_stepper(method);
-  stepper->init(sys);
-  Vector y(2), y1(2);
-  y << 1, 0;
-  stepper->step(sys, 0, h, y, y1);
-  return {y1[0], y1[1]};
+  return ordo::test::one_step_factor(*ordo::make_stepper(method), z, h);
 }
 
 }  // namespace

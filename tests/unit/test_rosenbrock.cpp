@@ -38,8 +38,6 @@ Real global_error(const std::string& method, const ordo::Problem& p, std::int64_
   return ordo::measure_error(p, integrator.state(), exact);
 }
 
-using ordo::test::ComplexDecay;
-
 }  // namespace
 
 BOOST_AUTO_TEST_SUITE(rosenbrock)
@@ -78,16 +76,10 @@ BOOST_AUTO_TEST_CASE(one_step_on_linear_decay_multiplies_by_r_of_z) {
   for (const std::string& method : methods) {
     for (const std::complex<Real> z : {std::complex<Real>(-0.5, 0), std::complex<Real>(-3, 2),
                                        std::complex<Real>(0, 5), std::complex<Real>(-1e3, 1)}) {
-      const Real h = 0.1;
-      const ComplexDecay sys(z / h);
       auto stepper = ordo::make_stepper(method);
-      stepper->init(sys);
-      Vector y(2), y1(2);
-      y << 1, 0;
-      stepper->step(sys, 0, h, y, y1);
+      const std::complex<Real> y1 = ordo::test::one_step_factor(*stepper, z, 0.1);
       const std::complex<Real> r = stepper->stability_function(z);
-      BOOST_TEST(std::abs(std::complex<Real>(y1[0], y1[1]) - r) < 1e-13 * (1 + std::abs(r)),
-                 method << " at z = " << z);
+      BOOST_TEST(std::abs(y1 - r) < 1e-13 * (1 + std::abs(r)), method << " at z = " << z);
       BOOST_TEST(std::abs(r) <= 1 + 1e-14, method << " A-stable at z = " << z);
     }
     BOOST_TEST(std::abs(ordo::make_stepper(method)->stability_function(-1e12)) < 1e-6);
