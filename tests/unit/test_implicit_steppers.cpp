@@ -8,10 +8,12 @@
 #define BOOST_TEST_MODULE implicit_steppers
 #include "ordo/steppers/implicit_steppers.hpp"
 
+#include <Eigen/LU>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/studies/stability.hpp"
+#include "test_systems.hpp"
 
 #ifdef ORDO_TEST_COUNT_MALLOC
 #include "malloc_counter.hpp"
@@ -35,6 +38,9 @@ constexpr Real eps = std::numeric_limits<Real>::epsilon();
 const std::vector<std::string> implicit_methods = {"implicit-euler", "implicit-euler-1",
                                                    "implicit-midpoint", "trbdf2"};
 const int orders[] = {1, 1, 2, 2};
+/// The Rosenbrock methods are implicit too (one matrix per step, no Newton iteration): their
+/// own tests are in test_rosenbrock.cpp.
+const std::vector<std::string> rosenbrock_methods = {"ros34pw2-fixed", "rodas4-fixed"};
 const std::vector<std::string> linsols = {"klu", "reduced-klu", "reduced-cg"};
 
 /// Fills J with a dense n x n pattern (the test systems are tiny).
@@ -47,28 +53,7 @@ void dense_pattern(ordo::SparseMatrix& J, ordo::Index n) {
   J.makeCompressed();
 }
 
-/// y' = [[a, -b], [b, a]] y: the real form of y' = lambda y, lambda = a + i b; J constant.
-class ComplexDecay final : public ordo::OdeSystem {
- public:
-  explicit ComplexDecay(std::complex<Real> lambda) : l_(lambda) {}
-  ordo::Index size() const override { return 2; }
-  std::string_view name() const override { return "complex-decay"; }
-  void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
-    ydot[0] = l_.real() * y[0] - l_.imag() * y[1];
-    ydot[1] = l_.imag() * y[0] + l_.real() * y[1];
-  }
-  bool has_jacobian() const override { return true; }
-  void jacobian_pattern(ordo::SparseMatrix& J) const override { dense_pattern(J, 2); }
-  void jacobian(Real, ordo::ConstVectorRef, ordo::SparseMatrix& J) const override {
-    J.coeffRef(0, 0) = l_.real();
-    J.coeffRef(0, 1) = -l_.imag();
-    J.coeffRef(1, 0) = l_.imag();
-    J.coeffRef(1, 1) = l_.real();
-  }
-
- private:
-  std::complex<Real> l_;
-};
+using ordo::test::ComplexDecay;
 
 /// y' = -y + sin t, non-autonomous: y(t) = (y0 + 1/2) e^{-t} + (sin t - cos t) / 2. A method
 /// that evaluated f at the wrong time would lose its order.
@@ -139,13 +124,7 @@ Real global_error(const std::string& method, const ordo::Problem& p, std::int64_
 
 /// One step's amplification on y' = lambda y, z = h lambda, with y0 = 1: y1 as a complex number.
 std::complex<Real> one_step_factor(const std::string& method, std::complex<Real> z, Real h) {
-  const ComplexDecay sys(z / h);
-  auto stepper = ordo::make_stepper(method);
-  stepper->init(sys);
-  Vector y(2), y1(2);
-  y << 1, 0;
-  stepper->step(sys, 0, h, y, y1);
-  return {y1[0], y1[1]};
+  return ordo::test::one_step_factor(*ordo::make_stepper(method), z, h);
 }
 
 }  // namespace
@@ -153,7 +132,9 @@ std::complex<Real> one_step_factor(const std::string& method, std::complex<Real>
 BOOST_AUTO_TEST_SUITE(implicit_steppers)
 
 BOOST_AUTO_TEST_CASE(registry_knows_the_implicit_methods) {
-  BOOST_TEST(ordo::implicit_stepper_names() == implicit_methods, tt::per_element());
+  std::vector<std::string> all = implicit_methods;
+  all.insert(all.end(), rosenbrock_methods.begin(), rosenbrock_methods.end());
+  BOOST_TEST(ordo::implicit_stepper_names() == all, tt::per_element());
   const int stages[] = {1, 1, 1, 3};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {
     const auto stepper = ordo::make_stepper(implicit_methods[i]);
@@ -449,6 +430,69 @@ BOOST_AUTO_TEST_CASE(newton_failure_is_a_solver_error) {
   }
 }
 
+/// The fixed-step run of run() with the Newton counters of its stepper.
+const ordo::NewtonStepper& newton_of(const ordo::FixedStepIntegrator& integrator) {
+  return dynamic_cast<const ordo::NewtonStepper&>(integrator.stepper());
+}
+
+BOOST_AUTO_TEST_CASE(newton_damping_converges_on_the_stiff_rope_and_membrane) {
+  // rope N=40, k=1e7, c=1: the undamped iteration from z = 0 with the Jacobian at y0 diverged at
+  // t ~ 0.43 for every h >= 2e-3 tried (2e-3, 2.5e-3, 2.8e-3, 3e-3, 3.6e-3, 4e-3, 4.5e-3, 5e-3;
+  // the residual grew 100-fold within three iterations, fresh Jacobians or not). With the
+  // predictor and the natural monotonicity test these run to t = 1, and the damping is what
+  // does it (damped steps occur). The membrane N=16 failed at h = 0.05, 0.1, 0.25.
+  const ordo::Problem rope = ordo::make_problem("rope", {{"N", "40"}, {"k", "1e7"}, {"c", "1"}});
+  for (const Real h : {2e-3, 3e-3, 3.6e-3}) {
+    const auto n = static_cast<std::int64_t>(std::llround(1.0 / h));
+    BOOST_TEST_CONTEXT("rope, h = " << h) {
+      std::unique_ptr<ordo::FixedStepIntegrator> integrator;
+      BOOST_CHECK_NO_THROW(integrator = std::make_unique<ordo::FixedStepIntegrator>(
+                               run("implicit-midpoint", *rope.system, 0, rope.y0, 1.0, n)));
+      if (!integrator) continue;
+      BOOST_TEST(integrator->state().allFinite());
+      BOOST_TEST(newton_of(*integrator).newton_damped_steps() > 0);
+    }
+  }
+  const ordo::Problem sheet = ordo::make_problem("membrane", {{"N", "16"}});
+  for (const std::int64_t n : {20, 10, 4}) {  // h = 0.05, 0.1, 0.25
+    BOOST_TEST_CONTEXT("membrane, n = " << n) {
+      BOOST_CHECK_NO_THROW(run("implicit-midpoint", *sheet.system, 0, sheet.y0, 1.0, n));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(predictor_and_damping_leave_easy_runs_unchanged) {
+  // On an easy problem the full Newton steps contract: no step is damped, and the result is the
+  // converged implicit solution. On the linear harmonic oscillator the midpoint rule is the
+  // Cayley map (I - hA/2)^{-1} (I + hA/2), to the Newton tolerance (1e-12 relative per step,
+  // 1000 steps: 1e-10). On kepler the predictor saves an iteration per step: 2 f evaluations
+  // per step (measured 5001 for 2500 steps; 3 per step from z = 0).
+  const ordo::Problem spring = ordo::make_problem("harmonic");
+  const std::int64_t steps = 1000;
+  const auto midpoint = run("implicit-midpoint", *spring.system, 0, spring.y0, 10.0, steps);
+  const Real h = 10.0 / steps;
+  Eigen::Matrix2d A;
+  A << 0, 1, -1, 0;
+  const Eigen::Matrix2d cayley = (Eigen::Matrix2d::Identity() - h / 2 * A).inverse() *
+                                 (Eigen::Matrix2d::Identity() + h / 2 * A);
+  Eigen::Vector2d y = spring.y0;
+  for (std::int64_t i = 0; i < steps; ++i) y = cayley * y;
+  BOOST_TEST((midpoint.state() - y).lpNorm<Eigen::Infinity>() < 1e-10);
+  BOOST_TEST(newton_of(midpoint).newton_damped_steps() == 0);
+
+  const ordo::Problem orbit = ordo::make_problem("kepler");
+  for (const std::string& method : implicit_methods) {
+    if (method == "implicit-euler-1") continue;  // no iteration
+    const auto k = run(method, *orbit.system, 0, orbit.y0, 2.5, 2500);
+    const ordo::NewtonStepper& newton = newton_of(k);
+    BOOST_TEST(newton.newton_damped_steps() == 0, method);
+    BOOST_TEST(newton.newton_backtracks() == 0, method);
+    const int implicit_stages = method == "trbdf2" ? 2 : 1;
+    BOOST_TEST(newton.newton_iterations() <= 2 * 2500 * implicit_stages + implicit_stages,
+               method << ": " << newton.newton_iterations() << " iterations");
+  }
+}
+
 BOOST_AUTO_TEST_CASE(bad_options_and_systems_are_input_errors) {
   BOOST_CHECK_THROW(ordo::ImplicitEuler(with_linsol("gmres")), ordo::InputError);
   BOOST_CHECK_THROW(ordo::parse_klu_ordering("metis"), ordo::OptionError);
@@ -482,9 +526,11 @@ BOOST_AUTO_TEST_CASE(bad_options_and_systems_are_input_errors) {
 BOOST_AUTO_TEST_CASE(step_does_not_allocate_after_the_first) {
   // The first step makes KLU's first factorisation (its symbolic analysis and numeric memory);
   // after that steps allocate nothing, with every linear solver (on the cloth, as
-  // tests/unit/test_no_allocation.cpp checks the explicit methods).
+  // tests/unit/test_no_allocation.cpp checks the explicit methods); the Rosenbrock methods too.
   const ordo::Problem p = ordo::make_problem("cloth", {{"N", "6"}, {"drag", "0.1"}});
-  for (const auto& method : implicit_methods) {
+  std::vector<std::string> methods = implicit_methods;
+  methods.insert(methods.end(), rosenbrock_methods.begin(), rosenbrock_methods.end());
+  for (const auto& method : methods) {
     for (const auto& linsol : linsols) {
       auto stepper = ordo::make_stepper(method, with_linsol(linsol));
       stepper->init(*p.system);

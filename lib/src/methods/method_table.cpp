@@ -21,6 +21,7 @@
 #include "ordo/steppers/implicit_steppers.hpp"
 #include "ordo/steppers/rk4.hpp"
 #include "ordo/steppers/rkn.hpp"
+#include "ordo/steppers/rosenbrock.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -77,6 +78,11 @@ std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
 template <const SplittingCoefficients& (*C)()>
 std::unique_ptr<Stepper> composition(const IntegratorOptions&) {
   return std::make_unique<CompositionStepper>(C());
+}
+/// The generic Rosenbrock stepper on a table, reporting the entry's name.
+template <const RosenbrockTableau& (*T)(), FixedString name>
+std::unique_ptr<Stepper> rosenbrock(const IntegratorOptions& options) {
+  return std::make_unique<Rosenbrock>(T(), name.c_str(), options);
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
@@ -160,6 +166,18 @@ const std::vector<MethodEntry>& method_entries() {
       {.name = "rkn4",
        .description = "Nystrom's 3-stage fourth-order Runge-Kutta-Nystrom method for x'' = a",
        .stepper = stepper<Rkn4>},
+      {.name = "ros34pw2",
+       .description = "ROS34PW2 Rosenbrock W-method 3(2), one LU per step, PI step control",
+       .stepper = rosenbrock<ros34pw2_tableau, "ros34pw2">, .control = Control::embedded},
+      {.name = "rodas4",
+       .description = "RODAS4 Rosenbrock method 4(3), 6 stages, one LU per step, PI step control",
+       .stepper = rosenbrock<rodas4_tableau, "rodas4">, .control = Control::embedded},
+      {.name = "ros34pw2-fixed",
+       .description = "ROS34PW2 Rosenbrock W-method, order 3, at a fixed step (one LU per step)",
+       .stepper = rosenbrock<ros34pw2_tableau, "ros34pw2-fixed">},
+      {.name = "rodas4-fixed",
+       .description = "RODAS4 Rosenbrock method, order 4, 6 stages, at a fixed step (one LU per step)",
+       .stepper = rosenbrock<rodas4_tableau, "rodas4-fixed">},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
