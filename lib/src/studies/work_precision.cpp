@@ -223,7 +223,8 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
     if (key == "rtol" || key == "atol" || key == "h" || key == "method") continue;
     s.emplace_back(key, value);
   }
-  if (info.adaptive && info.provider == Provider::ordo)
+  // The methods with their own estimate report their controller (pi) in their settings.
+  if (info.adaptive && info.provider == Provider::ordo && !info.own_error_estimate)
     s.emplace_back("controller", "ordo's step doubling: " + info.description);
   return s;
 }
