@@ -46,6 +46,9 @@ struct ConvergeRequest {
   Format format = Format::table;
   bool check = false;  ///< --check: exit_check_failed when a verdict does not confirm a method
   std::optional<std::string> plot, trace, save_reference;  ///< the paths, when given
+  /// The methods `--methods fixed` selected: those that do not apply to the problem are dropped
+  /// once it is built (a scene-only or second-order method on another system).
+  std::vector<std::string> selected_by_fixed;
 };
 
 po::options_description converge_options_description() {
@@ -54,7 +57,7 @@ po::options_description converge_options_description() {
   auto text = [](const char* name) { return po::value<std::string>()->value_name(name); };
   o.add_options()                                                                            //
       ("methods", text("LIST"),                                                              //
-       "comma-separated methods; `fixed` = every hand-written fixed-step method")            //
+       "comma-separated methods; `fixed` = every hand-written fixed-step method that applies")  //
       ("dt0", text("H"), "fixed-step methods: the coarsest step")                            //
       ("levels", text("K"), "number of steps (and of tolerances) in the sweep (default 5)")  //
       ("refine", text("R"), "ratio between successive steps, any R > 1 (default 2)")         //
@@ -100,7 +103,8 @@ struct MethodMix {
 };
 
 /// --methods, with `fixed` expanded; each name once.
-MethodMix read_methods(const po::variables_map& vm, ConvergenceOptions& s) {
+MethodMix read_methods(const po::variables_map& vm, ConvergenceOptions& s,
+                       std::vector<std::string>& selected_by_fixed) {
   const auto methods = option_value(vm, "methods");
   if (!methods)
     throw InputError(
@@ -109,7 +113,10 @@ MethodMix read_methods(const po::variables_map& vm, ConvergenceOptions& s) {
   MethodMix mix;
   for (const auto& name : split_list("--methods", *methods)) {
     std::vector<std::string> names = {name};
-    if (name == "fixed") names = fixed_step_method_names();
+    if (name == "fixed") {
+      names = fixed_step_method_names();
+      selected_by_fixed.insert(selected_by_fixed.end(), names.begin(), names.end());
+    }
     for (const auto& n : names) {
       try {
         const MethodInfo& info = method_info(n);
@@ -212,7 +219,7 @@ ConvergeRequest read_request(const po::variables_map& vm) {
   r.format = parse_format(vm["format"].as<std::string>(), true);
   r.check = vm.count("check") > 0;
   r.problem = read_problem_spec(vm);
-  const MethodMix mix = read_methods(vm, s);
+  const MethodMix mix = read_methods(vm, s, r.selected_by_fixed);
   std::int64_t levels = 5;
   if (const auto v = option_value(vm, "levels")) {
     levels = parse_integer("--levels", *v);
@@ -549,6 +556,11 @@ int cmd_converge(const Invocation& invocation) {
   if (request.plot) plot_target = plan.add_output("--plot", *request.plot, plot_extensions);
   const std::string python = plot_target ? find_plot_python() : std::string();
   const Problem problem = build_problem(request.problem);
+  std::erase_if(request.study.methods, [&](const std::string& m) {
+    return std::find(request.selected_by_fixed.begin(), request.selected_by_fixed.end(), m) !=
+               request.selected_by_fixed.end() &&
+           !applies_to(method_info(m), *problem.system);
+  });
   apply_atol_ratio(request.atol_ratio, problem, request.study.atol_ratio,
                    request.study.atol_ratios);
   const std::optional<ReferenceSolution> file_reference = resolve_reference(
