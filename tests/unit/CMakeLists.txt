@@ -10,6 +10,7 @@ if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sa
   ordo_add_test(FOLDER unit SOURCE test_no_allocation.cpp)
 endif()
 ordo_add_test(FOLDER unit SOURCE test_implicit_steppers.cpp)
+ordo_add_test(FOLDER unit SOURCE test_collocation.cpp)
 if(NOT ORDO_SANITIZE)  # the allocation check interposes malloc (as test_no_allocation does)
   target_compile_definitions(unit_test_implicit_steppers PRIVATE ORDO_TEST_COUNT_MALLOC=1)
 endif()

@@ -35,6 +35,10 @@ constexpr Real eps = std::numeric_limits<Real>::epsilon();
 const std::vector<std::string> implicit_methods = {"implicit-euler", "implicit-euler-1",
                                                    "implicit-midpoint", "trbdf2"};
 const int orders[] = {1, 1, 2, 2};
+/// The collocation methods, also implicit fixed-step entries; their orders need other step
+/// counts than the list above, so tests/unit/test_collocation.cpp checks them.
+const std::vector<std::string> collocation_methods = {"radau5-fixed", "gauss2", "gauss4",
+                                                      "gauss6"};
 const std::vector<std::string> linsols = {"klu", "reduced-klu", "reduced-cg"};
 
 /// Fills J with a dense n x n pattern (the test systems are tiny).
@@ -153,7 +157,9 @@ std::complex<Real> one_step_factor(const std::string& method, std::complex<Real>
 BOOST_AUTO_TEST_SUITE(implicit_steppers)
 
 BOOST_AUTO_TEST_CASE(registry_knows_the_implicit_methods) {
-  BOOST_TEST(ordo::implicit_stepper_names() == implicit_methods, tt::per_element());
+  std::vector<std::string> known = implicit_methods;
+  known.insert(known.end(), collocation_methods.begin(), collocation_methods.end());
+  BOOST_TEST(ordo::implicit_stepper_names() == known, tt::per_element());
   const int stages[] = {1, 1, 1, 3};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {
     const auto stepper = ordo::make_stepper(implicit_methods[i]);

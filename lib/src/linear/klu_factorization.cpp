@@ -45,12 +45,19 @@ KluFactorization::~KluFactorization() {
   delete klu_;
 }
 
-void KluFactorization::release() noexcept {
-  if (numeric_ != nullptr) {
-    auto* numeric = static_cast<klu_l_numeric*>(numeric_);
+void KluFactorization::release_numeric() noexcept {
+  if (numeric_ == nullptr) return;
+  auto* numeric = static_cast<klu_l_numeric*>(numeric_);
+  if (numeric_complex_) {
+    klu_zl_free_numeric(&numeric, &klu_->common);
+  } else {
     klu_l_free_numeric(&numeric, &klu_->common);
-    numeric_ = nullptr;
   }
+  numeric_ = nullptr;
+}
+
+void KluFactorization::release() noexcept {
+  release_numeric();
   if (symbolic_ != nullptr) {
     auto* symbolic = static_cast<klu_l_symbolic*>(symbolic_);
     klu_l_free_symbolic(&symbolic, &klu_->common);
@@ -74,39 +81,65 @@ void KluFactorization::analyze(Index n, const std::int64_t* colptr, const std::i
 }
 
 bool KluFactorization::factor(const Real* values) {
+  return factor_values(const_cast<double*>(values), false);  // read only, as the pattern
+}
+
+bool KluFactorization::factor(const std::complex<Real>* values) {
+  // std::complex<double> is laid out as double[2] (its array-oriented access guarantee): KLU's
+  // interleaved complex format.
+  return factor_values(reinterpret_cast<double*>(const_cast<std::complex<Real>*>(values)), true);
+}
+
+bool KluFactorization::factor_values(double* x, bool complex_values) {
   if (symbolic_ == nullptr) throw SolverError("KLU: factor() before analyze()");
   auto* symbolic = static_cast<klu_l_symbolic*>(symbolic_);
-  auto* x = const_cast<double*>(values);  // read only, as the pattern
+  auto* colptr = mutable_index(colptr_);
+  auto* rowind = mutable_index(rowind_);
+  klu_l_common* common = &klu_->common;
+  if (numeric_ != nullptr && numeric_complex_ != complex_values) release_numeric();
   if (numeric_ != nullptr) {
     auto* numeric = static_cast<klu_l_numeric*>(numeric_);
-    if (klu_l_refactor(mutable_index(colptr_), mutable_index(rowind_), x, symbolic, numeric,
-                       &klu_->common) != 0 &&
-        klu_l_rcond(symbolic, numeric, &klu_->common) != 0 &&
-        klu_->common.rcond >= rcond_threshold) {
+    const bool refactored = complex_values
+                                ? klu_zl_refactor(colptr, rowind, x, symbolic, numeric, common) != 0
+                                : klu_l_refactor(colptr, rowind, x, symbolic, numeric, common) != 0;
+    const bool conditioned = refactored &&
+                             (complex_values ? klu_zl_rcond(symbolic, numeric, common)
+                                             : klu_l_rcond(symbolic, numeric, common)) != 0 &&
+                             common->rcond >= rcond_threshold;
+    if (conditioned) {
       ++factorizations_;
       return true;
     }
-    klu_l_free_numeric(&numeric, &klu_->common);  // pivots gone stale: factor afresh
-    numeric_ = nullptr;
+    release_numeric();  // pivots gone stale: factor afresh
   }
-  numeric_ =
-      klu_l_factor(mutable_index(colptr_), mutable_index(rowind_), x, symbolic, &klu_->common);
+  numeric_ = complex_values ? klu_zl_factor(colptr, rowind, x, symbolic, common)
+                            : klu_l_factor(colptr, rowind, x, symbolic, common);
+  numeric_complex_ = complex_values;
   ++factorizations_;
   if (numeric_ == nullptr) {
-    if (klu_->common.status == KLU_SINGULAR) return false;
-    throw_if_out_of_memory(klu_->common.status, "KLU numeric factorisation", n_);
-    throw SolverError("KLU numeric factorisation failed (status " +
-                      std::to_string(klu_->common.status) + ")");
+    if (common->status == KLU_SINGULAR) return false;
+    throw_if_out_of_memory(common->status, "KLU numeric factorisation", n_);
+    throw SolverError("KLU numeric factorisation failed (status " + std::to_string(common->status) +
+                      ")");
   }
   return true;
 }
 
-void KluFactorization::solve(Real* b) {
-  if (numeric_ == nullptr) throw SolverError("KLU: solve() without a factorisation");
-  if (klu_l_solve(static_cast<klu_l_symbolic*>(symbolic_), static_cast<klu_l_numeric*>(numeric_),
-                  n_, 1, b, &klu_->common) == 0) {
+void KluFactorization::solve(Real* b) { solve_values(b, false); }
+
+void KluFactorization::solve(std::complex<Real>* b) {
+  solve_values(reinterpret_cast<double*>(b), true);
+}
+
+void KluFactorization::solve_values(double* b, bool complex_values) {
+  if (numeric_ == nullptr || numeric_complex_ != complex_values)
+    throw SolverError("KLU: solve() without a factorisation");
+  auto* symbolic = static_cast<klu_l_symbolic*>(symbolic_);
+  auto* numeric = static_cast<klu_l_numeric*>(numeric_);
+  const auto solved = complex_values ? klu_zl_solve(symbolic, numeric, n_, 1, b, &klu_->common)
+                                     : klu_l_solve(symbolic, numeric, n_, 1, b, &klu_->common);
+  if (solved == 0)
     throw SolverError("KLU solve failed (status " + std::to_string(klu_->common.status) + ")");
-  }
 }
 
 std::int64_t KluFactorization::factor_nonzeros() const {

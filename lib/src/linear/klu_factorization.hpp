@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // KLU (SuiteSparse) on a fixed CSC pattern: symbolic analysis once, the first numeric
 // factorisation, refactorisations with the same pivot order after (a full factorisation again
-// when the refactored matrix is ill-conditioned), and solves in place.
+// when the refactored matrix is ill-conditioned), and solves in place; real values (klu_l_*) or
+// complex ones (klu_zl_*, the complex systems of the collocation methods) on the same pattern.
 #pragma once
 
+#include <complex>
 #include <cstdint>
 
 #include "ordo/core/types.hpp"
@@ -30,14 +32,23 @@ class KluFactorization {
   /// @brief Numeric factorisation of the values (refactorisation after the first).
   /// @return false when the matrix is singular to working precision.
   bool factor(const Real* values);
-  /// @brief b = A^{-1} b with the last factorisation.
+  /// @brief The same for complex values (KLU's klu_zl_* routines); one object factors either
+  /// real or complex values: switching drops the other's numeric factorisation.
+  bool factor(const std::complex<Real>* values);
+  /// @brief b = A^{-1} b with the last factorisation (real values).
   void solve(Real* b);
+  /// @brief b = A^{-1} b with the last factorisation (complex values).
+  void solve(std::complex<Real>* b);
   /// Nonzeros of L + U + the off-diagonal blocks (0 before the first factorisation).
   std::int64_t factor_nonzeros() const;
   std::int64_t factorizations() const { return factorizations_; }
 
  private:
   void release() noexcept;
+  void release_numeric() noexcept;
+  /// x: n real values, or n complex ones as 2n interleaved doubles (complex_values).
+  bool factor_values(double* x, bool complex_values);
+  void solve_values(double* b, bool complex_values);
 
   struct Klu;  // klu_l_common and the symbolic/numeric objects, kept out of this header
   Klu* klu_;
@@ -47,6 +58,7 @@ class KluFactorization {
   const std::int64_t* colptr_ = nullptr;
   const std::int64_t* rowind_ = nullptr;
   std::int64_t factorizations_ = 0;
+  bool numeric_complex_ = false;  // numeric_ holds complex factors
 };
 
 }  // namespace ordo::linear_detail

@@ -92,6 +92,14 @@ struct NewtonSystem::Impl {
   Eigen::PartialPivLU<DenseMatrix> dense_lu;
   bool factored = false;  // klu holds the factorisation of the current a_values
 
+  // The complex matrix I - gamma J (complex gamma) on the same pattern, with its own factors.
+  std::vector<Complex> ca_values;
+  Complex gamma_complex = 0;
+  linear_detail::KluFactorization complex_klu;
+  Eigen::MatrixXcd dense_ca;
+  Eigen::PartialPivLU<Eigen::MatrixXcd> dense_clu;
+  ComplexVector cb;
+
   // CG: M-inner products, block-Jacobi preconditioner on blocks of `block` unknowns.
   Vector mass;
   Index block = 3;
@@ -110,6 +118,15 @@ struct NewtonSystem::Impl {
   /// reduced-cg: the mass diagonal, the block-Jacobi slots and CG's vectors.
   void build_cg_workspace();
   void evaluate(Real t, ConstVectorRef y);
+  /// The values of I - gamma J (or of the reduced A) on the pattern a, real or complex gamma.
+  template <class S>
+  void fill_values(S gamma, std::vector<S>& values) const;
+  /// The CSC values on the pattern a into a dense m x m matrix.
+  template <class S, class M>
+  void scatter_dense(const std::vector<S>& values, M& dense) const;
+  /// b = r2 + g K r1 (the right-hand side of the reduced system).
+  template <class S, class In, class Out>
+  void reduced_rhs(S g, const In& r, Out& out) const;
   void assemble(Real gamma);
   void build_preconditioner();
   bool direct_factor();
@@ -214,34 +231,50 @@ void NewtonSystem::Impl::evaluate(Real t, ConstVectorRef y) {
   }
 }
 
-void NewtonSystem::Impl::assemble(Real gamma) {
-  std::fill(a_values.begin(), a_values.end(), Real(0));
-  for (const StorageIndex s : slot_diag) a_values[static_cast<std::size_t>(s)] = 1;
+template <class S>
+void NewtonSystem::Impl::fill_values(S gamma, std::vector<S>& values) const {
+  std::fill(values.begin(), values.end(), S(0));
+  for (const StorageIndex s : slot_diag) values[static_cast<std::size_t>(s)] = S(1);
+  const auto subtract = [&values](const SparseMatrix& B, const std::vector<StorageIndex>& slots,
+                                  S factor) {
+    const Real* bv = B.valuePtr();
+    for (Index k = 0; k < B.nonZeros(); ++k)
+      values[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])] -= factor * bv[k];
+  };
   if (reduced) {
-    const Real g2 = gamma * gamma;
-    const Real* kv = K.valuePtr();
-    for (Index k = 0; k < nnz_k; ++k) {
-      a_values[static_cast<std::size_t>(slot_k[static_cast<std::size_t>(k)])] -= g2 * kv[k];
-    }
-    const Real* cv = C.valuePtr();
-    for (Index k = 0; k < nnz_c; ++k) {
-      a_values[static_cast<std::size_t>(slot_c[static_cast<std::size_t>(k)])] -= gamma * cv[k];
-    }
+    subtract(K, slot_k, gamma * gamma);
+    subtract(C, slot_c, gamma);
   } else {
-    const Real* jv = jac.matrix().valuePtr();
-    for (Index k = 0; k < nnz_j; ++k) {
-      a_values[static_cast<std::size_t>(slot_j[static_cast<std::size_t>(k)])] -= gamma * jv[k];
+    subtract(jac.matrix(), slot_j, gamma);
+  }
+}
+
+template <class S, class M>
+void NewtonSystem::Impl::scatter_dense(const std::vector<S>& values, M& dense) const {
+  dense.setZero();
+  for (Index j = 0; j < m; ++j) {
+    for (StorageIndex k = a.colptr[static_cast<std::size_t>(j)];
+         k < a.colptr[static_cast<std::size_t>(j) + 1]; ++k) {
+      dense(a.rowind[static_cast<std::size_t>(k)], j) = values[static_cast<std::size_t>(k)];
     }
   }
-  if (kind == LinearSolver::dense) {  // scatter the CSC values into the dense matrix
-    dense_a.setZero();
-    for (Index j = 0; j < m; ++j) {
-      for (StorageIndex k = a.colptr[static_cast<std::size_t>(j)];
-           k < a.colptr[static_cast<std::size_t>(j) + 1]; ++k) {
-        dense_a(a.rowind[static_cast<std::size_t>(k)], j) = a_values[static_cast<std::size_t>(k)];
-      }
-    }
+}
+
+template <class S, class In, class Out>
+void NewtonSystem::Impl::reduced_rhs(S g, const In& r, Out& out) const {
+  out = r.tail(m);
+  const StorageIndex* outer = K.outerIndexPtr();
+  const StorageIndex* inner = K.innerIndexPtr();
+  const Real* kv = K.valuePtr();
+  for (Index j = 0; j < m; ++j) {
+    const S gr = g * r[j];
+    for (StorageIndex k = outer[j]; k < outer[j + 1]; ++k) out[inner[k]] += kv[k] * gr;
   }
+}
+
+void NewtonSystem::Impl::assemble(Real gamma) {
+  fill_values(gamma, a_values);
+  if (kind == LinearSolver::dense) scatter_dense(a_values, dense_a);
   gamma_assembled = gamma;
   factored = false;
 }
@@ -284,8 +317,8 @@ bool NewtonSystem::Impl::direct_factor() {
   }
   if (!klu.analyzed()) klu.analyze(m, a.colptr.data(), a.rowind.data(), ordering);
   factored = klu.factor(a_values.data());
-  stats.factorizations = klu.factorizations();
-  stats.factor_nonzeros = klu.factor_nonzeros();
+  ++stats.factorizations;
+  stats.factor_nonzeros = klu.factor_nonzeros() + complex_klu.factor_nonzeros();
   return factored;
 }
 
@@ -483,15 +516,7 @@ bool NewtonSystem::solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol,
   }
   const bool cg = s.kind == LinearSolver::reduced_cg;
   const Real g = cg ? gamma : s.gamma_setup;
-  // b = r2 + g K r1
-  s.b = r.tail(m);
-  const StorageIndex* outer = s.K.outerIndexPtr();
-  const StorageIndex* inner = s.K.innerIndexPtr();
-  const Real* kv = s.K.valuePtr();
-  for (Index j = 0; j < m; ++j) {
-    const Real gr = g * r[j];
-    for (StorageIndex k = outer[j]; k < outer[j + 1]; ++k) s.b[inner[k]] += kv[k] * gr;
-  }
+  s.reduced_rhs(g, r, s.b);
   auto dv = dy.tail(m);
   bool solved = true;
   if (!cg) {
@@ -520,6 +545,54 @@ bool NewtonSystem::solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol,
   }
   dy.head(m) = r.head(m) + g * dv;
   return solved;
+}
+
+bool NewtonSystem::setup_complex(Real t, ConstVectorRef y, Complex gamma, bool reuse_jacobian) {
+  Impl& s = *impl_;
+  ++s.stats.setups;
+  ++s.stats.complex_setups;
+  if (!reuse_jacobian || !s.jacobian_valid) {
+    s.evaluate(t, y);
+    ++s.stats.jac_evals;
+    s.jacobian_valid = true;
+  }
+  s.gamma_complex = gamma;
+  s.ca_values.resize(s.a_values.size());
+  s.fill_values(gamma, s.ca_values);
+  ++s.stats.factorizations;
+  if (s.kind == LinearSolver::dense) {
+    s.dense_ca.resize(s.m, s.m);
+    s.scatter_dense(s.ca_values, s.dense_ca);
+    s.dense_clu.compute(s.dense_ca);
+    const auto pivots = s.dense_clu.matrixLU().diagonal();
+    return pivots.allFinite() && (pivots.array() != Complex(0)).all();
+  }
+  if (!s.complex_klu.analyzed())
+    s.complex_klu.analyze(s.m, s.a.colptr.data(), s.a.rowind.data(), s.ordering);
+  const bool ok = s.complex_klu.factor(s.ca_values.data());
+  s.stats.factor_nonzeros = s.klu.factor_nonzeros() + s.complex_klu.factor_nonzeros();
+  return ok;
+}
+
+void NewtonSystem::solve_complex(const ComplexVector& r, ComplexVector& dy) {
+  Impl& s = *impl_;
+  ++s.stats.solves;
+  ++s.stats.complex_solves;
+  if (s.kind == LinearSolver::dense) {
+    dy = s.dense_clu.solve(r);
+    return;
+  }
+  if (!s.reduced) {
+    dy = r;
+    s.complex_klu.solve(dy.data());
+    return;
+  }
+  const Index m = s.m;
+  const Complex g = s.gamma_complex;
+  s.reduced_rhs(g, r, s.cb);
+  s.complex_klu.solve(s.cb.data());
+  dy.tail(m) = s.cb;
+  dy.head(m) = r.head(m) + g * s.cb;
 }
 
 }  // namespace ordo

@@ -11,6 +11,7 @@
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "ordo/steppers/collocation.hpp"
 #include "ordo/steppers/constant_acceleration.hpp"
 #include "ordo/steppers/dirk.hpp"
 #include "ordo/steppers/explicit_euler.hpp"
@@ -68,6 +69,11 @@ std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
 template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
+}
+/// The collocation stepper on a tableau, reporting the entry's name.
+template <const CollocationTableau& (*T)(), FixedString name>
+std::unique_ptr<Stepper> collocation(const IntegratorOptions& options) {
+  return std::make_unique<CollocationStepper>(T(), name.c_str(), options);
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
@@ -134,6 +140,18 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "radau5-fixed",
+       .description = "Radau IIA order 5 (3 stages, L-stable) at fixed step, RADAU5's transformed Newton",
+       .stepper = collocation<radau_iia_3_5, "radau5-fixed">},
+      {.name = "gauss2",
+       .description = "Gauss-Legendre collocation order 2 (1 stage, symplectic, A-stable)",
+       .stepper = collocation<gauss_legendre_1_2, "gauss2">},
+      {.name = "gauss4",
+       .description = "Gauss-Legendre collocation order 4 (2 stages, symplectic, A-stable)",
+       .stepper = collocation<gauss_legendre_2_4, "gauss4">},
+      {.name = "gauss6",
+       .description = "Gauss-Legendre collocation order 6 (3 stages, symplectic, A-stable)",
+       .stepper = collocation<gauss_legendre_3_6, "gauss6">},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,

@@ -5,16 +5,22 @@
 // cvode-bdf, arkode-dirk and arkode-imex (--linsol reduced-klu | reduced-cg).
 #pragma once
 
+#include <complex>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "ordo/core/ode_system.hpp"
 #include "ordo/integrate/options.hpp"
 
 namespace ordo {
+
+using Complex = std::complex<Real>;
+using ComplexVector = Eigen::VectorXcd;
 
 /// @brief The linear solvers a NewtonSystem has: LinearSolver::dense (partial-pivoting LU of the
 /// full n x n matrix I - gamma J, Eigen), klu (sparse LU of the same matrix; any system with a
@@ -40,7 +46,10 @@ struct NewtonStats {
   std::int64_t cg_iterations = 0;    ///< CG iterations, all solves
   std::int64_t cg_fallbacks = 0;     ///< solves where CG did not converge and LU solved instead
   std::int64_t matrix_nonzeros = 0;  ///< stored nonzeros of the matrix solved with
-  std::int64_t factor_nonzeros = 0;  ///< nonzeros of KLU's L + U (0 while nothing was factored)
+  std::int64_t factor_nonzeros =
+      0;  ///< nonzeros of KLU's L + U, real and complex factors (0: none yet)
+  std::int64_t complex_setups = 0;  ///< setup_complex() calls (also counted in setups)
+  std::int64_t complex_solves = 0;  ///< solve_complex() calls (also counted in solves)
 };
 
 /// @brief (I - gamma J) dy = r for one system, with the Jacobian J = df/dy at a point.
@@ -66,6 +75,16 @@ struct NewtonStats {
 ///   The residual of the first block (x) is zero by construction.
 /// - r and dy may not alias. A singular matrix makes setup() return false (and a CG fallback's
 ///   solve() throw SolverError); the caller reduces the step.
+///
+/// Complex systems (the transformed stage systems of the collocation methods, Hairer & Wanner II
+/// sec. IV.8): setup_complex() and solve_complex() solve (I - gamma J) dy = r for a complex gamma
+/// and complex r with the same J (one Jacobian evaluation serves the real and the complex matrix:
+/// pass reuse_jacobian after a setup() at the same point). dense: Eigen's complex partial-pivoting
+/// LU; klu: KLU's complex routines (klu_zl_*) on the pattern of the real matrix, analysed once;
+/// reduced_klu and reduced_cg: the reduced matrix A = I - gamma C - gamma^2 K, complex, by
+/// complex KLU (CG is for the real system only), with dv from b = r2 + gamma K r1 and
+/// dx = r1 + gamma dv. The complex matrix and its factors are kept apart from the real ones:
+/// setup() and setup_complex() do not disturb each other's factorisation.
 class NewtonSystem {
  public:
   /// @throws OptionError on "linsol" for a solver that is not is_newton_linear_solver() or that
@@ -89,6 +108,13 @@ class NewtonSystem {
   /// @return true when solved to tol (always for direct solvers).
   bool solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol = 0,
              const Vector* weights = nullptr);
+
+  /// @brief Forms and factors I - gamma J for a complex gamma (Jacobian as in setup()).
+  /// @return false when the matrix is singular to working precision.
+  bool setup_complex(Real t, ConstVectorRef y, Complex gamma, bool reuse_jacobian = false);
+  /// @brief dy = (I - gamma J)^{-1} r with the matrix of the last setup_complex(); r and dy of
+  /// size n, not aliased.
+  void solve_complex(const ComplexVector& r, ComplexVector& dy);
 
   /// gamma of the last setup (0 before the first).
   Real setup_gamma() const;

@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The collocation methods (radau5, radau5-fixed, gauss2, gauss4, gauss6): their tableaux and the
+// transformation against Hairer and Wanner's closed forms, observed orders on two problems with
+// exact solutions, R(z) against one step, the complex Newton solves against a dense complex
+// reference, conservation of quadratic invariants by the Gauss methods, radau5 on a very stiff
+// problem at large steps, and the adaptive radau5's error against its tolerance.
+#define BOOST_TEST_MODULE collocation
+#include "ordo/steppers/collocation.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/fixed_step_integrator.hpp"
+#include "ordo/linear/newton_system.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/problems/problem.hpp"
+
+using ordo::Complex;
+using ordo::Real;
+using ordo::Vector;
+
+namespace {
+
+constexpr Real eps = std::numeric_limits<Real>::epsilon();
+
+struct Method {
+  std::string name;
+  int order;
+};
+const std::vector<Method> fixed_methods = {
+    {"radau5-fixed", 5}, {"gauss2", 2}, {"gauss4", 4}, {"gauss6", 6}};
+
+/// Global error at t_end of n fixed steps.
+Real global_error(const std::string& method, const ordo::Problem& p, std::int64_t n) {
+  ordo::FixedStepIntegrator integrator(ordo::make_stepper(method),
+                                       (p.t_end - p.t0) / static_cast<Real>(n));
+  integrator.init(*p.system, p.t0, p.y0);
+  integrator.advance_to(p.t_end);
+  Vector exact(p.y0.size());
+  p.exact->exact(p.t_end, exact);
+  return ordo::measure_error(p, integrator.state(), exact);
+}
+
+/// J = df/dy as a dense matrix: from jacobian(), or [[0, I], [K, C]] from the acceleration
+/// Jacobian of a second-order system.
+ordo::DenseMatrix dense_jacobian(const ordo::OdeSystem& sys, Real t, const Vector& y) {
+  const ordo::Index n = sys.size();
+  if (sys.has_acceleration_jacobian()) {
+    ordo::SparseMatrix K, C;
+    sys.acceleration_jacobian_pattern(K, C);
+    sys.acceleration_jacobian(t, y, K, C);
+    const ordo::Index m = n / 2;
+    ordo::DenseMatrix J = ordo::DenseMatrix::Zero(n, n);
+    J.topRightCorner(m, m).setIdentity();
+    J.bottomLeftCorner(m, m) = ordo::DenseMatrix(K);
+    J.bottomRightCorner(m, m) = ordo::DenseMatrix(C);
+    return J;
+  }
+  ordo::SparseMatrix J;
+  sys.jacobian_pattern(J);
+  sys.jacobian(t, y, J);
+  return ordo::DenseMatrix(J);
+}
+
+/// Robertson's kinetics (a small system without second-order structure, nonlinear, stiff).
+class Robertson final : public ordo::OdeSystem {
+ public:
+  ordo::Index size() const override { return 3; }
+  std::string_view name() const override { return "robertson-test"; }
+  void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef f) const override {
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+  }
+  bool has_jacobian() const override { return true; }
+  void jacobian_pattern(ordo::SparseMatrix& J) const override {
+    J.resize(3, 3);
+    std::vector<Eigen::Triplet<Real, std::int64_t>> t;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) t.emplace_back(i, j, 1.0);
+    J.setFromTriplets(t.begin(), t.end());
+    J.makeCompressed();
+  }
+  void jacobian(Real, ordo::ConstVectorRef y, ordo::SparseMatrix& J) const override {
+    const Real row0[3] = {-0.04, 1e4 * y[2], 1e4 * y[1]};
+    const Real row2[3] = {0, 6e7 * y[1], 0};
+    for (int j = 0; j < 3; ++j) {
+      J.coeffRef(0, j) = row0[j];
+      J.coeffRef(2, j) = row2[j];
+      J.coeffRef(1, j) = -row0[j] - row2[j];  // f1 = -f0 - f2
+    }
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(collocation)
+
+BOOST_AUTO_TEST_CASE(tableaux_and_transformation_match_hairer_wanner) {
+  // Radau IIA (HW II Table IV.5.6) from its nodes, and the constants of RADAU5's code: the real
+  // eigenvalue of A^{-1} u1 = 3.6378..., the pair 2.6811 +- 3.0504 i, and the estimate's
+  // dd = (-(13 + 7 sqrt 6)/3, (-13 + 7 sqrt 6)/3, -1/3). The coefficients come out of 3x3 solves
+  // whose condition is below 1e2: 1e-13 absolute.
+  const Real r6 = std::sqrt(6.0);
+  const auto& radau = ordo::radau_iia_3_5();
+  BOOST_TEST(std::abs(radau.A(0, 0) - (88 - 7 * r6) / 360) < 1e-13);
+  BOOST_TEST(std::abs(radau.A(0, 1) - (296 - 169 * r6) / 1800) < 1e-13);
+  BOOST_TEST(std::abs(radau.A(0, 2) - (-2 + 3 * r6) / 225) < 1e-13);
+  BOOST_TEST(std::abs(radau.A(1, 0) - (296 + 169 * r6) / 1800) < 1e-13);
+  BOOST_TEST(std::abs(radau.b[0] - (16 - r6) / 36) < 1e-13);
+  BOOST_TEST(std::abs(radau.b[2] - 1.0 / 9) < 1e-13);
+  const ordo::CollocationStepper s(radau, "radau5-fixed");
+  const auto& L = s.transformed_inverse();
+  BOOST_TEST(std::abs(L(0, 0) - 3.637834252744496) < 1e-12);
+  BOOST_TEST(std::abs(L(1, 1) - 2.681082873627752) < 1e-12);
+  BOOST_TEST(std::abs(std::abs(L(2, 1)) - 3.050430199247411) < 1e-12);
+  BOOST_TEST(std::abs(L(1, 2) + L(2, 1)) < 1e-12);  // [[alpha, -beta], [beta, alpha]]
+  BOOST_TEST(std::abs(L(2, 2) - L(1, 1)) < 1e-12);
+  BOOST_TEST(std::abs(L(0, 1)) + std::abs(L(0, 2)) + std::abs(L(1, 0)) + std::abs(L(2, 0)) < 1e-12);
+  const Vector& dd = s.estimate_weights();
+  BOOST_REQUIRE(dd.size() == 3);
+  BOOST_TEST(std::abs(dd[0] + (13 + 7 * r6) / 3) < 1e-11);
+  BOOST_TEST(std::abs(dd[1] - (-13 + 7 * r6) / 3) < 1e-11);
+  BOOST_TEST(std::abs(dd[2] + 1.0 / 3) < 1e-11);
+  // Gauss 4 (HW I Table II.7.4): a11 = 1/4, a12 = 1/4 - sqrt(3)/6, b = (1/2, 1/2)
+  const auto& g4 = ordo::gauss_legendre_2_4();
+  BOOST_TEST(std::abs(g4.A(0, 0) - 0.25) < 1e-14);
+  BOOST_TEST(std::abs(g4.A(0, 1) - (0.25 - std::sqrt(3.0) / 6)) < 1e-14);
+  BOOST_TEST(std::abs(g4.b[1] - 0.5) < 1e-14);
+  // Gauss 6: b = (5/18, 4/9, 5/18), a11 = 5/36
+  const auto& g6 = ordo::gauss_legendre_3_6();
+  BOOST_TEST(std::abs(g6.b[0] - 5.0 / 18) < 1e-13);
+  BOOST_TEST(std::abs(g6.b[1] - 4.0 / 9) < 1e-13);
+  BOOST_TEST(std::abs(g6.A(0, 0) - 5.0 / 36) < 1e-13);
+}
+
+BOOST_AUTO_TEST_CASE(observed_orders_on_kepler_and_damped) {
+  // Global error C h^p (1 + O(h)): log(e(n) / e(2n)) / log 2 of the finest pair of grids whose
+  // errors are both above 1e-10 (round-off, ~n eps |y| for n <= 5120, below 1 % of them), within
+  // 0.15 of p (issue 17's acceptance).
+  for (const auto& [name, p] : fixed_methods) {
+    for (const char* problem_name : {"kepler", "damped"}) {
+      const ordo::Problem problem = ordo::make_problem(problem_name);
+      Real observed = 0, previous = 0;
+      for (std::int64_t n = 10; n <= 2560; n *= 2) {
+        const Real e = global_error(name, problem, n);
+        if (previous > 1e-10 && e > 1e-10) observed = std::log(previous / e) / std::log(2.0);
+        previous = e;
+      }
+      BOOST_TEST(std::abs(observed - p) < 0.15,
+                 name << " on " << problem_name << ": observed order " << observed);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(one_step_on_linear_decay_is_r_of_z) {
+  // On y' = lambda y one step multiplies y0 by R(z): Newton's first iterate is exact on a
+  // linear problem, so the step equals R(z) to round-off of the transformed solves (the
+  // condition of T, ~1e2, times a few ulps of |R|), here 1e-12 relative to max(1, |R|).
+  class Decay final : public ordo::OdeSystem {
+   public:
+    explicit Decay(Real l) : l_(l) {}
+    ordo::Index size() const override { return 1; }
+    std::string_view name() const override { return "decay"; }
+    void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef f) const override { f = l_ * y; }
+    bool has_jacobian() const override { return true; }
+    void jacobian_pattern(ordo::SparseMatrix& J) const override {
+      J.resize(1, 1);
+      J.insert(0, 0) = 1;
+      J.makeCompressed();
+    }
+    void jacobian(Real, ordo::ConstVectorRef, ordo::SparseMatrix& J) const override {
+      J.coeffRef(0, 0) = l_;
+    }
+
+   private:
+    Real l_;
+  };
+  for (const auto& m : fixed_methods) {
+    for (const Real z : {-0.5, -3.0, -1e3, -1e6, 0.4}) {
+      const Decay sys(z / 0.1);
+      auto stepper = ordo::make_stepper(m.name);
+      stepper->init(sys);
+      Vector y(1), y1(1);
+      y << 1;
+      stepper->step(sys, 0, 0.1, y, y1);
+      const Complex r = stepper->stability_function(Complex(z, 0));
+      BOOST_TEST(std::abs(y1[0] - r.real()) <= 1e-12 * std::max<Real>(1, std::abs(r)),
+                 m.name << " z = " << z << ": " << y1[0] << " vs " << r);
+    }
+    // A-stability: |R| <= 1 on the imaginary axis (= 1 for Gauss) and far into the left plane
+    const auto s = ordo::make_stepper(m.name);
+    for (const Complex z : {Complex(0, 3), Complex(-1e8, 1), Complex(-2, 40)})
+      BOOST_TEST(std::abs(s->stability_function(z)) <= 1 + 1e-14, m.name << " z = " << z);
+  }
+  // Radau IIA is L-stable, R(-inf) = 0; Gauss has |R(iy)| = 1 (HW II sec. IV.3, IV.5)
+  BOOST_TEST(std::abs(ordo::make_stepper("radau5-fixed")->stability_function({-1e12, 0})) < 1e-10);
+  BOOST_TEST(std::abs(std::abs(ordo::make_stepper("gauss6")->stability_function({0, 7})) - 1) <
+             1e-13);
+}
+
+BOOST_AUTO_TEST_CASE(complex_solves_match_a_dense_complex_reference) {
+  // (I - g J) x = r with complex g and r, by every linear solver, against Eigen's complex LU of
+  // the dense matrix built independently from the system's Jacobian: the relative residual
+  // |(I - g J) x - r| / |r| is a few ulps times the condition of I - g J (|g| |J| <= 1e2 here),
+  // so 1e-12.
+  struct Case {
+    ordo::Problem problem;
+    std::vector<ordo::LinearSolver> solvers;
+  };
+  using L = ordo::LinearSolver;
+  std::vector<Case> cases;
+  cases.push_back({ordo::make_problem("rope", {{"N", "5"}}),
+                   {L::dense, L::klu, L::reduced_klu, L::reduced_cg}});
+  Vector y_rob(3);
+  y_rob << 0.9, 3e-5, 0.1;
+  cases.push_back({ordo::Problem{}, {L::dense, L::klu}});
+  const Robertson robertson;
+  for (const Case& c : cases) {
+    const bool rope = c.problem.system != nullptr;
+    const ordo::OdeSystem& sys = rope ? *c.problem.system : robertson;
+    const Vector y = rope ? c.problem.y0 : y_rob;
+    const ordo::Index n = sys.size();
+    const Complex g = rope ? Complex(2e-3, 1.5e-3) : Complex(1e-5, 2e-5);
+    const Eigen::MatrixXcd M =
+        Eigen::MatrixXcd::Identity(n, n) - g * dense_jacobian(sys, 0, y).cast<Complex>();
+    ordo::ComplexVector r(n);
+    for (ordo::Index i = 0; i < n; ++i) r[i] = Complex(std::sin(1.0 + i), std::cos(2.0 * i));
+    const ordo::ComplexVector reference = M.partialPivLu().solve(r);
+    for (const L solver : c.solvers) {
+      ordo::NewtonSystem newton(sys, solver);
+      BOOST_REQUIRE(newton.setup(0, y, 0.01));  // a real matrix too: the two must not interfere
+      BOOST_REQUIRE(newton.setup_complex(0, y, g, true));
+      ordo::ComplexVector x(n);
+      newton.solve_complex(r, x);
+      const Real residual = (M * x - r).norm() / r.norm();
+      BOOST_TEST(residual < 1e-12, sys.name()
+                                       << " " << ordo::to_string(solver) << ": " << residual);
+      BOOST_TEST((x - reference).norm() <= 1e-10 * reference.norm());
+      BOOST_TEST(newton.stats().complex_solves == 1);
+      BOOST_TEST(newton.stats().complex_setups == 1);
+      BOOST_TEST(newton.stats().jac_evals == 1);  // the complex setup reused the Jacobian
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(gauss_methods_conserve_quadratic_invariants) {
+  // Gauss collocation conserves every quadratic invariant exactly (HLW GNI Thm. IV.2.2): the
+  // oscillator's energy x^2 + v^2 (k = m = 1) and Kepler's angular momentum q1 p2 - q2 p1, up to
+  // the Newton tolerance and round-off per step: newton.tol = 1e-12 (1 + |y|), so after n steps
+  // |drift| <= n * 1e-12 * 4 (|y| <= 3), taken as n * 5e-12.
+  for (const char* method : {"gauss2", "gauss4", "gauss6"}) {
+    const ordo::Problem harmonic = ordo::make_problem("harmonic");
+    const std::int64_t n = 1000;  // h = 0.5 (h w = 0.5), 1000 steps
+    ordo::FixedStepIntegrator a(ordo::make_stepper(method), 0.5);
+    a.init(*harmonic.system, 0, harmonic.y0);
+    a.advance_to(0.5 * n);
+    const Real e0 = harmonic.y0.squaredNorm();
+    BOOST_TEST(std::abs(a.state().squaredNorm() - e0) <= n * 5e-12, method);
+    const ordo::Problem kepler = ordo::make_problem("kepler");
+    const auto momentum = [](const Vector& y) { return y[0] * y[3] - y[1] * y[2]; };
+    ordo::FixedStepIntegrator b(ordo::make_stepper(method), kepler.t_end / 200);
+    b.init(*kepler.system, 0, kepler.y0);
+    b.advance_to(kepler.t_end);
+    BOOST_TEST(std::abs(momentum(b.state()) - momentum(kepler.y0)) <= 200 * 5e-12, method);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(radau5_on_very_stiff_decay_at_large_steps) {
+  // stiff-decay, lambda = -1e6, h = 0.1 (h lambda = -1e5): L-stable and stiffly accurate, the
+  // step follows the slow solution cos t; the error of a stiff Prothero-Robinson component is
+  // O(h^{q+1} / |h lambda|) with stage order q = 3 (HW II sec. IV.15): 1e-4 / 1e5 ~ 1e-9.
+  const ordo::Problem p = ordo::make_problem("stiff-decay", {{"lambda", "-1e6"}});
+  ordo::FixedStepIntegrator integrator(ordo::make_stepper("radau5-fixed"), 0.1);
+  integrator.init(*p.system, p.t0, p.y0);
+  integrator.advance_to(p.t_end);
+  BOOST_TEST(std::abs(integrator.state()[0] - std::cos(p.t_end)) < 1e-8);
+  // the Gauss methods are A- but not L-stable (R(-inf) = (-1)^s): bounded, not damped
+  ordo::FixedStepIntegrator g(ordo::make_stepper("gauss4"), 0.1);
+  g.init(*p.system, p.t0, p.y0);
+  g.advance_to(p.t_end);
+  BOOST_TEST(std::abs(g.state()[0]) <= 2);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
