@@ -34,7 +34,7 @@ using Factory = std::function<std::unique_ptr<ordo::Stepper>()>;
 
 constexpr Real order_tolerance = 0.2;
 /// Errors below this are left out of an order measurement: round-off (~ n eps |y| after n steps,
-/// n <= 10240) is then under 1 % of the error.
+/// n <= 8192) is then under 1 % of the error.
 constexpr Real error_floor = 1e-10;
 constexpr const char* adaptive_suffix = "-adaptive";
 
@@ -55,12 +55,14 @@ std::optional<Real> global_error(const Factory& make, const ordo::Problem& p, st
 }
 
 /// @brief The observed global order log(e_1 / e_2) / log(h_1 / h_2) of the finest pair of grids
-/// n, 2n (n = 10, 20, ..., 5120) whose errors are both above error_floor: the pair closest to
-/// the asymptotic range that round-off does not disturb. nullopt when no pair qualifies.
+/// n, 2n (n = 2, 4, ..., 4096) whose errors are both above error_floor: the pair closest to
+/// the asymptotic range that round-off does not disturb (the coarse grids are there for the
+/// fifth- and sixth-order collocation methods, below the floor on stiff-decay from n = 16).
+/// nullopt when no pair qualifies.
 std::optional<Real> observed_order(const Factory& make, const ordo::Problem& p) {
   std::optional<Real> order;
   std::optional<Real> previous;
-  for (std::int64_t n = 10; n <= 10240; n *= 2) {
+  for (std::int64_t n = 2; n <= 8192; n *= 2) {
     const std::optional<Real> e = global_error(make, p, n);
     if (previous && e && *previous > error_floor && *e > error_floor)
       order = std::log(*previous / *e) / std::log(2.0);  // h_1 / h_2 = (T / (n/2)) / (T / n) = 2

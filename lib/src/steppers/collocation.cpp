@@ -262,7 +262,10 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
     tol = std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));
   }
   Real previous = 0, correction = 0;
-  Real eta = std::pow(std::max(eta_, eps), 0.8);
+  // The first iteration's contraction is not measured yet: the adaptive mode takes the last
+  // step's (HW II (8.12)); the fixed step asks |dZ_1| <= tol, so that a run of many steps does
+  // not accumulate Newton errors of size tol / eta_last (the order tests see that).
+  Real eta = test == Test::weighted ? std::pow(std::max(eta_, eps), 0.8) : 1;
   for (int it = 1; it <= newton_options_.max_iterations; ++it) {
     throw_if_interrupted();
     for (Index i = 0; i < s; ++i) {

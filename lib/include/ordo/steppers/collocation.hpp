@@ -59,7 +59,8 @@ const CollocationTableau& gauss_legendre_3_6();
 /// - Predictor: the previous step's collocation polynomial extrapolated to the new stage times
 ///   when the step starts where the last one ended, else Z = 0.
 /// - Convergence (HW II (8.10)-(8.12)): theta_k = |dZ_k| / |dZ_{k-1}|, eta_k = theta_k / (1 -
-///   theta_k) (first iteration: max(eta of the last step, eps)^0.8); converged when
+///   theta_k) (first iteration: step(): 1, step_with_error(): max(eta of the last step,
+///   eps)^0.8); converged when
 ///   eta_k |dZ_k| <= tol. step(): |.|_inf with tol = newton.tol (1 + |y_n|_inf);
 ///   step_with_error(): the weighted RMS norm with weights 1 / (atol + rtol |y_n|) and
 ///   tol = max(10 eps / rtol, min(0.03, sqrt(rtol))) (RADAU5's fnewt). SolverError when
