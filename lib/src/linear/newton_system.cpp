@@ -118,6 +118,8 @@ struct NewtonSystem::Impl {
   /// reduced-cg: the mass diagonal, the block-Jacobi slots and CG's vectors.
   void build_cg_workspace();
   void evaluate(Real t, ConstVectorRef y);
+  /// Counts a setup and evaluates J at (t, y) unless reuse (and J was evaluated before).
+  void refresh_jacobian(Real t, ConstVectorRef y, bool reuse);
   /// The values of I - gamma J (or of the reduced A) on the pattern a, real or complex gamma.
   template <class S>
   void fill_values(S gamma, std::vector<S>& values) const;
@@ -229,6 +231,14 @@ void NewtonSystem::Impl::evaluate(Real t, ConstVectorRef y) {
     if (k_of_j[i] >= 0) kv[k_of_j[i]] = jv[k];
     if (c_of_j[i] >= 0) cv[c_of_j[i]] = jv[k];
   }
+}
+
+void NewtonSystem::Impl::refresh_jacobian(Real t, ConstVectorRef y, bool reuse) {
+  ++stats.setups;
+  if (reuse && jacobian_valid) return;
+  evaluate(t, y);
+  ++stats.jac_evals;
+  jacobian_valid = true;
 }
 
 template <class S>
@@ -485,12 +495,7 @@ const NewtonStats& NewtonSystem::stats() const { return impl_->stats; }
 
 bool NewtonSystem::setup(Real t, ConstVectorRef y, Real gamma, bool reuse_jacobian) {
   Impl& s = *impl_;
-  ++s.stats.setups;
-  if (!reuse_jacobian || !s.jacobian_valid) {
-    s.evaluate(t, y);
-    ++s.stats.jac_evals;
-    s.jacobian_valid = true;
-  }
+  s.refresh_jacobian(t, y, reuse_jacobian);
   s.gamma_setup = gamma;
   s.assemble(gamma);
   if (s.kind == LinearSolver::reduced_cg) {
@@ -549,13 +554,8 @@ bool NewtonSystem::solve(ConstVectorRef r, VectorRef dy, Real gamma, Real tol,
 
 bool NewtonSystem::setup_complex(Real t, ConstVectorRef y, Complex gamma, bool reuse_jacobian) {
   Impl& s = *impl_;
-  ++s.stats.setups;
+  s.refresh_jacobian(t, y, reuse_jacobian);
   ++s.stats.complex_setups;
-  if (!reuse_jacobian || !s.jacobian_valid) {
-    s.evaluate(t, y);
-    ++s.stats.jac_evals;
-    s.jacobian_valid = true;
-  }
   s.gamma_complex = gamma;
   s.ca_values.resize(s.a_values.size());
   s.fill_values(gamma, s.ca_values);

@@ -311,10 +311,15 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
 void CollocationStepper::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
                               VectorRef y_next) {
   solve_stages(sys, t, h, y, Test::fixed);
+  finish_step(t, h, y, y_next, false);
+}
+
+void CollocationStepper::finish_step(Real t, Real h, ConstVectorRef y, VectorRef y_next,
+                                     bool adaptive) {
   y_next = y;
   for (Index j = 0; j < stages(); ++j) y_next += d_[j] * Z_.col(j);
   have_last_ = true;
-  last_was_adaptive_ = false;
+  last_was_adaptive_ = adaptive;
   last_t_ = t;
   last_h_ = h;
   last_y_ = y;
@@ -346,19 +351,12 @@ void CollocationStepper::step_with_error(const OdeSystem& sys, Real t, Real h, C
   const bool retried = have_last_ && last_was_adaptive_ && t == last_t_;
   const bool first = !have_last_;
   solve_stages(sys, t, h, y, Test::weighted);
-  y_next = y;
-  for (Index j = 0; j < stages(); ++j) y_next += d_[j] * Z_.col(j);
   if (tableau_.radau_estimate) {
     radau_estimate(sys, t, h, y, f0, first || retried, error);
   } else {
     error.setZero();
   }
-  have_last_ = true;
-  last_was_adaptive_ = true;
-  last_t_ = t;
-  last_h_ = h;
-  last_y_ = y;
-  last_Z_ = Z_;
+  finish_step(t, h, y, y_next, true);
 }
 
 std::complex<Real> CollocationStepper::stability_increment(std::complex<Real> z) const {

@@ -119,6 +119,8 @@ class CollocationStepper : public NewtonStepper {
   Real correction_norm(Test test) const;
   /// P(theta) = sum_j L_j(theta) Z_j over nodes {0, c}, of the last step, into out.
   void polynomial(Real theta, VectorRef out) const;
+  /// y_next from the converged stages; keeps the step for the predictor and interpolate().
+  void finish_step(Real t, Real h, ConstVectorRef y, VectorRef y_next, bool adaptive);
   void radau_estimate(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, ConstVectorRef f0,
                       bool filtered, VectorRef error);
 
