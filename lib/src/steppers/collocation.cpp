@@ -246,6 +246,15 @@ Real CollocationStepper::correction_norm(Test test) const {
   return std::sqrt(sum / static_cast<Real>(dZ_.size()));
 }
 
+Real CollocationStepper::newton_tolerance(ConstVectorRef y, Test test) {
+  if (test == Test::fixed) return newton_options_.tol * (1 + y.lpNorm<Eigen::Infinity>());
+  for (Index i = 0; i < y.size(); ++i) {
+    const Real a = atol_components_.size() != 0 ? atol_components_[i] : atol_;
+    weights_[i] = 1 / (a + rtol_ * std::abs(y[i]));
+  }
+  return std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));  // RADAU5's fnewt
+}
+
 void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
                                       Test test) {
   const Index s = stages();
@@ -253,15 +262,9 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
   combine(T_inv_, Z_, W_);
   setup_matrices(t, y, h);
   const Real y_norm = y.lpNorm<Eigen::Infinity>();
-  Real tol = newton_options_.tol * (1 + y_norm);
-  if (test == Test::weighted) {
-    for (Index i = 0; i < y.size(); ++i) {
-      const Real a = atol_components_.size() != 0 ? atol_components_[i] : atol_;
-      weights_[i] = 1 / (a + rtol_ * std::abs(y[i]));
-    }
-    tol = std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));
-  }
+  const Real tol = newton_tolerance(y, test);
   Real previous = 0, correction = 0;
+  bool refreshed = false;  // the Jacobian was re-evaluated at an iterate in this step
   // The first iteration's contraction is not measured yet: the adaptive mode takes the last
   // step's (HW II (8.12)); the fixed step asks |dZ_1| <= tol, so that a run of many steps does
   // not accumulate Newton errors of size tol / eta_last (the order tests see that).
@@ -294,6 +297,12 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
             " (h = " + format_number(h, digits) + ", contraction " + format_number(theta, 3) + ")");
       eta = theta < 1 ? theta / (1 - theta) : eta;
       if (theta < 1) eta_ = eta;
+      if (test == Test::fixed && theta > newton_options_.max_contraction && !refreshed) {
+        // a fixed step cannot shrink: once per step, J at the stages' mean iterate instead
+        ys_ = y + Z_.rowwise().mean();
+        setup_matrices(t + tableau_.c.mean() * h, ys_, h);
+        refreshed = true;
+      }
     }
     if (eta * correction <= tol || correction == 0) return;
     previous = correction;

@@ -64,7 +64,8 @@ const CollocationTableau& gauss_legendre_3_6();
 ///   eta_k |dZ_k| <= tol. step(): |.|_inf with tol = newton.tol (1 + |y_n|_inf);
 ///   step_with_error(): the weighted RMS norm with weights 1 / (atol + rtol |y_n|) and
 ///   tol = max(10 eps / rtol, min(0.03, sqrt(rtol))) (RADAU5's fnewt). SolverError when
-///   theta_k >= 2 or after newton.max_iterations iterations.
+///   theta_k >= 2 or after newton.max_iterations iterations. step() re-evaluates J once per step
+///   at the mean of the stage iterates when theta_k > newton.max_contraction.
 /// - rhs_evals(): s per Newton iteration (+ 1 per estimate on a first or retried step).
 /// - linsol dense, klu, reduced-klu; reduced-cg solves the real system by CG and the complex one
 ///   by complex KLU on the reduced matrix.
@@ -117,6 +118,8 @@ class CollocationStepper : public NewtonStepper {
   /// dW from the residual R (n x s), block by block.
   void solve_blocks(Real h, Real y_norm);
   Real correction_norm(Test test) const;
+  /// The Newton tolerance of the test (weighted: also sets the error weights at y).
+  Real newton_tolerance(ConstVectorRef y, Test test);
   /// P(theta) = sum_j L_j(theta) Z_j over nodes {0, c}, of the last step, into out.
   void polynomial(Real theta, VectorRef out) const;
   /// y_next from the converged stages; keeps the step for the predictor and interpolate().
