@@ -289,4 +289,56 @@ BOOST_AUTO_TEST_CASE(radau5_on_very_stiff_decay_at_large_steps) {
   BOOST_TEST(std::abs(g.state()[0]) <= 2);
 }
 
+BOOST_AUTO_TEST_CASE(radau5_error_estimate_is_of_order_four) {
+  // The embedded method of HW II (8.16) has order 3: its local error, and so the estimate
+  // (I - h gamma0 J)^{-1} (y^_1 - y_1) for a non-stiff problem, is C h^4 + O(h^5). On kepler from
+  // t = 0, halving h from 0.04 to 0.02 divides it by 2^4: log2 of the ratio within 0.3 of 4 (the
+  // O(h^5) term is h / (2.5 e period) ~ 5 % here). The first step uses the filtered variant
+  // (8.20), a step continuing the first the plain (8.19); both are checked.
+  const ordo::Problem p = ordo::make_problem("kepler");
+  const ordo::Index n = p.system->size();
+  const auto estimates = [&](Real h) {
+    ordo::CollocationStepper s(ordo::radau_iia_3_5(), "radau5");
+    s.init(*p.system);
+    Vector f0(n), y1(n), y2(n), f_next(n), e1(n), e2(n);
+    p.system->rhs(0, p.y0, f0);
+    s.step_with_error(*p.system, 0, h, p.y0, f0, y1, f_next, e1);
+    p.system->rhs(h, y1, f0);
+    s.step_with_error(*p.system, h, h, y1, f0, y2, f_next, e2);
+    return std::pair<Real, Real>{e1.norm(), e2.norm()};
+  };
+  const auto [first_h, second_h] = estimates(0.04);
+  const auto [first_h2, second_h2] = estimates(0.02);
+  BOOST_TEST(std::abs(std::log2(first_h / first_h2) - 4) < 0.3, first_h << " " << first_h2);
+  BOOST_TEST(std::abs(std::log2(second_h / second_h2) - 4) < 0.3, second_h << " " << second_h2);
+}
+
+BOOST_AUTO_TEST_CASE(interpolant_is_the_collocation_polynomial) {
+  // interpolate(theta) is u(t0 + theta h): u(t0) = y0, u(t0 + h) = y1 (collocation methods), and
+  // inside the step u - y(t) = O(h^{s+1}): on harmonic (y = (cos t, -sin t)) halving h divides
+  // the error at theta = 0.3 by 2^{s+1}, within 0.3 (the next term is O(h) smaller).
+  const ordo::Problem p = ordo::make_problem("harmonic");
+  for (const auto& [name, order] : fixed_methods) {
+    Real previous = 0;
+    for (const Real h : {0.2, 0.1}) {
+      auto stepper = ordo::make_stepper(name);
+      auto& s = dynamic_cast<ordo::CollocationStepper&>(*stepper);
+      s.init(*p.system);
+      Vector y1(2), u(2);
+      s.step(*p.system, 0, h, p.y0, y1);
+      s.interpolate(0, u);
+      BOOST_TEST((u - p.y0).norm() <= 4 * eps);
+      s.interpolate(1, u);
+      BOOST_TEST((u - y1).norm() <= 1e-13);  // y1 = y0 + sum d_j Z_j vs the polynomial at 1
+      s.interpolate(0.3, u);
+      const Real e = std::hypot(u[0] - std::cos(0.3 * h), u[1] + std::sin(0.3 * h));
+      if (previous > 0) {
+        BOOST_TEST(std::abs(std::log2(previous / e) - (s.interpolant_order() + 1)) < 0.3,
+                   name << ": " << previous << " -> " << e);
+      }
+      previous = e;
+    }
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()
