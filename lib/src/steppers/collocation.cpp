@@ -246,6 +246,15 @@ Real CollocationStepper::correction_norm(Test test) const {
   return std::sqrt(sum / static_cast<Real>(dZ_.size()));
 }
 
+Real CollocationStepper::roundoff_floor(Real y_norm, Real h) const {
+  // At the round-off floor the corrections stop contracting: what is left is noise. The residual
+  // (T^{-1} x I)(F - (h A)^{-1} Z) cancels terms of the size of y, Z and h F (stiff springs:
+  // h |F| >> |y|), so the floor is relative to the largest.
+  const Real terms =
+      std::max({y_norm, Z_.lpNorm<Eigen::Infinity>(), h * F_.lpNorm<Eigen::Infinity>()});
+  return roundoff_ulps * eps * (1 + terms);
+}
+
 Real CollocationStepper::newton_tolerance(ConstVectorRef y, Test test) {
   if (test == Test::fixed) return newton_options_.tol * (1 + y.lpNorm<Eigen::Infinity>());
   for (Index i = 0; i < y.size(); ++i) {
@@ -264,7 +273,7 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
   const Real y_norm = y.lpNorm<Eigen::Infinity>();
   const Real tol = newton_tolerance(y, test);
   Real previous = 0, correction = 0;
-  bool refreshed = false;  // the Jacobian was re-evaluated at an iterate in this step
+  int on_matrix = 0;  // iterations on the current Newton matrices
   // The first iteration's contraction is not measured yet: the adaptive mode takes the last
   // step's (HW II (8.12)); the fixed step asks |dZ_1| <= tol, so that a run of many steps does
   // not accumulate Newton errors of size tol / eta_last (the order tests see that).
@@ -288,29 +297,26 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
                         format_number(t, digits) + " (h = " + format_number(h, digits) + ")");
     if (it > 1) {
       const Real theta = correction / previous;
-      // at the round-off floor the corrections stop contracting: what is left is noise
-      const Real floor = roundoff_ulps * eps * (1 + y_norm + Z_.lpNorm<Eigen::Infinity>());
-      if (test == Test::fixed && correction <= floor) break;
+      if (test == Test::fixed && correction <= roundoff_floor(y_norm, h)) break;
       if (theta >= 2)
         throw SolverError(
             std::string(name()) + ": Newton diverges at t = " + format_number(t, digits) +
             " (h = " + format_number(h, digits) + ", contraction " + format_number(theta, 3) + ")");
       eta = theta < 1 ? theta / (1 - theta) : eta;
       if (theta < 1) eta_ = eta;
-      if (test == Test::fixed && theta > newton_options_.max_contraction && !refreshed) {
-        // a fixed step cannot shrink: once per step, J at the stages' mean iterate instead
+      if (test == Test::fixed && (theta > newton_options_.max_contraction ||
+                                  ++on_matrix >= newton_options_.iterations_per_setup)) {
+        // a fixed step cannot shrink: J at the stages' mean iterate, as NewtonStepper does
         ys_ = y + Z_.rowwise().mean();
         setup_matrices(t + tableau_.c.mean() * h, ys_, h);
-        refreshed = true;
+        on_matrix = 0;
       }
     }
     if (eta * correction <= tol || correction == 0) return;
     previous = correction;
     if (it == newton_options_.max_iterations) break;
   }
-  if (test == Test::fixed &&
-      correction <= roundoff_ulps * eps * (1 + y_norm + Z_.lpNorm<Eigen::Infinity>()))
-    return;
+  if (test == Test::fixed && correction <= roundoff_floor(y_norm, h)) return;
   throw SolverError(std::string(name()) + ": Newton did not converge at t = " +
                     format_number(t, digits) + ", |dZ| = " + format_number(correction, digits) +
                     " after " + std::to_string(newton_options_.max_iterations) +

@@ -118,6 +118,8 @@ class CollocationStepper : public NewtonStepper {
   /// dW from the residual R (n x s), block by block.
   void solve_blocks(Real h, Real y_norm);
   Real correction_norm(Test test) const;
+  /// 1e3 eps (1 + max(|y|, |Z|, h |F|)), max norms: below it a correction is round-off.
+  Real roundoff_floor(Real y_norm, Real h) const;
   /// The Newton tolerance of the test (weighted: also sets the error weights at y).
   Real newton_tolerance(ConstVectorRef y, Test test);
   /// P(theta) = sum_j L_j(theta) Z_j over nodes {0, c}, of the last step, into out.
