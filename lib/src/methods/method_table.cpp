@@ -8,9 +8,11 @@
 
 #include "core/fixed_string.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/integrate/adaptive_integrator.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "ordo/steppers/composition.hpp"
 #include "ordo/steppers/collocation.hpp"
 #include "ordo/steppers/constant_acceleration.hpp"
 #include "ordo/steppers/dirk.hpp"
@@ -19,6 +21,7 @@
 #include "ordo/steppers/explicit_rk.hpp"
 #include "ordo/steppers/implicit_steppers.hpp"
 #include "ordo/steppers/rk4.hpp"
+#include "ordo/steppers/rkn.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -30,8 +33,9 @@ namespace {
 using StepperFactory = std::unique_ptr<Stepper> (*)(const IntegratorOptions&);
 using IntegratorFactory = std::unique_ptr<Integrator> (*)(const IntegratorOptions&);
 
-/// How a hand-written method controls its step.
-enum class Control { fixed_step, step_doubling };
+/// How a hand-written method controls its step: a fixed step, step doubling around any method,
+/// or the method's own error estimate (an embedded pair, AdaptiveIntegrator).
+enum class Control { fixed_step, step_doubling, embedded };
 
 /// @brief One method. A hand-written method names its stepper (and its control); a SUNDIALS
 /// method names its integrator and declares what cannot be read off an adapter.
@@ -69,6 +73,11 @@ std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
 template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
+}
+/// The generic splitting stepper on a coefficient list (its name is the list's).
+template <const SplittingCoefficients& (*C)()>
+std::unique_ptr<Stepper> composition(const IntegratorOptions&) {
+  return std::make_unique<CompositionStepper>(C());
 }
 /// The collocation stepper on a tableau, reporting the entry's name.
 template <const CollocationTableau& (*T)(), FixedString name>
@@ -140,6 +149,26 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "bs3",
+       .description = "Bogacki-Shampine 3(2) pair, FSAL, PI step control (ode23, RK23)",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3">, .control = Control::embedded},
+      {.name = "bs3-fixed", .description = "Bogacki-Shampine third-order method at a fixed step",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3-fixed">},
+      {.name = "yoshida4",
+       .description = "Forest-Ruth / Yoshida triple jump of velocity Verlet (symplectic, order 4)",
+       .stepper = composition<yoshida4_coefficients>},
+      {.name = "yoshida6",
+       .description = "Yoshida's 7-substep composition of velocity Verlet, solution A (order 6)",
+       .stepper = composition<yoshida6_coefficients>},
+      {.name = "blanes-moan",
+       .description = "Blanes-Moan optimised 6-stage splitting S6 (symplectic, order 4)",
+       .stepper = composition<blanes_moan_coefficients>},
+      {.name = "rkn4",
+       .description = "Nystrom's 3-stage fourth-order Runge-Kutta-Nystrom method for x'' = a",
+       .stepper = stepper<Rkn4>},
+      {.name = "radau5",
+       .description = "Radau IIA order 5 (RADAU5): L-stable, own error estimate, PI step control",
+       .stepper = collocation<radau_iia_3_5, "radau5">, .control = Control::embedded},
       {.name = "radau5-fixed",
        .description = "Radau IIA order 5 (3 stages, L-stable) at fixed step, RADAU5's transformed Newton",
        .stepper = collocation<radau_iia_3_5, "radau5-fixed">},
@@ -204,7 +233,8 @@ MethodInfo info_of(const MethodEntry& e) {
       FixedStepIntegrator(e.stepper(IntegratorOptions{}), 1.0).dense_output_order();
   const std::unique_ptr<Stepper> s = e.stepper(IntegratorOptions{});
   info.provider = Provider::ordo;
-  info.adaptive = e.control == Control::step_doubling;
+  info.adaptive = e.control != Control::fixed_step;
+  info.own_error_estimate = e.control == Control::embedded;
   info.order = s->order();
   info.stages = s->stages();
   info.fsal = s->fsal();
@@ -470,13 +500,15 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
   if (e.integrator) return e.integrator(options);
   if (e.control == Control::step_doubling)
     return std::make_unique<StepDoublingIntegrator>(e.stepper(options), options);
+  if (e.control == Control::embedded)
+    return std::make_unique<AdaptiveIntegrator>(e.stepper(options), options);
   return std::make_unique<FixedStepIntegrator>(e.stepper(options), options.h, options.max_steps);
 }
 
 std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options) {
   const MethodInfo& info = method_info(name);
   const MethodEntry& e = entry_of(info);
-  if (!e.stepper || e.control != Control::fixed_step)
+  if (!e.stepper || e.control == Control::step_doubling)
     throw OptionError("method", info.name + " is not a hand-written fixed-step method");
   return e.stepper(options);
 }

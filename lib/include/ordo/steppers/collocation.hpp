@@ -89,18 +89,18 @@ class CollocationStepper : public NewtonStepper {
   /// @name Adaptive stepping (radau5 only has an estimate)
   ///@{
   /// 3 for Radau IIA (the embedded method of HW II (8.16) has order 3), 0 otherwise.
-  int error_order() const;
-  bool error_per_unit_step() const { return false; }
+  int error_order() const override;
+  bool error_per_unit_step() const override { return false; }
   /// @brief One step with the Newton test of the adaptive mode and HW II (8.19)-(8.20):
   /// error = (I - h gamma0 J)^{-1} (gamma0 h f0 + sum e_i Z_i), and on the first step or a step
   /// retried from the same t (the driver rejected the last one) the filtered variant with
   /// f(t, y + error) in place of f0 (one more f evaluation and solve). f_next is not written.
   void step_with_error(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, ConstVectorRef f0,
-                       VectorRef y_next, VectorRef f_next, VectorRef error);
+                       VectorRef y_next, VectorRef f_next, VectorRef error) override;
   /// s: the collocation polynomial of the last step.
-  int interpolant_order() const { return stages(); }
+  int interpolant_order() const override { return stages(); }
   /// @brief y = u(t_n + theta h), the collocation polynomial of the last step, theta in [0, 1].
-  void interpolate(Real theta, VectorRef y) const;
+  void interpolate(Real theta, VectorRef y) const override;
   ///@}
 
   const CollocationTableau& tableau() const { return tableau_; }
