@@ -341,4 +341,62 @@ BOOST_AUTO_TEST_CASE(interpolant_is_the_collocation_polynomial) {
   }
 }
 
+/// radau5 through make_integrator() with rtol and atol = 1e-3 rtol (unless atol is given).
+std::unique_ptr<ordo::Integrator> radau5(Real rtol, Real atol = 0) {
+  ordo::IntegratorOptions o;
+  o.rtol = rtol;
+  o.atol = atol > 0 ? atol : 1e-3 * rtol;
+  return ordo::make_integrator("radau5", o);
+}
+
+BOOST_AUTO_TEST_CASE(radau5_adaptive_error_follows_the_tolerance) {
+  // The controller keeps the estimate, O(h^4), near tol: h ~ tol^(1/4), and the global error of
+  // the fifth-order solution ~ h^5 ~ tol^(5/4). The log-log slope of error against rtol over
+  // 1e-4 .. 1e-10 is then between 1 and 5/4, checked in [0.9, 1.4]; each error within
+  // [1e-3, 10] rtol (the error constant of kepler relative to the estimate's).
+  const ordo::Problem p = ordo::make_problem("kepler");
+  std::vector<Real> log_tol, log_err;
+  for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    auto integrator = radau5(rtol);
+    integrator->init(*p.system, p.t0, p.y0);
+    integrator->advance_to(p.t_end);
+    Vector exact(p.y0.size());
+    p.exact->exact(p.t_end, exact);
+    const Real e = ordo::measure_error(p, integrator->state(), exact);
+    BOOST_TEST(e <= 10 * rtol, "rtol " << rtol << ": error " << e);
+    BOOST_TEST(e >= 1e-3 * rtol, "rtol " << rtol << ": error " << e);
+    log_tol.push_back(std::log(rtol));
+    log_err.push_back(std::log(e));
+  }
+  const Real slope = (log_err.back() - log_err.front()) / (log_tol.back() - log_tol.front());
+  BOOST_TEST(slope >= 0.9);
+  BOOST_TEST(slope <= 1.4);
+}
+
+BOOST_AUTO_TEST_CASE(radau5_solves_robertson_at_every_tolerance) {
+  // Robertson's kinetics over [0, 40] and on to 1e5 (HW II sec. IV.10). Reference at t = 40 from
+  // HW II's tables (RADAU5 at tol 1e-14): y = (0.7158270687193941, 9.185534764557e-6,
+  // 0.2841637457458413). atol = 1e-6 rtol for the small y2 (~1e-5 .. 4e-5). At each rtol in
+  // 1e-4 .. 1e-10 the errors of y1, y3 are below 20 rtol (absolute, |y| <= 1) and of y2 below
+  // 20 rtol |y2|; sum y_i = 1 is a linear invariant every Runge-Kutta method keeps, here up to
+  // Newton's and the solves' round-off: 1e-12 over the run.
+  const Robertson sys;
+  Vector y0(3);
+  y0 << 1, 0, 0;
+  const Real reference[3] = {0.7158270687193941, 9.185534764557e-6, 0.2841637457458413};
+  for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    auto integrator = radau5(rtol, 1e-6 * rtol);
+    integrator->init(sys, 0, y0);
+    integrator->advance_to(40);
+    const Vector& y = integrator->state();
+    BOOST_TEST(std::abs(y[0] - reference[0]) <= 20 * rtol, "rtol " << rtol << ": " << y[0]);
+    BOOST_TEST(std::abs(y[1] - reference[1]) <= 20 * rtol * reference[1],
+               "rtol " << rtol << ": " << y[1]);
+    BOOST_TEST(std::abs(y[2] - reference[2]) <= 20 * rtol, "rtol " << rtol << ": " << y[2]);
+    integrator->advance_to(1e5);
+    BOOST_TEST(std::abs(integrator->state().sum() - 1) <= 1e-12);
+    BOOST_TEST(integrator->stats().steps < 5000, "rtol " << rtol);
+  }
+}
+
 BOOST_AUTO_TEST_SUITE_END()

@@ -40,8 +40,8 @@ class AdaptiveIntegrator final : public Integrator {
   static constexpr Real safety = 0.9;
   static constexpr Real growth_max = 10.0;
   static constexpr Real shrink_min = 0.2;
-  static constexpr Real pi_beta1 = 0.7;  ///< times 1 / k
-  static constexpr Real pi_beta2 = 0.4;  ///< times 1 / k
+  static constexpr Real pi_beta1 = 0.7;               ///< times 1 / k
+  static constexpr Real pi_beta2 = 0.4;               ///< times 1 / k
   static constexpr Real newton_failure_shrink = 0.5;  ///< h factor after a Newton failure
 
   /// @throws std::invalid_argument for a stepper without an error estimate
