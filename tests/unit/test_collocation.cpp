@@ -333,7 +333,7 @@ BOOST_AUTO_TEST_CASE(interpolant_is_the_collocation_polynomial) {
       s.interpolate(0.3, u);
       const Real e = std::hypot(u[0] - std::cos(0.3 * h), u[1] + std::sin(0.3 * h));
       if (previous > 0) {
-        BOOST_TEST(std::abs(std::log2(previous / e) - (s.interpolant_order() + 1)) < 0.3,
+        BOOST_TEST(std::abs(std::log2(previous / e) - (s.stages() + 1)) < 0.3,
                    name << ": " << previous << " -> " << e);
       }
       previous = e;

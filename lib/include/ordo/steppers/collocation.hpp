@@ -4,6 +4,7 @@
 // Gauss-Legendre methods of orders 2, 4 and 6 (gauss2, gauss4, gauss6), on one engine.
 #pragma once
 
+#include <algorithm>
 #include <complex>
 #include <string>
 #include <string_view>
@@ -97,8 +98,13 @@ class CollocationStepper : public NewtonStepper {
   /// f(t, y + error) in place of f0 (one more f evaluation and solve). f_next is not written.
   void step_with_error(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, ConstVectorRef f0,
                        VectorRef y_next, VectorRef f_next, VectorRef error) override;
-  /// s: the collocation polynomial of the last step.
-  int interpolant_order() const override { return stages(); }
+  /// s, the order of the collocation polynomial, where it is not below the cubic Hermite
+  /// interpolant's min(p, 3) (radau5, gauss6: 3, and no f evaluation at the step's end); 0 for
+  /// gauss2 and gauss4 (orders 1 and 2 < 2 and 3: the drivers use Hermite). interpolate() works
+  /// either way.
+  int interpolant_order() const override {
+    return stages() >= std::min(order(), 3) ? stages() : 0;
+  }
   /// @brief y = u(t_n + theta h), the collocation polynomial of the last step, theta in [0, 1].
   void interpolate(Real theta, VectorRef y) const override;
   ///@}
