@@ -22,6 +22,10 @@
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
 
+#ifdef ORDO_TEST_COUNT_MALLOC
+#include "malloc_counter.hpp"
+#endif
+
 using ordo::Complex;
 using ordo::Real;
 using ordo::Vector;
@@ -398,5 +402,41 @@ BOOST_AUTO_TEST_CASE(radau5_solves_robertson_at_every_tolerance) {
     BOOST_TEST(integrator->stats().steps < 5000, "rtol " << rtol);
   }
 }
+
+#ifdef ORDO_TEST_COUNT_MALLOC
+BOOST_AUTO_TEST_CASE(step_does_not_allocate_after_the_first) {
+  // The first step makes KLU's first real and complex factorisations; after that fixed and
+  // adaptive steps allocate nothing, with every linear solver (on the cloth, as
+  // test_implicit_steppers.cpp checks the other implicit methods).
+  const ordo::Problem p = ordo::make_problem("cloth", {{"N", "6"}, {"drag", "0.1"}});
+  for (const auto& method : fixed_methods) {
+    for (const char* linsol : {"dense", "klu", "reduced-klu", "reduced-cg"}) {
+      ordo::IntegratorOptions o;
+      o.linsol = ordo::parse_linear_solver(linsol);
+      auto stepper = ordo::make_stepper(method.name, o);
+      stepper->init(*p.system);
+      const ordo::Index n = p.y0.size();
+      Vector y = p.y0, y_next(n), f0(n), f_next(n), error(n);
+      stepper->step(*p.system, 0, 1e-3, y, y_next);
+      y.swap(y_next);
+      long calls = 0;
+      {
+        const ordo::test::MallocCount count;
+        for (int i = 1; i <= 5; ++i) {
+          if (stepper->error_order() > 0) {
+            p.system->rhs(1e-3 * i, y, f0);
+            stepper->step_with_error(*p.system, 1e-3 * i, 1e-3, y, f0, y_next, f_next, error);
+          } else {
+            stepper->step(*p.system, 1e-3 * i, 1e-3, y, y_next);
+          }
+          y.swap(y_next);
+        }
+        calls = count.calls();
+      }
+      BOOST_TEST(calls == 0, method.name << " " << linsol << ": " << calls << " allocations");
+    }
+  }
+}
+#endif
 
 BOOST_AUTO_TEST_SUITE_END()
