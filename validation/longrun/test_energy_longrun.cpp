@@ -15,7 +15,8 @@
 // - trend = slope of the least-squares line through m_k, times 1000, over the mean of m_k: 0 for
 //   a bounded error (measured |trend| < 0.01), 2 for a drift from zero (measured 1.99).
 //   Symplectic: |trend| < 0.5; non-symplectic: trend > 1.
-// To add a method (gauss4, dopri5 at a fixed step, ...): one line in `methods` below.
+// To add a method (dopri5 at a fixed step, ...): one line in `methods` below. gauss6's error
+// (1e-9) is near its Newton tolerance's accumulation (1e-12 per step): ratio 1.13, trend 0.14.
 #define BOOST_TEST_MODULE energy_longrun
 #include <algorithm>
 #include <boost/test/unit_test.hpp>
@@ -41,7 +42,8 @@ struct LongRunMethod {
 };
 const LongRunMethod methods[] = {
     {"verlet", true},      {"yoshida4", true},          {"yoshida6", true},
-    {"blanes-moan", true}, {"implicit-midpoint", true}, {"rk4", false},
+    {"blanes-moan", true}, {"implicit-midpoint", true}, {"gauss4", true},
+    {"gauss6", true},      {"radau5-fixed", false},     {"rk4", false},
     {"rkn4", false},
 };
 
