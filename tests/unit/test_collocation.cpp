@@ -21,6 +21,7 @@
 #include "ordo/linear/newton_system.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
+#include "ordo/studies/stability.hpp"
 
 #ifdef ORDO_TEST_COUNT_MALLOC
 #include "malloc_counter.hpp"
@@ -208,6 +209,24 @@ BOOST_AUTO_TEST_CASE(one_step_on_linear_decay_is_r_of_z) {
   BOOST_TEST(std::abs(ordo::make_stepper("radau5-fixed")->stability_function({-1e12, 0})) < 1e-10);
   BOOST_TEST(std::abs(std::abs(ordo::make_stepper("gauss6")->stability_function({0, 7})) - 1) <
              1e-13);
+}
+
+BOOST_AUTO_TEST_CASE(a_stable_along_every_ray_and_accurate_near_zero) {
+  // A-stable (HW II Thm. IV.5.3 for Gauss and Radau IIA): no exit from |R| <= 1 along any ray of
+  // the closed left half-plane, the imaginary axis included (|R(iy)| = 1 for Gauss, decided by
+  // dahlquist_stable within 16 eps: R's polynomials keep N(z) = D(-z) exactly). Near 0,
+  // R(z) - 1 = z + z^2/2 + O(z^3) to a few ulps of |z| (no cancellation).
+  for (const auto& m : fixed_methods) {
+    const auto s = ordo::make_stepper(m.name);
+    for (const Complex u : {Complex(-1, 0), Complex(0, 1), Complex(-1, 1), Complex(-1e-3, 1)})
+      BOOST_TEST(std::isinf(ordo::ray_limit(*s, u)), m.name << " along " << u);
+    BOOST_TEST(ordo::dahlquist_stable(*s, {0, 1e12}));
+    BOOST_TEST(!ordo::dahlquist_stable(*s, {0.1, 0}));
+    for (const Complex z : {Complex(1e-10, 0), Complex(-3e-9, 2e-9), Complex(0, 1e-12)})
+      BOOST_TEST(
+          std::abs(s->stability_increment(z) - (z + z * z / Real(2))) <= 4 * eps * std::abs(z),
+          m.name << " z = " << z);
+  }
 }
 
 BOOST_AUTO_TEST_CASE(complex_solves_match_a_dense_complex_reference) {

@@ -41,6 +41,23 @@ void combine(const DenseMatrix& M, const DenseMatrix& in, DenseMatrix& out) {
   }
 }
 
+/// Coefficients c_0..c_s of det(I - z M) for an s x s M, s <= 3, from its principal minors:
+/// c_k = (-1)^k e_k(M), e_k the sum of the k x k principal minors.
+Vector det_coefficients(const DenseMatrix& M) {
+  const Index s = M.rows();
+  Vector c = Vector::Zero(s + 1);
+  c[0] = 1;
+  c[1] = -M.trace();
+  if (s >= 2) {
+    Real e2 = 0;
+    for (Index i = 0; i < s; ++i)
+      for (Index j = i + 1; j < s; ++j) e2 += M(i, i) * M(j, j) - M(i, j) * M(j, i);
+    c[2] = e2;
+  }
+  if (s >= 3) c[3] = -M.determinant();
+  return c;
+}
+
 /// Lagrange basis on the nodes {0, c_1..c_s} at x, for node c_j (j = 0..s-1).
 Real lagrange(const Vector& c, Index j, Real x) {
   Real l = x / c[j];  // the factor of node 0
@@ -150,6 +167,7 @@ CollocationStepper::CollocationStepper(const CollocationTableau& tableau, std::s
     mu_ = Complex(lambda_(complex_block_, complex_block_),
                   lambda_(complex_block_ + 1, complex_block_));
   }
+  set_stability_polynomials();
   d_ = A_inv.transpose() * tableau.b;
   if (tableau.c[s - 1] == 1 && tableau.b == tableau.A.row(s - 1).transpose())
     d_ = Vector::Unit(s, s - 1);  // stiffly accurate: y_{n+1} = Y_s exactly
@@ -163,6 +181,21 @@ CollocationStepper::CollocationStepper(const CollocationTableau& tableau, std::s
     const Vector b_hat = powers(tableau.c).partialPivLu().solve(rhs);
     dd_ = A_inv.transpose() * (b_hat - tableau.b) / gamma0;
   }
+}
+
+void CollocationStepper::set_stability_polynomials() {
+  // R(z) = det(I - z A + z 1 b^T) / det(I - z A) (HW II Prop. IV.3.2)
+  const Index s = stages();
+  if (s > 3) throw std::invalid_argument("collocation: R(z) is implemented for s <= 3 stages");
+  den_ = det_coefficients(tableau_.A);
+  const Vector num = det_coefficients(tableau_.A - Vector::Ones(s) * tableau_.b.transpose());
+  // A symmetric method (Gauss) has N(z) = D(-z), so |R(iy)| = 1: kept exactly, not to round-off
+  bool symmetric = true;
+  for (Index k = 0; k <= s; ++k)
+    symmetric = symmetric && std::abs(num[k] - (k % 2 ? -1 : 1) * den_[k]) <= 1e-12;
+  r_increment_.setZero(s + 1);
+  for (Index k = 1; k <= s; ++k)
+    r_increment_[k] = symmetric ? (k % 2 ? -2 * den_[k] : 0) : num[k] - den_[k];
 }
 
 void CollocationStepper::init(const OdeSystem& sys) {
@@ -375,12 +408,15 @@ void CollocationStepper::step_with_error(const OdeSystem& sys, Real t, Real h, C
 }
 
 std::complex<Real> CollocationStepper::stability_increment(std::complex<Real> z) const {
-  const Index s = stages();
-  const Eigen::MatrixXcd M = Eigen::MatrixXcd::Identity(s, s) - z * tableau_.A.cast<Complex>();
-  const Eigen::VectorXcd g = M.partialPivLu().solve(Eigen::VectorXcd::Ones(s));
-  return z * tableau_.b.cast<Complex>().dot(g);
+  // R - 1 = (N(z) - D(z)) / D(z), both by Horner (no cancellation near 0: the constant terms
+  // cancel exactly and are left out)
+  Complex num = 0, den = 0;
+  for (Index k = den_.size() - 1; k >= 1; --k) {
+    num = num * z + r_increment_[k];
+    den = den * z + den_[k];
+  }
+  return num * z / (den * z + den_[0]);
 }
-
 std::vector<std::pair<std::string, std::string>> CollocationStepper::settings() const {
   auto s = NewtonStepper::settings();
   for (auto& [key, value] : s)

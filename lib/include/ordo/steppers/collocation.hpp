@@ -83,7 +83,9 @@ class CollocationStepper : public NewtonStepper {
   void init(const OdeSystem& sys) override;
   void step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, VectorRef y_next) override;
   StabilityModel stability_model() const override { return StabilityModel::dahlquist; }
-  /// R(z) - 1 = z b^T (I - z A)^{-1} 1 (no cancellation near 0).
+  /// R(z) - 1 = (N(z) - D(z)) / D(z), D = det(I - z A), N = det(I - z A + z 1 b^T) (HW II
+  /// Prop. IV.3.2), polynomials from A's principal minors; N(z) = D(-z) exactly for the
+  /// symmetric Gauss methods, so |R(iy)| = 1 to a few ulps at every y.
   std::complex<Real> stability_increment(std::complex<Real> z) const override;
   std::vector<std::pair<std::string, std::string>> settings() const override;
 
@@ -102,9 +104,7 @@ class CollocationStepper : public NewtonStepper {
   /// interpolant's min(p, 3) (radau5, gauss6: 3, and no f evaluation at the step's end); 0 for
   /// gauss2 and gauss4 (orders 1 and 2 < 2 and 3: the drivers use Hermite). interpolate() works
   /// either way.
-  int interpolant_order() const override {
-    return stages() >= std::min(order(), 3) ? stages() : 0;
-  }
+  int interpolant_order() const override { return stages() >= std::min(order(), 3) ? stages() : 0; }
   /// @brief y = u(t_n + theta h), the collocation polynomial of the last step, theta in [0, 1].
   void interpolate(Real theta, VectorRef y) const override;
   ///@}
@@ -131,6 +131,8 @@ class CollocationStepper : public NewtonStepper {
   /// P(theta) = sum_j L_j(theta) Z_j over nodes {0, c}, of the last step, into out.
   void polynomial(Real theta, VectorRef out) const;
   /// y_next from the converged stages; keeps the step for the predictor and interpolate().
+  /// den_ (D's coefficients) and r_increment_ (N - D's) from the tableau.
+  void set_stability_polynomials();
   void finish_step(Real t, Real h, ConstVectorRef y, VectorRef y_next, bool adaptive);
   void radau_estimate(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, ConstVectorRef f0,
                       bool filtered, VectorRef error);
@@ -140,6 +142,7 @@ class CollocationStepper : public NewtonStepper {
   DenseMatrix T_, T_inv_, lambda_;
   Vector d_;                                  // y_{n+1} = y_n + Z d
   Vector dd_;                                 // radau estimate
+  Vector den_, r_increment_;                  // R(z): D coefficients, N - D coefficients
   int real_block_ = -1, complex_block_ = -1;  // first column of each (-1: none)
   Real gamma_real_ = 0;                       // real eigenvalue of A^{-1}
   Complex mu_ = 0;                            // alpha + i beta of the pair
