@@ -288,13 +288,17 @@ Real CollocationStepper::roundoff_floor(Real y_norm, Real h) const {
   return roundoff_ulps * eps * (1 + terms);
 }
 
+Real CollocationStepper::adaptive_newton_tolerance() const {
+  return std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));  // RADAU5's fnewt
+}
+
 Real CollocationStepper::newton_tolerance(ConstVectorRef y, Test test) {
   if (test == Test::fixed) return newton_options_.tol * (1 + y.lpNorm<Eigen::Infinity>());
   for (Index i = 0; i < y.size(); ++i) {
     const Real a = atol_components_.size() != 0 ? atol_components_[i] : atol_;
     weights_[i] = 1 / (a + rtol_ * std::abs(y[i]));
   }
-  return std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));  // RADAU5's fnewt
+  return adaptive_newton_tolerance();
 }
 
 void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, ConstVectorRef y,
@@ -424,6 +428,11 @@ std::vector<std::pair<std::string, std::string>> CollocationStepper::settings() 
       value =
           "simplified Newton on the transformed stages (one real and/or one complex system), "
           "Jacobian at (t_n, y_n), predictor from the last collocation polynomial";
+  if (tableau_.radau_estimate) {
+    // with an error estimate (radau5 under AdaptiveIntegrator) the test is RADAU5's fnewt
+    s.emplace_back("newton_tol_adaptive", format_number(adaptive_newton_tolerance(), digits) +
+                                              " (WRMS; max(10 eps / rtol, min(0.03, rtol^0.5)))");
+  }
   return s;
 }
 

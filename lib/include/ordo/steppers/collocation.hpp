@@ -126,6 +126,9 @@ class CollocationStepper : public NewtonStepper {
   Real correction_norm(Test test) const;
   /// 1e3 eps (1 + max(|y|, |Z|, h |F|)), max norms: below it a correction is round-off.
   Real roundoff_floor(Real y_norm, Real h) const;
+  /// RADAU5's fnewt = max(10 eps / rtol, min(0.03, sqrt(rtol))), the WRMS Newton tolerance of
+  /// step_with_error().
+  Real adaptive_newton_tolerance() const;
   /// The Newton tolerance of the test (weighted: also sets the error weights at y).
   Real newton_tolerance(ConstVectorRef y, Test test);
   /// P(theta) = sum_j L_j(theta) Z_j over nodes {0, c}, of the last step, into out.
