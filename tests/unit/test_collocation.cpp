@@ -422,6 +422,36 @@ BOOST_AUTO_TEST_CASE(radau5_solves_robertson_at_every_tolerance) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(radau5_on_the_builtin_robertson_to_1e5) {
+  // The built-in problem (t in [0, 1e5], its atol (1e-10, 1e-14, 1e-10)) against cvode-bdf at
+  // rtol 1e-12, atol 1e-22 (as unit.rosenbrock: agrees with the Test Set for IVP Solvers to
+  // 7e-11): largest relative error of a component <= 20 rtol + 1e-9 (the reference's accuracy)
+  // at rtol 1e-4 .. 1e-10, and the mass kept to round-off.
+  const ordo::Problem p = ordo::make_problem("robertson");
+  ordo::IntegratorOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-22;
+  auto cvode = ordo::make_integrator("cvode-bdf", tight);
+  cvode->init(*p.system, p.t0, p.y0);
+  cvode->advance_to(p.t_end);
+  const Vector ref = cvode->state();
+  for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    ordo::IntegratorOptions o;
+    o.rtol = rtol;
+    o.atol = rtol;
+    if (p.default_atol.size() > 0) o.atol_components = p.default_atol;
+    auto integrator = ordo::make_integrator("radau5", o);
+    integrator->init(*p.system, p.t0, p.y0);
+    integrator->advance_to(p.t_end);
+    const Vector& y = integrator->state();
+    const Real relative = (y - ref).cwiseQuotient(ref).lpNorm<Eigen::Infinity>();
+    BOOST_TEST(relative <= 20 * rtol + 1e-9, "rtol " << rtol << ": relative error " << relative
+                                                     << ", " << integrator->stats().steps
+                                                     << " steps");
+    BOOST_TEST(std::abs(y.sum() - 1) < 1e-12);
+  }
+}
+
 #ifdef ORDO_TEST_COUNT_MALLOC
 BOOST_AUTO_TEST_CASE(step_does_not_allocate_after_the_first) {
   // The first step makes KLU's first real and complex factorisations; after that fixed and
