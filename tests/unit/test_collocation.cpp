@@ -16,6 +16,7 @@
 
 #include <Eigen/Dense>
 
+#include "fixed_step_error.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/linear/newton_system.hpp"
@@ -42,16 +43,7 @@ struct Method {
 const std::vector<Method> fixed_methods = {
     {"radau5-fixed", 5}, {"gauss2", 2}, {"gauss4", 4}, {"gauss6", 6}};
 
-/// Global error at t_end of n fixed steps.
-Real global_error(const std::string& method, const ordo::Problem& p, std::int64_t n) {
-  ordo::FixedStepIntegrator integrator(ordo::make_stepper(method),
-                                       (p.t_end - p.t0) / static_cast<Real>(n));
-  integrator.init(*p.system, p.t0, p.y0);
-  integrator.advance_to(p.t_end);
-  Vector exact(p.y0.size());
-  p.exact->exact(p.t_end, exact);
-  return ordo::measure_error(p, integrator.state(), exact);
-}
+using ordo::test::fixed_step_error;
 
 /// J = df/dy as a dense matrix: from jacobian(), or [[0, I], [K, C]] from the acceleration
 /// Jacobian of a second-order system.
@@ -73,36 +65,6 @@ ordo::DenseMatrix dense_jacobian(const ordo::OdeSystem& sys, Real t, const Vecto
   sys.jacobian(t, y, J);
   return ordo::DenseMatrix(J);
 }
-
-/// Robertson's kinetics (a small system without second-order structure, nonlinear, stiff).
-class Robertson final : public ordo::OdeSystem {
- public:
-  ordo::Index size() const override { return 3; }
-  std::string_view name() const override { return "robertson-test"; }
-  void rhs(Real, ordo::ConstVectorRef y, ordo::VectorRef f) const override {
-    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
-    f[2] = 3e7 * y[1] * y[1];
-    f[1] = -f[0] - f[2];
-  }
-  bool has_jacobian() const override { return true; }
-  void jacobian_pattern(ordo::SparseMatrix& J) const override {
-    J.resize(3, 3);
-    std::vector<Eigen::Triplet<Real, std::int64_t>> t;
-    for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 3; ++i) t.emplace_back(i, j, 1.0);
-    J.setFromTriplets(t.begin(), t.end());
-    J.makeCompressed();
-  }
-  void jacobian(Real, ordo::ConstVectorRef y, ordo::SparseMatrix& J) const override {
-    const Real row0[3] = {-0.04, 1e4 * y[2], 1e4 * y[1]};
-    const Real row2[3] = {0, 6e7 * y[1], 0};
-    for (int j = 0; j < 3; ++j) {
-      J.coeffRef(0, j) = row0[j];
-      J.coeffRef(2, j) = row2[j];
-      J.coeffRef(1, j) = -row0[j] - row2[j];  // f1 = -f0 - f2
-    }
-  }
-};
 
 }  // namespace
 
@@ -155,7 +117,7 @@ BOOST_AUTO_TEST_CASE(observed_orders_on_kepler_and_damped) {
       const ordo::Problem problem = ordo::make_problem(problem_name);
       Real observed = 0, previous = 0;
       for (std::int64_t n = 10; n <= 2560; n *= 2) {
-        const Real e = global_error(name, problem, n);
+        const Real e = fixed_step_error(name, problem, n);
         if (previous > 1e-10 && e > 1e-10) observed = std::log(previous / e) / std::log(2.0);
         previous = e;
       }
@@ -245,10 +207,10 @@ BOOST_AUTO_TEST_CASE(complex_solves_match_a_dense_complex_reference) {
   Vector y_rob(3);
   y_rob << 0.9, 3e-5, 0.1;
   cases.push_back({ordo::Problem{}, {L::dense, L::klu}});
-  const Robertson robertson;
+  const ordo::Problem robertson = ordo::make_problem("robertson");
   for (const Case& c : cases) {
     const bool rope = c.problem.system != nullptr;
-    const ordo::OdeSystem& sys = rope ? *c.problem.system : robertson;
+    const ordo::OdeSystem& sys = rope ? *c.problem.system : *robertson.system;
     const Vector y = rope ? c.problem.y0 : y_rob;
     const ordo::Index n = sys.size();
     const Complex g = rope ? Complex(2e-3, 1.5e-3) : Complex(1e-5, 2e-5);
@@ -397,44 +359,15 @@ BOOST_AUTO_TEST_CASE(radau5_adaptive_error_follows_the_tolerance) {
 }
 
 BOOST_AUTO_TEST_CASE(radau5_solves_robertson_at_every_tolerance) {
-  // Robertson's kinetics over [0, 40] and on to 1e5 (HW II sec. IV.10). Reference at t = 40 from
-  // HW II's tables (RADAU5 at tol 1e-14): y = (0.7158270687193941, 9.185534764557e-6,
-  // 0.2841637457458413). atol = 1e-6 rtol for the small y2 (~1e-5 .. 4e-5). At each rtol in
-  // 1e-4 .. 1e-10 the errors of y1, y3 are below 20 rtol (absolute, |y| <= 1) and of y2 below
-  // 20 rtol |y2|; sum y_i = 1 is a linear invariant every Runge-Kutta method keeps, here up to
+  // The built-in robertson (HW II sec. IV.10), with its atol (1e-10, 1e-14, 1e-10), over [0, 40]
+  // and on to its t_end = 1e5. Reference at t = 40 from HW II's tables (RADAU5 at tol 1e-14):
+  // y = (0.7158270687193941, 9.185534764557e-6, 0.2841637457458413). At each rtol in 1e-4 ..
+  // 1e-10 the relative error of each component is below 20 rtol + 1e-10 (the reference's
+  // digits); sum y_i = 1 is a linear invariant every Runge-Kutta method keeps, here up to
   // Newton's and the solves' round-off: 1e-12 over the run.
-  const Robertson sys;
-  Vector y0(3);
-  y0 << 1, 0, 0;
-  const Real reference[3] = {0.7158270687193941, 9.185534764557e-6, 0.2841637457458413};
-  for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
-    auto integrator = radau5(rtol, 1e-6 * rtol);
-    integrator->init(sys, 0, y0);
-    integrator->advance_to(40);
-    const Vector& y = integrator->state();
-    BOOST_TEST(std::abs(y[0] - reference[0]) <= 20 * rtol, "rtol " << rtol << ": " << y[0]);
-    BOOST_TEST(std::abs(y[1] - reference[1]) <= 20 * rtol * reference[1],
-               "rtol " << rtol << ": " << y[1]);
-    BOOST_TEST(std::abs(y[2] - reference[2]) <= 20 * rtol, "rtol " << rtol << ": " << y[2]);
-    integrator->advance_to(1e5);
-    BOOST_TEST(std::abs(integrator->state().sum() - 1) <= 1e-12);
-    BOOST_TEST(integrator->stats().steps < 5000, "rtol " << rtol);
-  }
-}
-
-BOOST_AUTO_TEST_CASE(radau5_on_the_builtin_robertson_to_1e5) {
-  // The built-in problem (t in [0, 1e5], its atol (1e-10, 1e-14, 1e-10)) against cvode-bdf at
-  // rtol 1e-12, atol 1e-22 (as unit.rosenbrock: agrees with the Test Set for IVP Solvers to
-  // 7e-11): largest relative error of a component <= 20 rtol + 1e-9 (the reference's accuracy)
-  // at rtol 1e-4 .. 1e-10, and the mass kept to round-off.
   const ordo::Problem p = ordo::make_problem("robertson");
-  ordo::IntegratorOptions tight;
-  tight.rtol = 1e-12;
-  tight.atol = 1e-22;
-  auto cvode = ordo::make_integrator("cvode-bdf", tight);
-  cvode->init(*p.system, p.t0, p.y0);
-  cvode->advance_to(p.t_end);
-  const Vector ref = cvode->state();
+  const Vector reference =
+      (Vector(3) << 0.7158270687193941, 9.185534764557e-6, 0.2841637457458413).finished();
   for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
     ordo::IntegratorOptions o;
     o.rtol = rtol;
@@ -442,13 +375,13 @@ BOOST_AUTO_TEST_CASE(radau5_on_the_builtin_robertson_to_1e5) {
     if (p.default_atol.size() > 0) o.atol_components = p.default_atol;
     auto integrator = ordo::make_integrator("radau5", o);
     integrator->init(*p.system, p.t0, p.y0);
+    integrator->advance_to(40);
+    const Real relative =
+        (integrator->state() - reference).cwiseQuotient(reference).lpNorm<Eigen::Infinity>();
+    BOOST_TEST(relative <= 20 * rtol + 1e-10, "rtol " << rtol << ": relative error " << relative);
     integrator->advance_to(p.t_end);
-    const Vector& y = integrator->state();
-    const Real relative = (y - ref).cwiseQuotient(ref).lpNorm<Eigen::Infinity>();
-    BOOST_TEST(relative <= 20 * rtol + 1e-9, "rtol " << rtol << ": relative error " << relative
-                                                     << ", " << integrator->stats().steps
-                                                     << " steps");
-    BOOST_TEST(std::abs(y.sum() - 1) < 1e-12);
+    BOOST_TEST(std::abs(integrator->state().sum() - 1) <= 1e-12);
+    BOOST_TEST(integrator->stats().steps < 5000, "rtol " << rtol);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fixed_step_error.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/integrator.hpp"
 #include "ordo/methods/registry.hpp"
@@ -27,16 +28,7 @@ namespace {
 const std::vector<std::string> methods = {"ros34pw2-fixed", "rodas4-fixed"};
 const int orders[] = {3, 4};
 
-Real global_error(const std::string& method, const ordo::Problem& p, std::int64_t n,
-                  const ordo::IntegratorOptions& options = {}) {
-  ordo::FixedStepIntegrator integrator(ordo::make_stepper(method, options),
-                                       (p.t_end - p.t0) / static_cast<Real>(n));
-  integrator.init(*p.system, p.t0, p.y0);
-  integrator.advance_to(p.t_end);
-  Vector exact(p.y0.size());
-  p.exact->exact(p.t_end, exact);
-  return ordo::measure_error(p, integrator.state(), exact);
-}
+using ordo::test::fixed_step_error;
 
 }  // namespace
 
@@ -95,7 +87,8 @@ BOOST_AUTO_TEST_CASE(global_orders_on_kepler_and_damped) {
     for (const auto& [name, n] :
          {std::pair<std::string, std::int64_t>{"kepler", 400}, {"damped", 100}}) {
       const ordo::Problem p = ordo::make_problem(name);
-      const Real e1 = global_error(methods[i], p, n), e2 = global_error(methods[i], p, 2 * n);
+      const Real e1 = fixed_step_error(methods[i], p, n),
+                 e2 = fixed_step_error(methods[i], p, 2 * n);
       const Real observed = std::log(e1 / e2) / std::log(2.0);
       BOOST_TEST(std::abs(observed - orders[i]) < 0.15,
                  methods[i] << " on " << name << ": observed order " << observed);
@@ -107,9 +100,9 @@ BOOST_AUTO_TEST_CASE(non_autonomous_term_keeps_the_order) {
   // stiff-decay at lambda = -10 (not stiff) is forced through cos t: without the f_t term the
   // methods would be first order. ros34pw2's observed order: 2.96.
   const ordo::Problem p = ordo::make_problem("stiff-decay", {{"lambda", "-10"}});
-  const Real observed =
-      std::log(global_error("ros34pw2-fixed", p, 50) / global_error("ros34pw2-fixed", p, 100)) /
-      std::log(2.0);
+  const Real observed = std::log(fixed_step_error("ros34pw2-fixed", p, 50) /
+                                 fixed_step_error("ros34pw2-fixed", p, 100)) /
+                        std::log(2.0);
   BOOST_TEST(std::abs(observed - 3) < 0.15, "observed order " << observed);
 }
 
