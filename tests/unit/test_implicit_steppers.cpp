@@ -43,8 +43,7 @@ const int orders[] = {1, 1, 2, 2};
 const std::vector<std::string> rosenbrock_methods = {"ros34pw2-fixed", "rodas4-fixed"};
 /// The collocation methods, also implicit fixed-step entries; their orders need other step
 /// counts than the list above, so tests/unit/test_collocation.cpp checks them.
-const std::vector<std::string> collocation_methods = {"radau5-fixed", "gauss2", "gauss4",
-                                                      "gauss6"};
+const std::vector<std::string> collocation_methods = {"radau5-fixed", "gauss2", "gauss4", "gauss6"};
 const std::vector<std::string> linsols = {"klu", "reduced-klu", "reduced-cg"};
 
 /// Fills J with a dense n x n pattern (the test systems are tiny).
