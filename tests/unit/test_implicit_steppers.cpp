@@ -41,6 +41,9 @@ const int orders[] = {1, 1, 2, 2};
 /// The Rosenbrock methods are implicit too (one matrix per step, no Newton iteration): their
 /// own tests are in test_rosenbrock.cpp.
 const std::vector<std::string> rosenbrock_methods = {"ros34pw2-fixed", "rodas4-fixed"};
+/// The collocation methods, also implicit fixed-step entries; their orders need other step
+/// counts than the list above, so tests/unit/test_collocation.cpp checks them.
+const std::vector<std::string> collocation_methods = {"radau5-fixed", "gauss2", "gauss4", "gauss6"};
 const std::vector<std::string> linsols = {"klu", "reduced-klu", "reduced-cg"};
 
 /// Fills J with a dense n x n pattern (the test systems are tiny).
@@ -134,6 +137,7 @@ BOOST_AUTO_TEST_SUITE(implicit_steppers)
 BOOST_AUTO_TEST_CASE(registry_knows_the_implicit_methods) {
   std::vector<std::string> all = implicit_methods;
   all.insert(all.end(), rosenbrock_methods.begin(), rosenbrock_methods.end());
+  all.insert(all.end(), collocation_methods.begin(), collocation_methods.end());
   BOOST_TEST(ordo::implicit_stepper_names() == all, tt::per_element());
   const int stages[] = {1, 1, 1, 3};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {

@@ -73,7 +73,15 @@ Real AdaptiveIntegrator::do_step(Real t_stop) {
     const Real remaining = t_stop - t_;
     const bool clamped = h_ >= remaining * (1 - 1e-12);
     const Real h = clamped ? remaining : h_;
-    stepper_->step_with_error(*sys_, t_, h, y_, f0_, y_new_, f_new_, error_);
+    if (!attempt(h)) {
+      // an implicit method's Newton iteration failed: retry with half the step (HW II IV.8)
+      ++failed_;
+      last_rejected_ = true;
+      h_ = h * newton_failure_shrink;
+      detail::check_step_size(name(), t_, h_, h, std::numeric_limits<Real>::infinity(),
+                              options_.atol);
+      continue;
+    }
     Real err = detail::weighted_rms(error_, y_.cwiseAbs().cwiseMax(y_new_.cwiseAbs()),
                                     options_.rtol, atol_);
     if (!std::isfinite(err) || !y_new_.allFinite()) err = std::numeric_limits<Real>::infinity();
@@ -87,6 +95,16 @@ Real AdaptiveIntegrator::do_step(Real t_stop) {
     h_ = h * std::clamp(safety * std::pow(err, -1 / k), shrink_min, Real(1));
     detail::check_step_size(name(), t_, h_, h, err, options_.atol);
   }
+}
+
+bool AdaptiveIntegrator::attempt(Real h) {
+  try {
+    stepper_->step_with_error(*sys_, t_, h, y_, f0_, y_new_, f_new_, error_);
+  } catch (const SolverError&) {
+    if (!stepper_->is_implicit()) throw;
+    return false;
+  }
+  return true;
 }
 
 void AdaptiveIntegrator::accept(Real t_end, Real h, Real err, bool clamped) {

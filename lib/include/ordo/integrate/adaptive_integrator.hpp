@@ -25,7 +25,10 @@ namespace ordo {
 /// step): the PI controller of Gustafsson (1991) with Hairer and Wanner's parameters (Solving
 /// ODEs II, sec. IV.2, eq. (2.43c)); err_{n-1} starts at, and is floored at, 1e-4 (as in
 /// DOPRI5). After a rejection the step is retried with h * clamp(safety err^(-1/k), shrink_min,
-/// 1) and the next accepted step may not grow.
+/// 1) and the next accepted step may not grow. An implicit stepper (is_implicit()) whose
+/// step_with_error() throws SolverError (Newton did not converge, a singular matrix) has the
+/// attempt rejected and retried with h * newton_failure_shrink (RADAU5's halving), counted in
+/// failed_steps; a step size that falls below the attainable one then fails as for err > 1.
 ///
 /// f(t_n, y_n) is evaluated once per step by the driver and handed to the stepper (reused from
 /// the stepper's last stage when it is FSAL, and across rejected attempts); the initial step,
@@ -37,8 +40,9 @@ class AdaptiveIntegrator final : public Integrator {
   static constexpr Real safety = 0.9;
   static constexpr Real growth_max = 10.0;
   static constexpr Real shrink_min = 0.2;
-  static constexpr Real pi_beta1 = 0.7;  ///< times 1 / k
-  static constexpr Real pi_beta2 = 0.4;  ///< times 1 / k
+  static constexpr Real pi_beta1 = 0.7;               ///< times 1 / k
+  static constexpr Real pi_beta2 = 0.4;               ///< times 1 / k
+  static constexpr Real newton_failure_shrink = 0.5;  ///< h factor after a Newton failure
 
   /// @throws std::invalid_argument for a stepper without an error estimate
   AdaptiveIntegrator(std::unique_ptr<Stepper> stepper, const IntegratorOptions& options);
@@ -72,6 +76,8 @@ class AdaptiveIntegrator final : public Integrator {
  private:
   /// k of the controller's exponents: q + 1 per step, q per unit step.
   Real controller_k() const;
+  /// One step_with_error() of size h; false when an implicit stepper's Newton failed.
+  bool attempt(Real h);
   /// Accepts the attempt of size h that ends at t_end with error err: the state, f, the history.
   void accept(Real t_end, Real h, Real err, bool clamped);
 
