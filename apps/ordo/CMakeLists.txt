@@ -117,6 +117,10 @@ endforeach()
 # stability path is sanitized by the smaller stability tests).
 set_tests_properties(apps.sample.stability.problem.cloth.param.N=16.methods.rk4.verlet.sweep.k=1e2.1e5.4
   PROPERTIES LABELS "apps;slow")
+# Every fixed-step method on the rope (over 25 with issue 17's methods): some 15 s in Release,
+# minutes under the sanitizers, whose paths the per-method unit tests cover.
+set_tests_properties(apps.sample.converge.problem.rope.methods.fixed.dt0.1e-3.levels.6.reference.sundials
+  PROPERTIES LABELS "apps;slow")
 
 # ordo_cli_check(<name> STATUS <n> [STDOUT re] [STDERR re] [JSON_KEYS a,b] [FILES a,b]
 #                [NO_FILES a,b] [CSV f] [CSV_HEADER re] [JSON_FILE f] [JSON_FILE_KEYS a,b]
