@@ -136,9 +136,11 @@ BOOST_AUTO_TEST_CASE(erkstep_reproduces_runge_kutta_formula_with_ordo_tableaux) 
       const Real difference = compare_with_hand_loop(*tableau, sys, h, n_steps, hit_by_bug, &nfe);
       BOOST_TEST(difference < 1e-14);
       BOOST_TEST_MESSAGE(tableau->name << ": max |y_arkode - y_hand| = " << difference);
-      // s evaluations of f per step (no FSAL, no error estimate with a fixed step and no
-      // embedding), plus one at the end when ERKStep evaluates f(t_n+1, y_n+1) after each step
-      const long s_n = static_cast<long>(tableau->stages()) * n_steps;
+      // s evaluations of f per step (no error estimate with a fixed step), plus one at the end
+      // when ERKStep evaluates f(t_n+1, y_n+1) after each step; an FSAL tableau (Bogacki-
+      // Shampine) reuses its last stage: s - 1 per step after the first, 1 + (s - 1) n in all
+      const long s = tableau->stages();
+      const long s_n = tableau->first_same_as_last() ? 1 + (s - 1) * n_steps : s * n_steps;
       BOOST_TEST((nfe == s_n || nfe == s_n + 1), "nfe " << nfe);
     }
   }

@@ -44,7 +44,7 @@ void OdeSystem::implicit_acceleration_jacobian(Real, ConstVectorRef, SparseMatri
                                                SparseMatrix&) const {
   absent(*this, "acceleration Jacobian blocks of the implicit part");
 }
-std::span<const DistanceConstraint> OdeSystem::distance_constraints() const {
+std::vector<DistanceConstraint> OdeSystem::distance_constraints() const {
   absent(*this, "distance constraints");
 }
 Real OdeSystem::energy(Real, ConstVectorRef) const { absent(*this, "energy"); }

@@ -48,6 +48,26 @@ void spring_blocks(const Vector3& d, const Vector3& w, Real k, Real rest, Real c
 
 }  // namespace
 
+std::vector<DistanceConstraint> MassSpringSystem::distance_constraints() const {
+  // Built on demand (xpbd's init() takes them once): a copy kept in the system would double the
+  // spring data of every scene, whatever the method.
+  std::vector<DistanceConstraint> out;
+  for (const Spring& s : scene_.springs) {
+    const Index sa = slot(s.a), sb = slot(s.b);
+    if (sa < 0 && sb < 0) continue;
+    DistanceConstraint c{.k = s.k, .rest = s.rest, .damping = s.damping};
+    if (sa >= 0 && sb >= 0) {
+      c.a = 3 * sa;
+      c.b = 3 * sb;
+    } else {
+      c.a = 3 * (sa >= 0 ? sa : sb);
+      c.anchor = scene_.particles[static_cast<std::size_t>(sa >= 0 ? s.b : s.a)].position;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path)
     : scene_(std::move(scene)), name_(std::move(name)) {
   const std::string defect = scene_defect(scene_);
@@ -76,8 +96,6 @@ MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path
       ff_k_.push_back(s.k);
       ff_rest_.push_back(s.rest);
       ff_c_.push_back(s.damping);
-      constraints_.push_back(
-          {.a = 3 * sa, .b = 3 * sb, .k = s.k, .rest = s.rest, .damping = s.damping});
     } else {
       const Index free_end = sa >= 0 ? sa : sb;
       const Vector3& anchor =
@@ -87,12 +105,6 @@ MassSpringSystem::MassSpringSystem(Scene scene, std::string name, ForcePath path
       fp_k_.push_back(s.k);
       fp_rest_.push_back(s.rest);
       fp_c_.push_back(s.damping);
-      constraints_.push_back({.a = 3 * free_end,
-                              .b = -1,
-                              .anchor = anchor,
-                              .k = s.k,
-                              .rest = s.rest,
-                              .damping = s.damping});
     }
     damped_ = damped_ || s.damping > 0;
   }

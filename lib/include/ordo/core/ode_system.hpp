@@ -4,7 +4,7 @@
 // An integrator asks for a capability only when it needs it.
 #pragma once
 
-#include <span>
+#include <vector>
 #include <string_view>
 
 #include "ordo/core/types.hpp"
@@ -114,8 +114,9 @@ class OdeSystem {
   /// a = a_E + M^{-1} (the constraints' spring forces), M from mass_diagonal().
   ///@{
   virtual bool has_distance_constraints() const { return false; }
-  /// The constraints, one per spring with a free end; valid as long as the system.
-  virtual std::span<const DistanceConstraint> distance_constraints() const;
+  /// The constraints, one per spring with a free end, built on each call (allocating: a method
+  /// takes them once, in init()).
+  virtual std::vector<DistanceConstraint> distance_constraints() const;
   ///@}
 
   /// @name A conserved or dissipated energy, for drift reports.

@@ -99,7 +99,8 @@ class MassSpringSystem final : public SecondOrderSystem {
   /// True: the springs with a free end, in scene order (the free end as end a); rhs_explicit()
   /// is gravity and drag, the forces that are not springs.
   bool has_distance_constraints() const override { return true; }
-  std::span<const DistanceConstraint> distance_constraints() const override { return constraints_; }
+  /// Every spring with a free end, in scene order, built on each call.
+  std::vector<DistanceConstraint> distance_constraints() const override;
 
   bool has_energy() const override { return true; }
   Real energy(Real t, ConstVectorRef y) const override;
@@ -182,7 +183,6 @@ class MassSpringSystem final : public SecondOrderSystem {
   // Springs from a free particle (offset fp_a_) to a pinned one at fp_anchor_ (3 per spring).
   std::vector<Index> fp_a_;
   std::vector<Real> fp_anchor_, fp_k_, fp_rest_, fp_c_;
-  std::vector<DistanceConstraint> constraints_;  ///< the springs with a free end, scene order
 };
 
 /// @brief A Problem around a scene: system MassSpringSystem(scene, name), y0 its initial state,
