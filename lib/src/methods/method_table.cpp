@@ -21,6 +21,7 @@
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
+#include "ordo/sundials/arkode_tables.hpp"
 #include "ordo/sundials/cvode_integrator.hpp"
 
 namespace ordo {
@@ -44,7 +45,7 @@ struct MethodEntry {
   int order = 0;
   std::vector<LinearSolver> linsols = {};
   bool needs_split = false;
-  bool takes_table = false;
+  bool takes_table = false;  ///< also for hand-written methods whose stepper reads options.table
   bool takes_max_order = false;
   std::vector<std::string> sundials_options = {};
 };
@@ -68,6 +69,24 @@ std::unique_ptr<Stepper> explicit_rk(const IntegratorOptions&) {
 template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
+}
+/// The tables erk and dirk run without --table: arkode-erk's and arkode-dirk's defaults, so that
+/// the hand-written and the ARKODE method compare on the same formula.
+constexpr const char* default_erk_table = "ARKODE_ZONNEVELD_5_3_4";
+constexpr const char* default_dirk_table = "ARKODE_SDIRK_5_3_4";
+/// The generic explicit RK stepper on the table options.table names (ordo's or ARKODE's).
+std::unique_ptr<Stepper> erk_on_table(const IntegratorOptions& options) {
+  return std::make_unique<ExplicitRk>(
+      named_tableau(options.table.empty() ? default_erk_table : options.table,
+                    TableKind::explicit_table, "erk"),
+      "erk");
+}
+/// The generic DIRK stepper on the table options.table names.
+std::unique_ptr<Stepper> dirk_on_table(const IntegratorOptions& options) {
+  return std::make_unique<Dirk>(
+      named_tableau(options.table.empty() ? default_dirk_table : options.table,
+                    TableKind::dirk_table, "dirk"),
+      "dirk", options);
 }
 template <CvodeMethod M>
 std::unique_ptr<Integrator> cvode(const IntegratorOptions& options) {
@@ -134,6 +153,14 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "erk",
+       .description = "explicit Runge-Kutta on any table (--table: ARKODE's ERK tables or ordo's; "
+                      "default ARKODE_ZONNEVELD_5_3_4)",
+       .stepper = erk_on_table, .takes_table = true},
+      {.name = "dirk",
+       .description = "diagonally implicit Runge-Kutta on any table (--table: ARKODE's DIRK tables "
+                      "or ordo's; default ARKODE_SDIRK_5_3_4), simplified Newton",
+       .stepper = dirk_on_table, .takes_table = true},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
@@ -191,6 +218,7 @@ MethodInfo info_of(const MethodEntry& e) {
   info.stages = s->stages();
   info.fsal = s->fsal();
   info.needs_second_order = s->needs_second_order();
+  info.takes_table = e.takes_table;
   if (s->is_implicit()) {
     info.kind = implicit;
     info.needs_jacobian = true;
@@ -316,6 +344,13 @@ const MethodInfo& method_info(std::string_view name) {
                     "unknown method '" + std::string(name) + "' (known: " + known_names() + ")");
 }
 
+int method_order(const MethodInfo& info, const IntegratorOptions& options) {
+  if (!info.takes_table || options.table.empty()) return info.order;
+  if (info.provider == Provider::ordo) return entry_of(info).stepper(options)->order();
+  const auto table = arkode_tableau(options.table);
+  return table ? table->order : info.order;
+}
+
 bool applies_to(const MethodInfo& info, const OdeSystem& sys, std::string* why) {
   const auto fail = [&](const std::string& what) {
     if (why) *why = info.name + " needs " + what + "; " + std::string(sys.name()) + " has none";
@@ -349,6 +384,8 @@ void check_options(const MethodInfo& info, const IntegratorOptions& options) {
                                  "implicit methods do)");
   if (!options.table.empty() && !info.takes_table)
     throw OptionError("table", m + " takes no Butcher table");
+  // A hand-written method finds its table when its stepper is made (cheap, before any work).
+  if (!options.table.empty() && info.provider == Provider::ordo) entry_of(info).stepper(options);
   if (options.max_order != 0) {
     if (!info.takes_max_order) throw OptionError("max_order", m + " has no order to limit");
     if (options.max_order > info.order)
@@ -429,7 +466,7 @@ std::vector<const MethodInfo*> study_methods(const std::vector<std::string>& nam
       field && !any([](const MethodInfo& i) { return i.takes_newton; }))
     unused(field, "is a hand-written implicit method");
   if (!shared.table.empty() && !any([](const MethodInfo& i) { return i.takes_table; }))
-    unused("table", "takes a Butcher table (arkode-erk, arkode-dirk)");
+    unused("table", "takes a Butcher table (erk, erk-adaptive, dirk, arkode-erk, arkode-dirk)");
   if (shared.max_order != 0 && !any([](const MethodInfo& i) { return i.takes_max_order; }))
     unused("max_order", "has an order to limit (cvode-bdf, cvode-adams)");
   if (shared.nvector != NVectorKind::ordo &&

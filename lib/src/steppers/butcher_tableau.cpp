@@ -43,8 +43,19 @@ ButcherTableau detail::make_explicit(
     ++i;
   }
   t.b = Eigen::Map<const Vector>(b.begin(), s);
-  t.c = c.size() == static_cast<std::size_t>(s) ? Vector(Eigen::Map<const Vector>(c.begin(), s))
-                                                : Vector(t.A.rowwise().sum());
+  if (c.size() == static_cast<std::size_t>(s)) {
+    // The published c, and a_i1 = c_i - sum_{j>1} a_ij summed in extended precision: the row
+    // sums then hold to half an ulp of a_i1, where the rounded decimals alone miss them by up to
+    // 4e-14 on Verner's tables (|a_ij| ~ 200), which b_i ~ 176 turns into a first-order error.
+    t.c = Eigen::Map<const Vector>(c.begin(), s);
+    for (int r = 1; r < s; ++r) {
+      long double rest = 0;
+      for (int j = 1; j < r; ++j) rest += static_cast<long double>(t.A(r, j));
+      t.A(r, 0) = static_cast<double>(static_cast<long double>(t.c(r)) - rest);
+    }
+  } else {
+    t.c = t.A.rowwise().sum();
+  }
   if (embedded_order > 0) {
     t.embedded_order = embedded_order;
     t.b_embedded =

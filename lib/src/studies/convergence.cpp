@@ -934,7 +934,8 @@ MethodConvergence Study::collect(std::size_t mi) {
   MethodConvergence m;
   m.method = infos_[mi]->name;
   m.adaptive = infos_[mi]->adaptive;
-  m.expected_order = infos_[mi]->order + (options_.error == ErrorKind::local ? 1 : 0);
+  m.expected_order = method_order(*infos_[mi], options_for(*infos_[mi], options_.method_options)) +
+                     (options_.error == ErrorKind::local ? 1 : 0);
   if (options_.error == ErrorKind::global)
     m.output_source = !m.adaptive                            ? OutputSource::step_ends
                       : options_.output_at == OutputAt::stop ? OutputSource::stopping

@@ -207,7 +207,7 @@ std::vector<std::pair<std::string, std::string>> describe(const MethodInfo& info
   std::vector<std::pair<std::string, std::string>> s;
   s.emplace_back("provider", std::string(to_string(info.provider)));
   s.emplace_back("kind", std::string(to_string(info.kind)));
-  s.emplace_back("order", std::to_string(info.order));
+  s.emplace_back("order", std::to_string(method_order(info, options_for(info, wp.method_options))));
   if (!info.adaptive) {
     s.emplace_back("step", "fixed: h = span / round(span / h_requested)");
   } else {

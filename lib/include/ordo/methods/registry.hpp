@@ -46,7 +46,7 @@ struct MethodInfo {
   bool needs_jacobian = false;        ///< needs an analytic Jacobian (hand-written implicit)
   std::vector<LinearSolver> linsols;  ///< linear solvers it accepts (implicit methods)
   bool takes_newton = false;          ///< reads IntegratorOptions::newton
-  bool takes_table = false;           ///< reads IntegratorOptions::table (ARKODE tables)
+  bool takes_table = false;           ///< reads IntegratorOptions::table (Butcher tables)
   bool takes_max_order = false;       ///< reads IntegratorOptions::max_order (1..order)
   /// The fields of IntegratorOptions::sundials it reads, as SundialsOptions::set_fields() names
   /// them ("h_min", ..., "preconditioner" (with linsol gmres), "settings": the pass-through).
@@ -63,6 +63,12 @@ const std::vector<MethodInfo>& methods();
 /// @brief The entry of a method.
 /// @throws OptionError on field "method" naming the unknown method and listing the known ones.
 const MethodInfo& method_info(std::string_view name);
+
+/// @brief The order of a method run with options: for a method that takes a table (erk, dirk,
+/// arkode-erk, ...) the order of options.table, otherwise (and without a table) info.order,
+/// which for those methods is their default table's.
+/// @throws OptionError on "table" for an unknown table of a hand-written method
+int method_order(const MethodInfo& info, const IntegratorOptions& options);
 
 /// @brief Can the method run on sys? False with the reason in *why when the method needs
 /// second-order structure, a split or an analytic Jacobian that sys lacks.
