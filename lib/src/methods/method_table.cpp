@@ -8,9 +8,11 @@
 
 #include "core/fixed_string.hpp"
 #include "ordo/core/errors.hpp"
+#include "ordo/integrate/adaptive_integrator.hpp"
 #include "ordo/integrate/fixed_step_integrator.hpp"
 #include "ordo/integrate/step_doubling_integrator.hpp"
 #include "ordo/methods/registry.hpp"
+#include "ordo/steppers/composition.hpp"
 #include "ordo/steppers/constant_acceleration.hpp"
 #include "ordo/steppers/dirk.hpp"
 #include "ordo/steppers/explicit_euler.hpp"
@@ -18,6 +20,7 @@
 #include "ordo/steppers/explicit_rk.hpp"
 #include "ordo/steppers/implicit_steppers.hpp"
 #include "ordo/steppers/rk4.hpp"
+#include "ordo/steppers/rkn.hpp"
 #include "ordo/steppers/symplectic_euler.hpp"
 #include "ordo/steppers/velocity_verlet.hpp"
 #include "ordo/sundials/arkode_integrator.hpp"
@@ -30,8 +33,9 @@ namespace {
 using StepperFactory = std::unique_ptr<Stepper> (*)(const IntegratorOptions&);
 using IntegratorFactory = std::unique_ptr<Integrator> (*)(const IntegratorOptions&);
 
-/// How a hand-written method controls its step.
-enum class Control { fixed_step, step_doubling };
+/// How a hand-written method controls its step: a fixed step, step doubling around any method,
+/// or the method's own error estimate (an embedded pair, AdaptiveIntegrator).
+enum class Control { fixed_step, step_doubling, embedded };
 
 /// @brief One method. A hand-written method names its stepper (and its control); a SUNDIALS
 /// method names its integrator and declares what cannot be read off an adapter.
@@ -70,6 +74,11 @@ template <const ButcherTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> dirk(const IntegratorOptions& options) {
   return std::make_unique<Dirk>(T(), name.c_str(), options);
 }
+/// The generic splitting stepper on a coefficient list (its name is the list's).
+template <const SplittingCoefficients& (*C)()>
+std::unique_ptr<Stepper> composition(const IntegratorOptions&) {
+  return std::make_unique<CompositionStepper>(C());
+}
 /// The tables erk and dirk run without --table: arkode-erk's and arkode-dirk's defaults, so that
 /// the hand-written and the ARKODE method compare on the same formula.
 constexpr const char* default_erk_table = "ARKODE_ZONNEVELD_5_3_4";
@@ -80,6 +89,13 @@ std::unique_ptr<Stepper> erk_on_table(const IntegratorOptions& options) {
       named_tableau(options.table.empty() ? default_erk_table : options.table,
                     TableKind::explicit_table, "erk"),
       "erk");
+}
+/// The generic explicit RK stepper, with its embedding, on the table options.table names.
+std::unique_ptr<Stepper> embedded_erk_on_table(const IntegratorOptions& options) {
+  return std::make_unique<ExplicitRk>(
+      named_tableau(options.table.empty() ? default_erk_table : options.table,
+                    TableKind::embedded_explicit_table, "erk-adaptive"),
+      "erk-adaptive");
 }
 /// The generic DIRK stepper on the table options.table names.
 std::unique_ptr<Stepper> dirk_on_table(const IntegratorOptions& options) {
@@ -153,14 +169,56 @@ const std::vector<MethodEntry>& method_entries() {
        .stepper = stepper<ExplicitMidpoint>, .control = Control::step_doubling},
       {.name = "rk4-adaptive", .description = "classical RK4 with step-doubling error control",
        .stepper = stepper<Rk4>, .control = Control::step_doubling},
+      {.name = "bs3",
+       .description = "Bogacki-Shampine 3(2) pair, FSAL, PI step control (ode23, RK23)",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3">, .control = Control::embedded},
+      {.name = "bs3-fixed", .description = "Bogacki-Shampine third-order method at a fixed step",
+       .stepper = explicit_rk<bogacki_shampine_4_3_2, "bs3-fixed">},
+      {.name = "yoshida4",
+       .description = "Forest-Ruth / Yoshida triple jump of velocity Verlet (symplectic, order 4)",
+       .stepper = composition<yoshida4_coefficients>},
+      {.name = "yoshida6",
+       .description = "Yoshida's 7-substep composition of velocity Verlet, solution A (order 6)",
+       .stepper = composition<yoshida6_coefficients>},
+      {.name = "blanes-moan",
+       .description = "Blanes-Moan optimised 6-stage splitting S6 (symplectic, order 4)",
+       .stepper = composition<blanes_moan_coefficients>},
+      {.name = "rkn4",
+       .description = "Nystrom's 3-stage fourth-order Runge-Kutta-Nystrom method for x'' = a",
+       .stepper = stepper<Rkn4>},
       {.name = "erk",
        .description = "explicit Runge-Kutta on any table (--table: ARKODE's ERK tables or ordo's; "
                       "default ARKODE_ZONNEVELD_5_3_4)",
        .stepper = erk_on_table, .takes_table = true},
+      {.name = "erk-adaptive",
+       .description = "explicit Runge-Kutta pair on any table with an embedding (--table, default "
+                      "ARKODE_ZONNEVELD_5_3_4), PI step control",
+       .stepper = embedded_erk_on_table, .control = Control::embedded, .takes_table = true},
       {.name = "dirk",
        .description = "diagonally implicit Runge-Kutta on any table (--table: ARKODE's DIRK tables "
                       "or ordo's; default ARKODE_SDIRK_5_3_4), simplified Newton",
        .stepper = dirk_on_table, .takes_table = true},
+      {.name = "dopri5",
+       .description = "Dormand-Prince 5(4), FSAL, PI step control, Shampine's dense output "
+                      "(ode45, scipy RK45, DP5)",
+       .stepper = explicit_rk<dopri5_7_5, "dopri5">, .control = Control::embedded},
+      {.name = "dopri5-fixed", .description = "Dormand-Prince fifth-order method at a fixed step",
+       .stepper = explicit_rk<dopri5_7_5, "dopri5-fixed">},
+      {.name = "tsit5",
+       .description = "Tsitouras 5(4), FSAL, PI step control, its own dense output (Tsit5)",
+       .stepper = explicit_rk<tsit5_7_5, "tsit5">, .control = Control::embedded},
+      {.name = "tsit5-fixed", .description = "Tsitouras fifth-order method at a fixed step",
+       .stepper = explicit_rk<tsit5_7_5, "tsit5-fixed">},
+      {.name = "vern6",
+       .description = "Verner's efficient 6(5), 9 stages, FSAL, PI step control (Vern6)",
+       .stepper = explicit_rk<vern6_9_6, "vern6">, .control = Control::embedded},
+      {.name = "vern6-fixed", .description = "Verner's sixth-order method at a fixed step",
+       .stepper = explicit_rk<vern6_9_6, "vern6-fixed">},
+      {.name = "vern8",
+       .description = "Verner's efficient 8(7), 13 stages, PI step control (Vern8)",
+       .stepper = explicit_rk<vern8_13_8, "vern8">, .control = Control::embedded},
+      {.name = "vern8-fixed", .description = "Verner's eighth-order method at a fixed step",
+       .stepper = explicit_rk<vern8_13_8, "vern8-fixed">},
       {.name = "cvode-bdf",
        .description = "CVODE variable-order BDF (orders 1-5), Newton iteration",
        .integrator = cvode<CvodeMethod::bdf>, .kind = implicit, .order = 5,
@@ -213,7 +271,8 @@ MethodInfo info_of(const MethodEntry& e) {
       FixedStepIntegrator(e.stepper(IntegratorOptions{}), 1.0).dense_output_order();
   const std::unique_ptr<Stepper> s = e.stepper(IntegratorOptions{});
   info.provider = Provider::ordo;
-  info.adaptive = e.control == Control::step_doubling;
+  info.adaptive = e.control != Control::fixed_step;
+  info.own_error_estimate = e.control == Control::embedded;
   info.order = s->order();
   info.stages = s->stages();
   info.fsal = s->fsal();
@@ -489,13 +548,15 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name,
   if (e.integrator) return e.integrator(options);
   if (e.control == Control::step_doubling)
     return std::make_unique<StepDoublingIntegrator>(e.stepper(options), options);
+  if (e.control == Control::embedded)
+    return std::make_unique<AdaptiveIntegrator>(e.stepper(options), options);
   return std::make_unique<FixedStepIntegrator>(e.stepper(options), options.h, options.max_steps);
 }
 
 std::unique_ptr<Stepper> make_stepper(std::string_view name, const IntegratorOptions& options) {
   const MethodInfo& info = method_info(name);
   const MethodEntry& e = entry_of(info);
-  if (!e.stepper || e.control != Control::fixed_step)
+  if (!e.stepper || e.control == Control::step_doubling)
     throw OptionError("method", info.name + " is not a hand-written fixed-step method");
   return e.stepper(options);
 }

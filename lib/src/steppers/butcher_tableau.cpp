@@ -277,6 +277,21 @@ const ButcherTableau& rk4_4_4() {
   return t;
 }
 
+const ButcherTableau& bogacki_shampine_4_3_2() {
+  static const ButcherTableau t = [] {
+    ButcherTableau bs = make("bogacki_shampine_4_3_2", 3,
+                             {0.0, 0.0, 0.0, 0.0,      //
+                              1.0 / 2, 0.0, 0.0, 0.0,  //
+                              0.0, 3.0 / 4, 0.0, 0.0,  //
+                              2.0 / 9, 1.0 / 3, 4.0 / 9, 0.0},
+                             {2.0 / 9, 1.0 / 3, 4.0 / 9, 0.0});
+    bs.b_embedded = (Vector(4) << 7.0 / 24, 1.0 / 4, 1.0 / 3, 1.0 / 8).finished();
+    bs.embedded_order = 2;
+    return bs;
+  }();
+  return t;
+}
+
 const ButcherTableau& trbdf2_3_2() {
   static const ButcherTableau t = [] {
     const double d = 1 - std::sqrt(2.0) / 2, w = std::sqrt(2.0) / 4;
@@ -290,7 +305,8 @@ const ButcherTableau& trbdf2_3_2() {
 }
 
 std::vector<const ButcherTableau*> tableaux() {
-  return {&euler_1_1(), &midpoint_2_2(), &ralston_2_2(), &ssprk3_3_3(), &rk4_4_4()};
+  return {&euler_1_1(),  &midpoint_2_2(), &ralston_2_2(),
+          &ssprk3_3_3(), &rk4_4_4(),      &bogacki_shampine_4_3_2()};
 }
 
 std::vector<const ButcherTableau*> dirk_tableaux() { return {&trbdf2_3_2()}; }
