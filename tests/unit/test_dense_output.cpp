@@ -68,8 +68,9 @@ BOOST_AUTO_TEST_SUITE(dense_output)
 
 BOOST_AUTO_TEST_CASE(hand_written_methods_interpolate_at_their_declared_order) {
   // Local error of the cubic Hermite interpolant from a step of order p: O(h^{q+1}) with
-  // q = min(p, 3). Halving h twice, the observed exponent is within 0.2 of q + 1 (harmonic is
-  // smooth; h = 0.04 is well inside the asymptotic range of every method here).
+  // q = min(p, 3); of a method's own continuous extension, q its declared order. Halving h twice,
+  // the observed exponent is within 0.2 of q + 1 (harmonic is smooth; h = 0.04 is well inside the
+  // asymptotic range of every method here).
   std::vector<std::string> names = ordo::stepper_names();
   for (const std::string& n : ordo::implicit_stepper_names()) names.push_back(n);
   for (const std::string& name : names) {
@@ -78,7 +79,8 @@ BOOST_AUTO_TEST_CASE(hand_written_methods_interpolate_at_their_declared_order) {
     options.h = 0.1;
     const int q = ordo::make_integrator(name, options)->dense_output_order();
     BOOST_TEST_CONTEXT(name) {
-      BOOST_TEST(q == std::min(info.order, 3));
+      const int own = ordo::make_stepper(name)->interpolant_order();  // dopri5, tsit5: 4
+      BOOST_TEST(q == (own > 0 ? own : std::min(info.order, 3)));
       const Real e1 = local_interpolation_error(name, 0.04);
       const Real e2 = local_interpolation_error(name, 0.02);
       const Real e3 = local_interpolation_error(name, 0.01);

@@ -82,13 +82,14 @@ BOOST_AUTO_TEST_CASE(validate_rejects_an_overclaimed_order_of_each_part) {
 }
 
 BOOST_AUTO_TEST_CASE(the_five_four_pairs_show_order_5_on_kepler_and_harmonic) {
-  // Kepler (e = 0.5, t in [0, 2.5]) and the harmonic oscillator (t in [0, 10]): between 400 and
-  // 800 steps on kepler (errors 5e-12 and 1.5e-13, above the round-off floor of ~1e-14), 200
-  // and 400 on harmonic (1e-10 and 4e-12), the next-order term is under 3 % of the leading one
-  // and the slope is within 0.15 of 5 (measured 5.12 and 4.92 on kepler, 5.04 and 5.1 on
-  // harmonic).
+  // Kepler (e = 0.5) over two periods, t in [0, 4 pi], and the harmonic oscillator (t in
+  // [0, 10]): between 1600 and 3200 steps on kepler (errors 1.6e-9 and 5e-11, far above the
+  // round-off floor of ~1e-14; on [0, 2.5] the range between pre-asymptotic slopes and round-off
+  // is too narrow), 200 and 400 on harmonic (1e-10 and 4e-12), the slope is within 0.15 of 5
+  // (measured 5.06 and 5.07 on kepler, 5.04 and 5.1 on harmonic).
+  const Real pi = std::acos(-1.0);
   for (const ordo::ButcherTableau* t : {&ordo::dopri5_7_5(), &ordo::tsit5_7_5()}) {
-    const Real on_kepler = observed_order(*t, problem("kepler"), 400);
+    const Real on_kepler = observed_order(*t, problem("kepler", 4 * pi), 1600);
     const Real on_harmonic = observed_order(*t, problem("harmonic"), 200);
     BOOST_TEST(std::abs(on_kepler - 5) < 0.15, t->name << " on kepler: " << on_kepler);
     BOOST_TEST(std::abs(on_harmonic - 5) < 0.15, t->name << " on harmonic: " << on_harmonic);
@@ -119,16 +120,18 @@ BOOST_AUTO_TEST_CASE(verners_pairs_converge_at_least_at_their_order) {
 BOOST_AUTO_TEST_CASE(every_arkode_erk_table_shows_its_order_on_ordos_stepper) {
   // Each ARKODE ERK table converted (arkode_tableau()) and run by ordo's ExplicitRk on kepler:
   // e(h)/e(h/2) between n and 2n steps, n per order where the errors are 1e-4 .. 1e-12 (above
-  // the round-off floor, in the asymptotic range: measured slopes 2.00 .. 5.93 and Fehlberg's
-  // 8.09), is 2^q within 0.15 in the exponent, q the order ARKODE declares.
+  // the round-off floor, in the asymptotic range), is 2^q within 0.15 in the exponent, q the
+  // order ARKODE declares.
+  // Order 5 over two periods ([0, 4 pi], 1600 and 3200 steps, as for dopri5 above).
   const ordo::Problem kepler = problem("kepler");
+  const ordo::Problem two_periods = problem("kepler", 4 * std::acos(-1.0));
   for (const std::string& name : ordo::table_names(ordo::TableKind::explicit_table)) {
     if (name.rfind("ARKODE_", 0) != 0) continue;
     const auto tableau = ordo::arkode_tableau(name);
     BOOST_TEST_REQUIRE(tableau.has_value(), name);
     const int q = tableau->order;
-    const std::int64_t n = q <= 3 ? 800 : q <= 5 ? 400 : q == 6 ? 200 : 50;
-    const Real observed = observed_order(*tableau, kepler, n);
+    const std::int64_t n = q <= 3 ? 800 : q == 4 ? 400 : q == 5 ? 1600 : q == 6 ? 200 : 50;
+    const Real observed = observed_order(*tableau, q == 5 ? two_periods : kepler, n);
     BOOST_TEST(std::abs(observed - q) < 0.15, name << ": observed " << observed << ", order " << q);
     std::string why;
     BOOST_TEST(tableau->validate(&why), why);
@@ -168,6 +171,32 @@ BOOST_AUTO_TEST_CASE(the_continuous_extensions_have_order_4) {
     BOOST_TEST(t->dense_order == 4);
     const Real slope = std::log2(largest_error(*t, 0.1) / largest_error(*t, 0.05));
     BOOST_TEST(std::abs(slope - 5) < 0.2, t->name << ": slope " << slope);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(adaptive_errors_are_proportional_to_the_tolerance) {
+  // With the embedded error per step controlled and the order-p solution kept, h ~ tol^(1/p)
+  // and the global error ~ h^p ~ tol: on kepler (atol = rtol) the slope of log error over
+  // log rtol, from rtol 1e-6 to 1e-10, is within 0.2 of 1, and error / rtol stays within
+  // 1e-3 .. 1e2 (a calibrated estimate; vern8 is the most accurate, 4e-3 rtol at 1e-6).
+  const ordo::Problem p = problem("kepler");
+  const auto error_at = [&](const std::string& method, Real rtol) {
+    ordo::IntegratorOptions o;
+    o.rtol = rtol;
+    o.atol = rtol;
+    const auto integrator = ordo::make_integrator(method, o);
+    integrator->init(*p.system, p.t0, p.y0);
+    integrator->advance_to(p.t_end);
+    Vector exact(p.y0.size());
+    p.exact->exact(p.t_end, exact);
+    return ordo::measure_error(p, integrator->state(), exact);
+  };
+  for (const char* method : {"dopri5", "tsit5", "vern6", "vern8"}) {
+    const Real loose = error_at(method, 1e-6), tight = error_at(method, 1e-10);
+    const Real slope = std::log(loose / tight) / std::log(1e4);
+    BOOST_TEST(std::abs(slope - 1) < 0.2, method << ": slope " << slope);
+    for (const auto& [e, rtol] : {std::pair{loose, 1e-6}, std::pair{tight, 1e-10}})
+      BOOST_TEST((e / rtol > 1e-3 && e / rtol < 1e2), method << ": error " << e << " at " << rtol);
   }
 }
 

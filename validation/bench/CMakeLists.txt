@@ -50,6 +50,13 @@ target_link_libraries(bench_scaling PRIVATE ordo::ordo benchmark::benchmark ordo
 add_test(NAME bench.scaling COMMAND bench_scaling --benchmark_min_time=0.01
   --benchmark_filter=/16$)
 set_tests_properties(bench.scaling PROPERTIES LABELS bench)
+# The embedded pairs against rk4 and ARKODE's ERKStep: cost per f evaluation beyond f, and the
+# time to error 1e-6 on cloth N=64 (docs/performance.md; embedded_ratios.py prints the ratios).
+add_executable(bench_embedded bench_embedded.cpp)
+target_link_libraries(bench_embedded PRIVATE ordo::ordo benchmark::benchmark ordo_warnings)
+add_test(NAME bench.embedded COMMAND bench_embedded --benchmark_min_time=0.01
+  --benchmark_filter=per_rhs/dopri5-fixed)
+set_tests_properties(bench.embedded PROPERTIES LABELS bench)
 # Dense LU against KLU on I - gamma J across n (docs/linear_solvers.md, "The default linear
 # solver"): where default_linear_solver() switches.
 add_executable(bench_dense_vs_klu bench_dense_vs_klu.cpp)

@@ -126,11 +126,8 @@ void ExplicitRk::step_with_error(const OdeSystem& sys, Real t, Real h, ConstVect
   stages_from(sys, 1, t, h, y);
   keep_step_start(h, y);
   combine(h, y, y_next);
-  error.setZero();
-  for (int i = 0; i < tableau_.stages(); ++i) {
-    const Real w = tableau_.b(i) - tableau_.b_embedded(i);
-    if (w != 0.0) error += (h * w) * k_.col(i);
-  }
+  weights_ = h * (tableau_.b - tableau_.b_embedded);  // one pass over the stages
+  error.noalias() = k_ * weights_;
   if (fsal()) f_next = k_.col(tableau_.stages() - 1);
 }
 

@@ -43,23 +43,29 @@ class TableauStepper : public Base {
         name_(name.empty() ? tableau_.name : std::move(name)) {}
 
   /// Sizes the stage derivatives for sys (n x s).
-  void size_stages(const OdeSystem& sys) { k_.setZero(sys.size(), tableau_.stages()); }
-  /// base = y + h sum_{j<i} a_ij k_j (zero coefficients skipped; no allocation).
+  void size_stages(const OdeSystem& sys) {
+    k_.setZero(sys.size(), tableau_.stages());
+    weights_.resize(tableau_.stages());
+  }
+  /// base = y + h sum_{j<i} a_ij k_j, as one matrix-vector product over the stages (one pass
+  /// over memory instead of one per stage; no allocation).
   void stage_base(int i, Real h, ConstVectorRef y, VectorRef base) const {
     base = y;
-    for (int j = 0; j < i; ++j)
-      if (tableau_.A(i, j) != 0.0) base += (h * tableau_.A(i, j)) * k_.col(j);
+    if (i == 0) return;
+    weights_.head(i) = h * tableau_.A.row(i).head(i).transpose();
+    base.noalias() += k_.leftCols(i) * weights_.head(i);
   }
-  /// y_next = y + h sum_i b_i k_i (zero weights skipped; no allocation).
+  /// y_next = y + h sum_i b_i k_i (one matrix-vector product; no allocation).
   void combine(Real h, ConstVectorRef y, VectorRef y_next) const {
     y_next = y;
-    for (int i = 0; i < tableau_.stages(); ++i)
-      if (tableau_.b(i) != 0.0) y_next += (h * tableau_.b(i)) * k_.col(i);
+    weights_ = h * tableau_.b;
+    y_next.noalias() += k_ * weights_;
   }
 
   ButcherTableau tableau_;
   std::string name_;
   Eigen::MatrixXd k_;
+  mutable Vector weights_;  // h a_ij or h b_i of the sum being formed
 };
 
 }  // namespace ordo
