@@ -5,20 +5,17 @@ ordo / hand-rolled for rk4 and for CVODE + KLU.
 
   python3 validation/bench/overhead_ratios.py build/validation/bench/bench_overhead [repetitions]
 """
-import json
-import subprocess
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_medians import medians  # noqa: E402
 
 
 def main():
     exe = sys.argv[1]
     reps = int(sys.argv[2]) if len(sys.argv) > 2 else 15
-    out = subprocess.run(
-        [exe, f"--benchmark_repetitions={reps}", "--benchmark_enable_random_interleaving=true",
-         "--benchmark_format=json", "--benchmark_report_aggregates_only=true"],
-        check=True, capture_output=True, text=True).stdout
-    rows = json.loads(out)["benchmarks"]
-    median = {r["run_name"]: r for r in rows if r.get("aggregate_name") == "median"}
+    median = medians(exe, reps)
     for name, r in median.items():
         extra = ", ".join(f"{k} {r[k]:.0f}" for k in ("steps", "rhs", "jac") if k in r)
         print(f"{name:18s} median {r['real_time']:9.3f} {r['time_unit']}  ({extra})")
