@@ -85,9 +85,20 @@ BOOST_AUTO_TEST_CASE(stability_function_is_the_step) {
       y << 1, 0;
       stepper->step(sys, 0, h, y, y1);
       const std::complex<Real> r = stepper->stability_function(z);
+      // Rounding in the step grows with the tableau's cancellation: R(|z|) of the tableau with
+      // |A| and |b| over e^|z| (1 for positive coefficients, ~1e5 for Verner's, whose weights
+      // reach 176 and a_ij 200) scales the tolerance.
+      ordo::ButcherTableau magnitudes = *tableau;
+      magnitudes.A = magnitudes.A.cwiseAbs();
+      magnitudes.b = magnitudes.b.cwiseAbs();
+      const Real cancellation = std::max(
+          Real(1), std::abs(Real(1) + ordo::butcher_stability_increment(magnitudes, std::abs(z))) /
+                       std::exp(std::abs(z)));
       BOOST_TEST_CONTEXT(name << " z = " << z) {
-        BOOST_TEST(std::abs(r - std::complex<Real>(y1[0], y1[1])) <= 1e-14 * std::abs(r));
-        BOOST_TEST(std::abs(generic.stability_function(z) - r) <= 1e-15 * std::abs(r));
+        BOOST_TEST(std::abs(r - std::complex<Real>(y1[0], y1[1])) <=
+                   1e-14 * cancellation * std::abs(r));
+        BOOST_TEST(std::abs(generic.stability_function(z) - r) <=
+                   1e-15 * cancellation * std::abs(r));
       }
     }
     // Near z = 0 the increment keeps its digits: R(z) - 1 ~ z.

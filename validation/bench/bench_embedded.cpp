@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Speed of the hand-written embedded pairs against rk4 and ARKODE's ERKStep (issue 17, "Speed"):
 //  - rhs/<scene>: one evaluation of f, the cost every method pays per evaluation;
-//  - per_rhs/<method>/<scene>: a short run (rk4 at a fixed step, dopri5 and arkode-erk at
+//  - per_rhs/<method>/<scene> (method with '_' for '-'): a short run (rk4 at a fixed step, dopri5
+//  and arkode-erk at
 //    rtol 1e-6) whose time divided by its f evaluations (counter "rhs") minus rhs/<scene> is
 //    the method's own cost per evaluation: ARKODE's internals for arkode-erk, ordo's vector
 //    updates for rk4 and dopri5;
 //  - to_error/<method>: cloth N=64 over [0, 0.1] at the loosest rtol of 1e-3, 10^-3.5, ... whose
-//    error (the scene's position measure, against vern8 at rtol 1e-12) is at most 1e-6, picked
+//    error (the scene's position measure, against vern8 at rtol 1e-9) is at most 1e-6, picked
 //    before timing; counters "rtol", "error", "rhs".
 // validation/bench/embedded_ratios.py runs this with repetitions and prints medians and ratios.
 #include <benchmark/benchmark.h>
@@ -76,11 +77,12 @@ void per_rhs(benchmark::State& state, const std::string& method, const std::stri
 
 constexpr Real error_target = 1e-6, error_span = 0.1;
 
-/// The state at t0 + 0.1 of vern8 at rtol 1e-12 (atol 1e-15) on cloth N=64, computed once.
+/// The state at t0 + 0.1 of vern8 at rtol 1e-9 (atol 1e-12) on cloth N=64, computed once: a
+/// tolerance a thousand times below the 1e-6 measured against it.
 const Vector& cloth_reference() {
   static const Vector y = [] {
     const ordo::Problem& p = scene("cloth");
-    const auto integrator = integrator_for("vern8", 1e-12);
+    const auto integrator = integrator_for("vern8", 1e-9);
     integrator->init(*p.system, p.t0, p.y0);
     integrator->advance_to(p.t0 + error_span);
     return integrator->state();
