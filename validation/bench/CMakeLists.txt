@@ -55,7 +55,7 @@ set_tests_properties(bench.scaling PROPERTIES LABELS bench)
 add_executable(bench_embedded bench_embedded.cpp)
 target_link_libraries(bench_embedded PRIVATE ordo::ordo benchmark::benchmark ordo_warnings)
 add_test(NAME bench.embedded COMMAND bench_embedded --benchmark_min_time=0.01
-  --benchmark_filter=per_rhs/dopri5_fixed)
+  --benchmark_filter=dopri5_fixed)
 set_tests_properties(bench.embedded PROPERTIES LABELS bench)
 # Dense LU against KLU on I - gamma J across n (docs/linear_solvers.md, "The default linear
 # solver"): where default_linear_solver() switches.

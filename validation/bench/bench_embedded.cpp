@@ -118,15 +118,15 @@ BENCHMARK_CAPTURE(per_rhs, rk4 / cloth, std::string("rk4"), std::string("cloth")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(per_rhs, dopri5 / cloth, std::string("dopri5"), std::string("cloth"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(per_rhs, arkode - erk / cloth, std::string("arkode-erk"), std::string("cloth"))
+BENCHMARK_CAPTURE(per_rhs, arkode_erk / cloth, std::string("arkode-erk"), std::string("cloth"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(per_rhs, rk4 / membrane, std::string("rk4"), std::string("membrane"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(per_rhs, dopri5 / membrane, std::string("dopri5"), std::string("membrane"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(per_rhs, dopri5 - fixed / membrane, std::string("dopri5-fixed"),
+BENCHMARK_CAPTURE(per_rhs, dopri5_fixed / membrane, std::string("dopri5-fixed"),
                   std::string("membrane"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(to_error, dopri5, std::string("dopri5"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(to_error, arkode - erk, std::string("arkode-erk"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(to_error, arkode_erk, std::string("arkode-erk"))->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

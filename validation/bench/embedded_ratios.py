@@ -18,7 +18,8 @@ from bench_medians import medians  # noqa: E402
 def main():
     exe = sys.argv[1]
     reps = int(sys.argv[2]) if len(sys.argv) > 2 else 5
-    med = medians(exe, reps)
+    # BENCHMARK_CAPTURE names keep the spaces of their tokens ("rk4/ cloth"): dropped here.
+    med = {k.replace(" ", ""): v for k, v in medians(exe, reps).items()}
     us = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
 
     def cpu_us(name):
