@@ -153,7 +153,12 @@ std::complex<Real> one_step_factor(const std::string& method, std::complex<Real>
 BOOST_AUTO_TEST_SUITE(implicit_steppers)
 
 BOOST_AUTO_TEST_CASE(registry_knows_the_implicit_methods) {
-  BOOST_TEST(ordo::implicit_stepper_names() == implicit_methods, tt::per_element());
+  // `dirk` runs the generic Dirk on any table (--table): its formula is the table's, so it is
+  // left out here; the generic Dirk is covered through trbdf2 and by sundials.arkode_dirk.
+  std::vector<std::string> fixed_formula;
+  for (const std::string& name : ordo::implicit_stepper_names())
+    if (!ordo::method_info(name).takes_table) fixed_formula.push_back(name);
+  BOOST_TEST(fixed_formula == implicit_methods, tt::per_element());
   const int stages[] = {1, 1, 1, 3};
   for (std::size_t i = 0; i < implicit_methods.size(); ++i) {
     const auto stepper = ordo::make_stepper(implicit_methods[i]);
