@@ -82,6 +82,7 @@ void ExplicitRk::init(const OdeSystem& sys) {
   size_stages(sys);
   y_stage_.resize(sys.size());
   y_cache_.resize(fsal() ? sys.size() : 0);
+  y_start_.resize(tableau_.dense_order > 0 ? sys.size() : 0);
   cache_valid_ = false;
   rhs_evals_ = 0;
 }
@@ -107,6 +108,7 @@ void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, Ve
     first = 1;
   }
   stages_from(sys, first, t, h, y);
+  keep_step_start(h, y);
   combine(h, y, y_next);
   if (fsal()) {
     y_cache_ = y_next;
@@ -122,13 +124,31 @@ void ExplicitRk::step_with_error(const OdeSystem& sys, Real t, Real h, ConstVect
   cache_valid_ = false;  // the driver hands over f(t, y) itself
   k_.col(0) = f0;
   stages_from(sys, 1, t, h, y);
+  keep_step_start(h, y);
   combine(h, y, y_next);
-  error.setZero();
-  for (int i = 0; i < tableau_.stages(); ++i) {
-    const Real w = tableau_.b(i) - tableau_.b_embedded(i);
-    if (w != 0.0) error += (h * w) * k_.col(i);
-  }
+  weights_ = h * (tableau_.b - tableau_.b_embedded);  // one pass over the stages
+  error.noalias() = k_ * weights_;
   if (fsal()) f_next = k_.col(tableau_.stages() - 1);
+}
+
+void ExplicitRk::keep_step_start(Real h, ConstVectorRef y) {
+  if (tableau_.dense_order == 0) return;
+  y_start_ = y;
+  h_last_ = h;
+}
+
+void ExplicitRk::interpolate(Real theta, VectorRef y) const {
+  if (tableau_.dense_order == 0) {
+    Stepper::interpolate(theta, y);
+    return;
+  }
+  y = y_start_;
+  for (int i = 0; i < tableau_.stages(); ++i) {
+    Real w = 0, power = theta;  // b_i(theta) = sum_m dense(i, m) theta^(m+1)
+    for (Eigen::Index m = 0; m < tableau_.dense.cols(); ++m, power *= theta)
+      w += tableau_.dense(i, m) * power;
+    if (w != 0.0) y += (h_last_ * w) * k_.col(i);
+  }
 }
 
 }  // namespace ordo
