@@ -95,6 +95,7 @@ std::unique_ptr<Stepper> rosenbrock(const IntegratorOptions& options) {
 template <const CollocationTableau& (*T)(), FixedString name>
 std::unique_ptr<Stepper> collocation(const IntegratorOptions& options) {
   return std::make_unique<CollocationStepper>(T(), name.c_str(), options);
+}
 /// The tables erk and dirk run without --table: arkode-erk's and arkode-dirk's defaults, so that
 /// the hand-written and the ARKODE method compare on the same formula.
 constexpr const char* default_erk_table = "ARKODE_ZONNEVELD_5_3_4";

@@ -101,7 +101,9 @@ ButcherTableau named_tableau(std::string_view name, TableKind kind, std::string_
   const char* what = kind == TableKind::dirk_table       ? "diagonally implicit"
                      : kind == TableKind::explicit_table ? "explicit"
                                                          : "explicit embedded";
-  const std::string quoted = "'" + std::string(name) + "'";
+  // Appended, not "'" + ... + "'": GCC 12 warns falsely (-Wrestrict) on that concatenation.
+  std::string quoted(1, '\'');
+  quoted.append(name).push_back('\'');
   throw OptionError("table", (t ? quoted + " is not one of the " + std::string(what) + " tables"
                                 : "unknown table " + quoted) +
                                  " for " + std::string(method) + " (valid: " + valid + ")");
