@@ -390,7 +390,7 @@ ordo_cli_check(converge_newton_options STATUS 0 STDOUT "implicit-euler +1 +"
   ARGS converge --problem stiff-decay --methods implicit-euler --dt0 1e-2 --levels 3 --linsol klu
        --ordering colamd --newton-tol 1e-10 --newton-iterations-per-setup 2)
 ordo_cli_check(stability_table_unused STATUS 2
-  STDERR "^ordo stability: --table: none of the listed methods takes a Butcher table \\(arkode-erk, arkode-dirk\\)\n$"
+  STDERR "^ordo stability: --table: none of the listed methods takes a Butcher table \\(erk, erk-adaptive, dirk, arkode-erk, arkode-dirk\\)\n$"
   ARGS stability --problem harmonic --methods rk4 --table ARKODE_HEUN_EULER_2_1_2)
 ordo_cli_check(bench_ordering_needs_klu STATUS 2
   STDERR "^ordo bench: --ordering: linear solver gmres uses no KLU"

@@ -4,8 +4,10 @@
 // jacobian_pattern() and jacobian() (must stay 0), and the peak resident memory (getrusage
 // maxrss) after all explicit runs is compared with its growth in one cvode-bdf + klu run, which
 // does build the Jacobian. Exits non-zero if an explicit method touched the Jacobian or grew the
-// peak by more than a quarter of the Jacobian's size. Prints a small table.
+// peak by more than its workspace (the most stages' derivatives and 8 state vectors) and a quarter
+// of the Jacobian's size. Prints a small table.
 #include <sys/resource.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <string>
@@ -77,9 +79,11 @@ int main() {
   bool ok = true;
   std::printf("membrane N=128: %ld unknowns\n", static_cast<long>(p.system->size()));
   std::printf("%-18s %8s %10s %14s\n", "method", "pattern", "jacobian", "peak RSS kB");
+  int max_stages = 0;
   for (const MethodInfo& info : methods()) {
     if (info.kind != MethodKind::explicit_method) continue;
     if (info.needs_distance_constraints) continue;  // the spy does not pass the springs on
+    max_stages = std::max(max_stages, info.stages);
     IntegratorOptions options;
     options.h = 1e-5;
     JacobianSpy spy(*p.system);
@@ -110,10 +114,19 @@ int main() {
   std::printf("Jacobian: %ld nonzeros, %.0f kB as CSC (values + row indices)\n",
               static_cast<long>(pattern.nonZeros()), jacobian_kb);
   const long explicit_growth = explicit_kb - start_kb;
-  std::printf("peak RSS growth: explicit runs %ld kB, cvode-bdf+klu %ld kB more\n", explicit_growth,
-              implicit_kb - explicit_kb);
-  if (static_cast<double>(explicit_growth) > jacobian_kb / 4) {
-    std::printf("FAIL: explicit runs grew the peak by more than a quarter of the Jacobian\n");
+  // The explicit methods' own workspace is allowed: the stage derivatives of the method with the
+  // most stages (vern8: 13 vectors of n, 10 MB here) and up to 8 more state vectors (the
+  // drivers' copies, the interpolant's derivatives).
+  const double workspace_kb = static_cast<double>(max_stages + 8) *
+                              static_cast<double>(p.system->size()) * sizeof(Real) / 1024.0;
+  std::printf(
+      "peak RSS growth: explicit runs %ld kB (workspace allowance %.0f kB), cvode-bdf+klu "
+      "%ld kB more\n",
+      explicit_growth, workspace_kb, implicit_kb - explicit_kb);
+  if (static_cast<double>(explicit_growth) > workspace_kb + jacobian_kb / 4) {
+    std::printf(
+        "FAIL: explicit runs grew the peak by more than their workspace and a quarter of "
+        "the Jacobian\n");
     ok = false;
   }
   std::printf("%s\n", ok ? "OK: no explicit method built a Jacobian" : "FAIL");

@@ -81,7 +81,14 @@ BOOST_DATA_TEST_CASE(measured_limit_matches_the_declared_model, bdata::make(meth
   const Real w = 100, predicted = *m.predicted_h_max;
   BOOST_TEST_MESSAGE(name << ": h w measured " << *m.measured_h_max * w << ", growth "
                           << *m.growth_h_max * w << ", predicted " << predicted * w);
-  BOOST_TEST(*m.growth_h_max == predicted, tt::tolerance(0.02));
+  // growth_h_max resolves an excess amplification of growth_tolerance (1e-7) per step: where
+  // the model's |R| - 1 stays below that just past its boundary (tsit5-fixed: up to h w = 0.51
+  // against a boundary of 0.478), it is compared with the first step whose excess exceeds it.
+  Real resolvable = predicted * w;
+  while (step_growth(name, resolvable) - 1 <= ordo::growth_tolerance &&
+         resolvable < 1.5 * predicted * w)
+    resolvable *= 1.0005;
+  BOOST_TEST(*m.growth_h_max * w == resolvable, tt::tolerance(0.02));
   if (*m.measured_h_max <= 1.02 * predicted) {
     BOOST_TEST(*m.measured_h_max == predicted, tt::tolerance(0.02));
     return;
