@@ -37,7 +37,9 @@ void check_attainable_accuracy(std::string_view method, Real t, const Vector& y,
                                Real atol) {
   // CVODE's test (tolsf, CV_TOO_MUCH_ACC), in the max norm (its RMS would square ratios of
   // up to 1e284): roundoff in y alone, eps |y|, must be within the tolerance, else steps shrink
-  // until their differences round to 0 and the budget runs out.
+  // until their differences round to 0 and the budget runs out. eps |y_i| > atol + rtol |y_i|
+  // needs rtol < eps (atol > 0): otherwise no component can fail, and the pass over y is skipped.
+  if (rtol >= std::numeric_limits<Real>::epsilon()) return;
   Real tolsf = 0;
   for (Index i = 0; i < y.size(); ++i) {
     const Real size = std::abs(y[i]);

@@ -109,7 +109,10 @@ void ExplicitRk::step(const OdeSystem& sys, Real t, Real h, ConstVectorRef y, Ve
   }
   stages_from(sys, first, t, h, y);
   keep_step_start(h, y);
-  combine(h, y, y_next);
+  if (fsal())
+    y_next = y_stage_;  // the last stage's base is the solution (a_s = b)
+  else
+    combine(h, y, y_next);
   if (fsal()) {
     y_cache_ = y_next;
     t_cache_ = t + h;
@@ -125,9 +128,12 @@ void ExplicitRk::step_with_error(const OdeSystem& sys, Real t, Real h, ConstVect
   k_.col(0) = f0;
   stages_from(sys, 1, t, h, y);
   keep_step_start(h, y);
-  combine(h, y, y_next);
-  weights_ = h * (tableau_.b - tableau_.b_embedded);  // one pass over the stages
-  error.noalias() = k_ * weights_;
+  if (fsal())
+    y_next = y_stage_;  // the last stage's base, y + h sum_j a_sj k_j with a_s = b: the solution
+  else
+    combine(h, y, y_next);
+  weights_ = h * (tableau_.b - tableau_.b_embedded);
+  add_combination(nullptr, tableau_.stages(), error);
   if (fsal()) f_next = k_.col(tableau_.stages() - 1);
 }
 

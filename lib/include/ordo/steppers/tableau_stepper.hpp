@@ -3,6 +3,7 @@
 // off the tableau, the stage derivatives k_i, and the two sums of a Runge-Kutta step.
 #pragma once
 
+#include <algorithm>
 #include <complex>
 #include <string>
 #include <string_view>
@@ -47,19 +48,33 @@ class TableauStepper : public Base {
     k_.setZero(sys.size(), tableau_.stages());
     weights_.resize(tableau_.stages());
   }
-  /// base = y + h sum_{j<i} a_ij k_j, as one matrix-vector product over the stages (one pass
-  /// over memory instead of one per stage; no allocation).
+  /// base = y + h sum_{j<i} a_ij k_j (zero coefficients skipped; no allocation).
   void stage_base(int i, Real h, ConstVectorRef y, VectorRef base) const {
-    base = y;
-    if (i == 0) return;
-    weights_.head(i) = h * tableau_.A.row(i).head(i).transpose();
-    base.noalias() += k_.leftCols(i) * weights_.head(i);
+    for (int j = 0; j < i; ++j) weights_(j) = h * tableau_.A(i, j);
+    add_combination(&y, i, base);
   }
-  /// y_next = y + h sum_i b_i k_i (one matrix-vector product; no allocation).
+  /// y_next = y + h sum_i b_i k_i (zero weights skipped; no allocation).
   void combine(Real h, ConstVectorRef y, VectorRef y_next) const {
-    y_next = y;
     weights_ = h * tableau_.b;
-    y_next.noalias() += k_ * weights_;
+    add_combination(&y, tableau_.stages(), y_next);
+  }
+  /// @brief out = (y, or 0 when y is null) + sum_{j < m} weights_(j) k_j, in blocks of rows small
+  /// enough for the first-level cache: each k_j and y is read once and out written once (a
+  /// 7-stage pair's stage sums are memory-bound on large systems; a column-by-column update
+  /// would read out again for every term).
+  void add_combination(const ConstVectorRef* y, int m, VectorRef out) const {
+    constexpr Index block = 512;  // 4 kB of each vector
+    const Index n = out.size();
+    for (Index r = 0; r < n; r += block) {
+      const Index len = std::min(block, n - r);
+      auto o = out.segment(r, len);
+      if (y)
+        o = y->segment(r, len);
+      else
+        o.setZero();
+      for (int j = 0; j < m; ++j)
+        if (weights_(j) != 0.0) o += weights_(j) * k_.col(j).segment(r, len);
+    }
   }
 
   ButcherTableau tableau_;
