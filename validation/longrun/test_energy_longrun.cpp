@@ -44,7 +44,7 @@ const LongRunMethod methods[] = {
     {"verlet", true},      {"yoshida4", true},          {"yoshida6", true},
     {"blanes-moan", true}, {"implicit-midpoint", true}, {"gauss4", true},
     {"gauss6", true},      {"radau5-fixed", false},     {"rk4", false},
-    {"rkn4", false},
+    {"rkn4", false},       {"dopri5-fixed", false},
 };
 
 constexpr int periods = 1000;

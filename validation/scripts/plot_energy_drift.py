@@ -127,8 +127,9 @@ def main():
     adaptive = {m for m in methods if table[m]}
 
     fig, ax = plt.subplots(figsize=(8, 5))
+    colours = plt.get_cmap("tab20").colors  # 20 distinct colours: no two methods share one
     with tempfile.TemporaryDirectory() as directory:
-        for method in methods:
+        for index, method in enumerate(methods):
             errors = run_method(ordo, method, method in adaptive, args, directory)
             k = list(range(1, len(errors) + 1))
             w = min(100, len(errors))
@@ -136,7 +137,7 @@ def main():
             print(f"{method:18s} max|H-H0| first {w} periods {first:.3e}, last {w} {last:.3e},"
                   f" ratio {last / first:.2f}")
             label = f"{method} (rtol {args.rtol:g})" if method in adaptive else method
-            ax.loglog(k, errors, label=label)
+            ax.loglog(k, errors, label=label, color=colours[(2 * index) % 20 + (index // 10) % 2])
     ax.set_xlabel("period")
     ax.set_ylabel("max |H - H0| within the period")
     ax.set_title(f"kepler e = {args.e}, h = T/{args.steps_per_period} (fixed-step methods),"
