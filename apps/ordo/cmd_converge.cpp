@@ -55,15 +55,15 @@ po::options_description converge_options_description() {
   po::options_description o("Options", 100);
   add_problem_options(o);
   auto text = [](const char* name) { return po::value<std::string>()->value_name(name); };
-  o.add_options()                                                                            //
-      ("methods", text("LIST"),                                                              //
+  o.add_options()                                                                               //
+      ("methods", text("LIST"),                                                                 //
        "comma-separated methods; `fixed` = every hand-written fixed-step method that applies")  //
-      ("dt0", text("H"), "fixed-step methods: the coarsest step")                            //
-      ("levels", text("K"), "number of steps (and of tolerances) in the sweep (default 5)")  //
-      ("refine", text("R"), "ratio between successive steps, any R > 1 (default 2)")         //
-      ("dts", text("LIST"), "fixed-step methods: explicit comma-separated steps")            //
-      ("rtol0", text("R"), "adaptive methods: the loosest rtol (default 1e-3)")              //
-      ("tol-refine", text("F"), "adaptive methods: ratio between tolerances (default 10)")   //
+      ("dt0", text("H"), "fixed-step methods: the coarsest step")                               //
+      ("levels", text("K"), "number of steps (and of tolerances) in the sweep (default 5)")     //
+      ("refine", text("R"), "ratio between successive steps, any R > 1 (default 2)")            //
+      ("dts", text("LIST"), "fixed-step methods: explicit comma-separated steps")               //
+      ("rtol0", text("R"), "adaptive methods: the loosest rtol (default 1e-3)")                 //
+      ("tol-refine", text("F"), "adaptive methods: ratio between tolerances (default 10)")      //
       ("atol-ratio", text("A"),
        "adaptive methods: atol = A rtol, or per component A1,A2,... (default 1, or the "
        "problem's recommended atol, scaled to a largest ratio of 1)")  //

@@ -4,8 +4,8 @@
 // An integrator asks for a capability only when it needs it.
 #pragma once
 
-#include <vector>
 #include <string_view>
+#include <vector>
 
 #include "ordo/core/types.hpp"
 
