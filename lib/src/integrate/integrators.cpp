@@ -257,14 +257,8 @@ void StepDoublingIntegrator::restart(Real t, ConstVectorRef y) {
 }
 
 IntegrationStats StepDoublingIntegrator::stats() const {
-  IntegrationStats s;
-  s.steps = steps_;
-  s.failed_steps = failed_;
-  s.rhs_evals = stepper_->rhs_evals() + extra_evals_;
-  s.dense_output_evals = dense_.evaluations();
-  stepper_->linear_stats(s);
-  s.wall_s = wall_s_;
-  return s;
+  return detail::adaptive_stats(*stepper_, steps_, failed_, extra_evals_, dense_.evaluations(),
+                                wall_s_);
 }
 
 // ---------------------------------------------------------------- settings

@@ -66,6 +66,18 @@ void check_step_size(std::string_view method, Real t, Real h_next, Real h_tried,
                     (atol == 0 ? " (atol = 0: a component near 0 needs ever smaller steps)" : ""));
 }
 
+IntegrationStats adaptive_stats(const Stepper& stepper, std::int64_t steps, std::int64_t failed,
+                                std::int64_t extra_evals, std::int64_t dense_evals, double wall_s) {
+  IntegrationStats s;
+  s.steps = steps;
+  s.failed_steps = failed;
+  s.rhs_evals = stepper.rhs_evals() + extra_evals;
+  s.dense_output_evals = dense_evals;
+  stepper.linear_stats(s);
+  s.wall_s = wall_s;
+  return s;
+}
+
 void check_in_step(std::string_view method, Real t, Real t0, Real t1) {
   if (t >= t0 && t <= t1) return;
   throw std::invalid_argument(std::string(method) + ": interpolate(" + format_number(t, 17) +

@@ -7,6 +7,8 @@
 #include <string_view>
 
 #include "ordo/core/ode_system.hpp"
+#include "ordo/core/stats.hpp"
+#include "ordo/steppers/stepper.hpp"
 
 namespace ordo::detail {
 
@@ -27,6 +29,12 @@ void check_attainable_accuracy(std::string_view method, Real t, const Vector& y,
 /// err), is below 1e-14 max(|t|, 1) or not a number.
 void check_step_size(std::string_view method, Real t, Real h_next, Real h_tried, Real err,
                      Real atol);
+
+/// @brief The counters of an adaptive driver: its steps and failed attempts, the stepper's
+/// evaluations plus the driver's own (extra_evals), the interpolant's, the stepper's linear-solver
+/// counters and the wall time.
+IntegrationStats adaptive_stats(const Stepper& stepper, std::int64_t steps, std::int64_t failed,
+                                std::int64_t extra_evals, std::int64_t dense_evals, double wall_s);
 
 /// Throws std::invalid_argument unless t lies in [t0, t1] (interpolate() outside the last step).
 void check_in_step(std::string_view method, Real t, Real t0, Real t1);
