@@ -166,7 +166,10 @@ std::string bracket(int k) {
   const RootedTree& t = rooted_trees()[static_cast<std::size_t>(k)];
   if (t.children.empty()) return "t";
   std::string s = "[";
-  for (int child : t.children) s += (s.size() > 1 ? " " : "") + bracket(child);
+  for (int child : t.children) {
+    if (s.size() > 1) s += ' ';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on
+    s += bracket(child);         // "..." + std::string
+  }
   return s + "]";
 }
 
