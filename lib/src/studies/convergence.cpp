@@ -635,6 +635,23 @@ RunOutput Study::execute_local(const Run& run, const Worker& w) const {
   return out;
 }
 
+/// @brief Has the hand-written adaptive drivers (step doubling, AdaptiveIntegrator) report every
+/// attempt into trace; false for the other integrators, which are traced step by step.
+bool trace_attempts(Integrator& integrator, std::vector<TraceRecord>& trace) {
+  const auto record = [&trace](Real t, Real h, Real err, bool accepted) {
+    trace.push_back({t, h, err, accepted, 0});
+  };
+  if (auto* d = dynamic_cast<StepDoublingIntegrator*>(&integrator)) {
+    d->set_attempt_callback(record);
+    return true;
+  }
+  if (auto* a = dynamic_cast<AdaptiveIntegrator*>(&integrator)) {
+    a->set_attempt_callback(record);
+    return true;
+  }
+  return false;
+}
+
 RunOutput Study::execute_global(const Run& run, const Worker& w) const {
   RunOutput out;
   ConvergencePoint& p = out.point;
@@ -652,19 +669,7 @@ RunOutput Study::execute_global(const Run& run, const Worker& w) const {
   const auto integrator = make_integrator(info.name, o);
   const bool has_ref = options_.reference.kind != ReferenceKind::richardson;
   std::vector<TraceRecord>* trace = run.traced ? &out.trace : nullptr;
-  // The hand-written adaptive drivers report every attempt themselves; other methods are
-  // traced step by step.
-  const auto record = [trace](Real t, Real h, Real err, bool accepted) {
-    trace->push_back({t, h, err, accepted, 0});
-  };
-  bool attempts_traced = false;
-  if (auto* d = trace ? dynamic_cast<StepDoublingIntegrator*>(integrator.get()) : nullptr) {
-    d->set_attempt_callback(record);
-    attempts_traced = true;
-  } else if (auto* a = trace ? dynamic_cast<AdaptiveIntegrator*>(integrator.get()) : nullptr) {
-    a->set_attempt_callback(record);
-    attempts_traced = true;
-  }
+  const bool attempts_traced = trace && trace_attempts(*integrator, *trace);
   StudyObserver obs(w.problem, has_ref ? &w.reference() : nullptr, *integrator,
                     attempts_traced ? nullptr : trace);
   integrator->init(*w.problem.system, w.problem.t0, w.problem.y0);
