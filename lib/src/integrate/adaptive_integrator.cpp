@@ -130,22 +130,10 @@ void AdaptiveIntegrator::accept(Real t_end, Real h, Real err, bool clamped) {
   last_rejected_ = false;
 }
 
-int AdaptiveIntegrator::dense_output_order() const {
-  const int own = stepper_->interpolant_order();
-  return own > 0 ? own : std::min(stepper_->order(), 3);
-}
+int AdaptiveIntegrator::dense_output_order() const { return detail::dense_order_of(*stepper_); }
 
 void AdaptiveIntegrator::interpolate(Real t, VectorRef y) {
-  detail::check_in_step(name(), t, t_start_, t_);
-  if (t_start_ == t_) {
-    y = y_;
-    return;
-  }
-  if (stepper_->interpolant_order() > 0) {
-    stepper_->interpolate((t - t_start_) / (t_ - t_start_), y);
-    return;
-  }
-  dense_.evaluate(*sys_, t_start_, y_previous_, t_, y_, t, y);
+  detail::interpolate_step(name(), *stepper_, dense_, *sys_, t_start_, y_previous_, t_, y_, t, y);
 }
 
 void AdaptiveIntegrator::restart(Real t, ConstVectorRef y) {

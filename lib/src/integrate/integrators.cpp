@@ -86,22 +86,10 @@ void FixedStepIntegrator::init(const OdeSystem& sys, Real t0, ConstVectorRef y0)
   wall_s_ = 0;
 }
 
-int FixedStepIntegrator::dense_output_order() const {
-  const int own = stepper_->interpolant_order();
-  return own > 0 ? own : std::min(stepper_->order(), 3);
-}
+int FixedStepIntegrator::dense_output_order() const { return detail::dense_order_of(*stepper_); }
 
 void FixedStepIntegrator::interpolate(Real t, VectorRef y) {
-  check_in_step(name(), t, t_start_, t_);
-  if (t_start_ == t_) {
-    y = y_;
-    return;
-  }
-  if (stepper_->interpolant_order() > 0) {
-    stepper_->interpolate((t - t_start_) / (t_ - t_start_), y);
-    return;
-  }
-  dense_.evaluate(*sys_, t_start_, y_next_, t_, y_, t, y);
+  detail::interpolate_step(name(), *stepper_, dense_, *sys_, t_start_, y_next_, t_, y_, t, y);
 }
 
 void FixedStepIntegrator::restart(Real t, ConstVectorRef y) {

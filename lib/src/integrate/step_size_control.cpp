@@ -78,6 +78,24 @@ IntegrationStats adaptive_stats(const Stepper& stepper, std::int64_t steps, std:
   return s;
 }
 
+void interpolate_step(std::string_view method, const Stepper& stepper, HermiteInterpolant& dense,
+                      const OdeSystem& sys, Real t0, ConstVectorRef y0, Real t1, ConstVectorRef y1,
+                      Real t, VectorRef y) {
+  check_in_step(method, t, t0, t1);
+  if (t0 == t1) {
+    y = y1;
+  } else if (stepper.interpolant_order() > 0) {
+    stepper.interpolate((t - t0) / (t1 - t0), y);
+  } else {
+    dense.evaluate(sys, t0, y0, t1, y1, t, y);
+  }
+}
+
+int dense_order_of(const Stepper& stepper) {
+  const int own = stepper.interpolant_order();
+  return own > 0 ? own : std::min(stepper.order(), 3);
+}
+
 void check_in_step(std::string_view method, Real t, Real t0, Real t1) {
   if (t >= t0 && t <= t1) return;
   throw std::invalid_argument(std::string(method) + ": interpolate(" + format_number(t, 17) +

@@ -8,6 +8,7 @@
 
 #include "ordo/core/ode_system.hpp"
 #include "ordo/core/stats.hpp"
+#include "ordo/integrate/detail/hermite_interpolant.hpp"
 #include "ordo/steppers/stepper.hpp"
 
 namespace ordo::detail {
@@ -35,6 +36,15 @@ void check_step_size(std::string_view method, Real t, Real h_next, Real h_tried,
 /// counters and the wall time.
 IntegrationStats adaptive_stats(const Stepper& stepper, std::int64_t steps, std::int64_t failed,
                                 std::int64_t extra_evals, std::int64_t dense_evals, double wall_s);
+
+/// @brief The dense output of a hand-written driver within its last step [t0, t1] (y0, y1 the
+/// states there): the stepper's own interpolant where it has one, else the cubic Hermite one.
+/// Checks t (check_in_step()); the end states themselves at either end.
+void interpolate_step(std::string_view method, const Stepper& stepper, HermiteInterpolant& dense,
+                      const OdeSystem& sys, Real t0, ConstVectorRef y0, Real t1, ConstVectorRef y1,
+                      Real t, VectorRef y);
+/// The order of that dense output: the stepper's interpolant's, else min(p, 3).
+int dense_order_of(const Stepper& stepper);
 
 /// Throws std::invalid_argument unless t lies in [t0, t1] (interpolate() outside the last step).
 void check_in_step(std::string_view method, Real t, Real t0, Real t1);
