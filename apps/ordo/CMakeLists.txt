@@ -29,7 +29,8 @@ add_library(ordo_tool STATIC
   vtk_series.cpp
   cmd_converge.cpp
   cmd_stability.cpp
-  cmd_bench.cpp)
+  cmd_bench.cpp
+  results_json.cpp)
 target_link_libraries(ordo_tool PUBLIC
   ordo::ordo Boost::program_options nlohmann_json::nlohmann_json PRIVATE ordo_warnings)
 add_executable(ordo_cli main.cpp)

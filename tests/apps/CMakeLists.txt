@@ -3,6 +3,7 @@
 # (ordo_tool, apps/ordo/CMakeLists.txt): the scene outputs of `ordo run` (--snapshot, and --vtk
 # when VTK was found).
 ordo_add_test(FOLDER apps SOURCE test_scene_snapshot.cpp LIBS ordo_tool)
+ordo_add_test(FOLDER apps SOURCE test_results_json.cpp LIBS ordo_tool)
 
 if(ordo_vtk)
   ordo_add_test(FOLDER apps SOURCE test_vtk_series.cpp
