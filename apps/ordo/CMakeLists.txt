@@ -30,7 +30,10 @@ add_library(ordo_tool STATIC
   cmd_converge.cpp
   cmd_stability.cpp
   cmd_bench.cpp
-  results_json.cpp)
+  results_file.cpp
+  results_json.cpp
+  study_units.cpp
+  mpi_ranks.cpp)
 target_link_libraries(ordo_tool PUBLIC
   ordo::ordo Boost::program_options nlohmann_json::nlohmann_json PRIVATE ordo_warnings)
 add_executable(ordo_cli main.cpp)
@@ -63,6 +66,15 @@ if(ordo_vtk)
   target_link_libraries(ordo_tool PRIVATE
     VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
   set_property(SOURCE vtk_series.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_VTK)
+endif()
+# MPI (ORDO_WITH_MPI, set by the top-level CMakeLists.txt): mpi_ranks.cpp only; the library
+# ordo::ordo never depends on it.
+if(ORDO_WITH_MPI)
+  if(NOT TARGET MPI::MPI_CXX)
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  endif()
+  target_link_libraries(ordo_tool PRIVATE MPI::MPI_CXX)
+  set_property(SOURCE mpi_ranks.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_MPI)
 endif()
 # The provenance block of every result reports the compile flags.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" ordo_bt)

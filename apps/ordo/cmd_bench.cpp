@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -29,9 +31,13 @@
 #include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/crossover.hpp"
+#include "ordo/studies/spectrum.hpp"
 #include "ordo/studies/work_precision.hpp"
 #include "problem_options.hpp"
 #include "provenance.hpp"
+#include "results_json.hpp"
+#include "mpi_ranks.hpp"
+#include "study_units.hpp"
 #include "trajectory_csv.hpp"
 
 namespace po = boost::program_options;
@@ -48,6 +54,7 @@ struct BenchRequest {
   Format format = Format::table;
   std::optional<std::string> plot;  ///< --plot's path, when given
   CrossoverOptions crossover;       ///< with --sweep (crossover.sweeps not empty); study is above
+  ResultsRequest results;           ///< --results, --resume, --reference-cache
 };
 
 po::options_description bench_options_description() {
@@ -95,8 +102,10 @@ po::options_description bench_options_description() {
       ("plot", text("FILE"), "draw error vs time and vs RHS evaluations into .png|.svg|.pdf")  //
       ("help", "print this help");
   add_jobs_option(o,
-                  "threads for the untimed work (references, default steps); the timed runs "
-                  "run one at a time");
+                  "threads: with --sweep, grid points measured at once, each on a core of its "
+                  "own; without, for the untimed work (references, default steps) while the "
+                  "timed runs run one at a time");
+  add_results_options(o);
   add_method_options(o);
   return o;
 }
@@ -527,6 +536,23 @@ std::string choice_text(const std::optional<CrossoverChoice>& c) {
   return c ? c->method + " " + c->setting : std::string("none reaches it");
 }
 
+/// "timed on   host (rank 0, core 1): points 1, 4; ...": which process timed which grid point
+/// (numbered from 1 in the table's order).
+void print_timed_on(std::ostream& out, const nlohmann::json& grid) {
+  std::map<std::string, std::string> points;  // "host (rank r, core c)" -> "1, 4"
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const nlohmann::json& on = grid[i]["timed_on"];
+    const std::string where = on["host"].get<std::string>() + " (rank " +
+                              std::to_string(on["rank"].get<int>()) + ", core " +
+                              std::to_string(on["core"].get<int>()) + ")";
+    std::string& list = points[where];
+    list += (list.empty() ? "" : ", ") + std::to_string(i + 1);
+  }
+  out << "\ntimed on  ";
+  for (const auto& [where, list] : points) out << ' ' << where << ": points " << list << ';';
+  out << '\n';
+}
+
 void print_crossover_table(std::ostream& out, const nlohmann::json& j, const BenchRequest& request,
                            const CrossoverResult& x) {
   const auto& mj = j["machine"];
@@ -579,6 +605,8 @@ void print_crossover_table(std::ostream& out, const nlohmann::json& j, const Ben
         << request.study.max_steps << " steps (not run, or stopped; see `omitted`\n"
         << "in --format json). A method with such settings might reach a target with more "
            "steps:\nan answer holds within the budget (--max-steps).\n";
+  print_timed_on(out, j["grid"]);
+  out << "time       " << time_split_text(j["time"]) << '\n';
   for (const auto& p : x.points)
     for (const auto& w : p.study.warnings)
       out << "warning:" << point_text(x, p) << ": " << w << '\n';
@@ -603,27 +631,83 @@ void print_crossover_csv(std::ostream& out, const CrossoverResult& x) {
     }
 }
 
-/// --sweep: the crossover study and its report.
-int run_sweep(const BenchRequest& request, const Problem& base,
-              const std::vector<std::string>& argv) {
+/// " k=1000 c=0.01" of grid point i, before it is measured.
+std::string grid_point_text(const CrossoverOptions& options, const SweepPoint& point) {
+  std::string s;
+  for (std::size_t i = 0; i < options.sweeps.size(); ++i)
+    s += ' ' + options.sweeps[i].key + '=' + format_param_value(point.values[i]);
+  return s;
+}
+
+/// The study's reference cache, set in the study's reference options.
+std::shared_ptr<ToolReferenceCache> reference_cache(const BenchRequest& request, ResultsFile* file,
+                                                    WorkPrecisionOptions& study) {
+  auto cache = std::make_shared<ToolReferenceCache>(
+      system_source(request.problem.scene.empty() ? std::nullopt
+                                                  : std::optional<std::string>(request.problem.scene),
+                    std::nullopt, request.problem.problem),
+      file, request.results.reference_cache);
+  study.reference.cache = cache;
+  return cache;
+}
+
+/// Which host, rank and core timed each unit: {"host", "rank", "core"} of its line.
+nlohmann::json timed_on(const nlohmann::json& line) {
+  return {{"host", line["host"]}, {"rank", line["rank"]}, {"core", line["core"]}};
+}
+
+/// --sweep: the crossover study, one unit of work per grid point, and its report.
+int run_sweep(const BenchRequest& request, const Problem& base, const Invocation& invocation) {
   CrossoverOptions options = request.crossover;
   options.study = request.study;
-  if (isatty(STDERR_FILENO) == 1) {  // progress on a terminal: grid point, then setting
-    std::size_t points = 1;
-    for (const auto& s : options.sweeps) points *= static_cast<std::size_t>(s.count);
-    auto current = std::make_shared<std::size_t>(1);
-    options.study.progress = [current, points](std::size_t done, std::size_t total) {
-      std::cerr << "\rordo bench: grid point " << *current << " of " << points << ", setting "
-                << done << " of " << total << "   " << std::flush;
-    };
-    options.progress = [current](std::size_t done, std::size_t total, const ParamMap&) {
-      *current = done + 1;
-      if (done == total) std::cerr << "\r" << std::string(60, ' ') << '\r' << std::flush;
-    };
+  const std::vector<SweepPoint> grid =
+      crossover_grid(request.problem.problem, request.problem.params, options);  // checks
+  const std::unique_ptr<ResultsFile> file =
+      open_results(request.results, study_identity("bench", invocation.args));
+  const std::shared_ptr<ToolReferenceCache> cache =
+      reference_cache(request, file.get(), options.study);
+  const bool show = isatty(STDERR_FILENO) == 1 && mpi::rank() == 0;
+  std::mutex progress;
+  std::size_t finished = 0;
+  StudyUnits units;
+  units.command = "bench";
+  units.count = grid.size();
+  units.timed = true;
+  units.key = [&](std::size_t i) { return "point" + grid_point_text(options, grid[i]); };
+  units.cost = [&](std::size_t i) {  // steps of an explicit method ~ lambda_max span, times size
+    const Problem& p = grid[i].problem;
+    const Real span = options.study.t_end.value_or(p.t_end) - p.t0;
+    return estimate_spectrum(*p.system, p.t0, p.y0).lambda_max * span *
+           static_cast<double>(p.y0.size());
+  };
+  units.run = [&](std::size_t i, const std::function<void()>& poll) {
+    CrossoverOptions o = options;
+    o.study.progress = [&](std::size_t, std::size_t) { poll(); };
+    nlohmann::json data = to_json_lossless(run_crossover_point(grid, i, o, 1));
+    if (show) {
+      const std::lock_guard<std::mutex> lock(progress);
+      std::cerr << "\rordo bench: " << ++finished << " of " << grid.size() << " grid points done"
+                << std::flush;
+    }
+    return data;
+  };
+  UnitsTime time;
+  const std::vector<nlohmann::json> lines =
+      run_units(units, file.get(), request.study.jobs, cache.get(), &time);
+  if (show) std::cerr << "\r" << std::string(60, ' ') << '\r' << std::flush;
+  if (mpi::rank() != 0) return exit_ok;
+  // 2. The report, from the lines (whether run now, by another rank, or read back).
+  std::vector<CrossoverPoint> points;
+  StudyTime parts;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    points.push_back(crossover_point_from_json(lines[i]["data"]));
+    if (time.fresh[i]) parts += points.back().study.time;
   }
-  const CrossoverResult result =
-      run_crossover(request.problem.problem, request.problem.params, options);
-  const nlohmann::json json = crossover_json(request, result, base, argv);
+  const CrossoverResult result = assemble_crossover(request.problem.problem,
+                                                    request.problem.params, options, std::move(points));
+  nlohmann::json json = crossover_json(request, result, base, invocation.argv);
+  for (std::size_t i = 0; i < lines.size(); ++i) json["grid"][i]["timed_on"] = timed_on(lines[i]);
+  json["time"] = time_split_json(time, lines.size(), parts);
   switch (request.format) {
     case Format::json:
       std::cout << json.dump(2) << '\n';
@@ -669,9 +753,11 @@ int cmd_bench(const Invocation& invocation) {
     return exit_ok;
   }
   // 1. Every flag, the output path, the problem and the reference file: bad input writes nothing.
-  BenchRequest request = read_request(parse_options(options, invocation.args));
+  const po::variables_map vm = parse_options(options, invocation.args);
+  BenchRequest request = read_request(vm);
   OutputPlan plan;
   add_problem_inputs(plan, request.problem);
+  request.results = read_results_options(vm, plan);
   if (!request.reference_file.empty()) plan.add_input("--reference", request.reference_file);
   std::optional<OutputTarget> plot_target;
   if (request.plot) plot_target = plan.add_output("--plot", *request.plot, plot_extensions);
@@ -685,7 +771,7 @@ int cmd_bench(const Invocation& invocation) {
       request.study.reference.kind != ReferenceKind::sundials &&
       request.study.reference.kind != ReferenceKind::precise)
     throw InputError("--reference-linsol: only with --reference sundials or precise");
-  if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation.argv);
+  if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation);
   // 2. The study, then the report.
   const WorkPrecisionResult result =
       run_work_precision(problem, request.study, file_reference ? &*file_reference : nullptr);

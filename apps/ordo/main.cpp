@@ -48,9 +48,11 @@
 #include <vector>
 
 #include "build_info.hpp"
+#include "ordo/core/errors.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "interruption.hpp"
+#include "mpi_ranks.hpp"
 
 namespace {
 
@@ -108,6 +110,22 @@ int main(int argc, char** argv) {
     if (c.name != first) continue;
     const Invocation invocation{first, {all.begin() + 2, all.end()}, all};
     ordo::cli::install_interrupt_handlers(first);
+    if (ordo::cli::mpi::launched_ranks() > 1)  // under mpirun: docs/scaling.md
+      return ordo::cli::run_guarded(first, [&] {
+        if (first != "bench" && first != "converge" && first != "stability")
+          throw ordo::InputError("started by mpirun with " +
+                                 std::to_string(ordo::cli::mpi::launched_ranks()) +
+                                 " ranks: only bench, converge and stability spread over ranks");
+        ordo::cli::mpi::init(&argc, &argv);
+        try {
+          const int status = c.run(invocation);
+          ordo::cli::mpi::finalize();
+          return status;
+        } catch (...) {  // found alike on every rank (bad input): all end, rank 0 says why
+          ordo::cli::mpi::finalize();
+          throw;
+        }
+      });
     return ordo::cli::run_guarded(first, [&] { return c.run(invocation); });
   }
   std::cerr << "ordo: unknown command '" << first << "' (commands:";

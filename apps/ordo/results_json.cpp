@@ -451,6 +451,17 @@ void transfer(const Io& io, CheapestAnswer& a) {
   io("stop", a.stop);
 }
 
+void transfer(const Io& io, StudyTime& t) {
+  io("wall_s", t.wall_s);
+  io("reference_s", t.reference_s);
+  io("timed_s", t.timed_s);
+  io("warmup_s", t.warmup_s);
+  io("untimed_runs_s", t.untimed_runs_s);
+  io("planning_s", t.planning_s);
+  io("isolation_s", t.isolation_s);
+  io("references_cached", t.references_cached);
+}
+
 void transfer(const Io& io, WorkPrecisionResult& r) {
   io("problem", r.problem);
   io("t0", r.t0);
@@ -475,6 +486,7 @@ void transfer(const Io& io, WorkPrecisionResult& r) {
   io("cheapest", r.cheapest);
   io("answers", r.answers);
   io("warnings", r.warnings);
+  io("time", r.time);
 }
 
 void transfer(const Io& io, CrossoverChoice& c) {

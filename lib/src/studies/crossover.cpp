@@ -171,41 +171,95 @@ std::vector<detail::PreparedWorkPrecision> prepare_points(const std::vector<Swee
   return prepared;
 }
 
+/// The study of every point: the crossover's study with its first target error.
+WorkPrecisionOptions point_study(const CrossoverOptions& options) {
+  WorkPrecisionOptions study = options.study;
+  study.target_error = options.target_errors.front();
+  return study;
+}
+
+/// The point's answers per target error, from its study.
+CrossoverPoint finish_point(const SweepPoint& at, WorkPrecisionResult study,
+                            const CrossoverOptions& options) {
+  CrossoverPoint point;
+  point.values = at.values;
+  point.params = at.params;
+  point.study = std::move(study);
+  for (const auto& o : point.study.omitted) point.over_budget += o.over_budget ? 1 : 0;
+  for (Real target : options.target_errors)
+    point.answers.push_back(crossover_answer(point.study, target));
+  return point;
+}
+
 }  // namespace
 
-CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
-                              const CrossoverOptions& options) {
+std::vector<SweepPoint> crossover_grid(const std::string& problem, const ParamMap& base,
+                                       const CrossoverOptions& options) {
   options.validate();
   std::vector<SweepPoint> grid = sweep_grid(problem, base, options.sweeps);
+  const WorkPrecisionOptions study = point_study(options);
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    try {
+      detail::setup_study(grid[i].problem, detail::sweep_fields(study), nullptr, false);
+    } catch (const InputError& e) {
+      if (i == 0) throw;
+      rethrow_at(e, options, grid[i].values);
+    }
+  }
+  return grid;
+}
+
+CrossoverPoint run_crossover_point(const std::vector<SweepPoint>& grid, std::size_t index,
+                                   const CrossoverOptions& options, int jobs) {
+  const WorkPrecisionOptions study = point_study(options);
+  const std::vector<Real> more_targets(options.target_errors.begin() + 1,
+                                       options.target_errors.end());
+  try {
+    return finish_point(grid[index],
+                        detail::measure_work_precision(
+                            detail::prepare_work_precision(grid[index].problem, study, nullptr, jobs),
+                            study, more_targets),
+                        options);
+  } catch (const InputError& e) {
+    if (index == 0) throw;
+    rethrow_at(e, options, grid[index].values);
+  }
+}
+
+CrossoverResult assemble_crossover(const std::string& problem, const ParamMap& base,
+                                   const CrossoverOptions& options,
+                                   std::vector<CrossoverPoint> points) {
   CrossoverResult result;
-  result.problem = grid.front().problem.name;
+  result.problem = points.empty() ? problem : points.front().study.problem;
   result.base_params = base;
   result.sweeps = options.sweeps;
   result.target_errors = options.target_errors;
-  WorkPrecisionOptions study = options.study;
-  study.target_error = options.target_errors.front();
+  result.points = std::move(points);
+  result.lines = crossover_lines(result);
+  return result;
+}
+
+CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
+                              const CrossoverOptions& options) {
+  std::vector<SweepPoint> grid = crossover_grid(problem, base, options);
+  const WorkPrecisionOptions study = point_study(options);
   const std::vector<Real> more_targets(options.target_errors.begin() + 1,
                                        options.target_errors.end());
   // Every point prepared first (threads), then timed point by point on this thread alone.
   std::vector<detail::PreparedWorkPrecision> prepared = prepare_points(grid, study, options);
+  std::vector<CrossoverPoint> points;
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    CrossoverPoint point;
-    point.values = grid[i].values;
-    point.params = grid[i].params;
+    WorkPrecisionResult measured;
     try {
-      point.study = detail::measure_work_precision(std::move(prepared[i]), study, more_targets);
+      measured = detail::measure_work_precision(std::move(prepared[i]), study, more_targets);
     } catch (const InputError& e) {
       if (i == 0) throw;
-      rethrow_at(e, options, point.values);
+      rethrow_at(e, options, grid[i].values);
     }
-    for (const auto& o : point.study.omitted) point.over_budget += o.over_budget ? 1 : 0;
-    for (Real target : options.target_errors)
-      point.answers.push_back(crossover_answer(point.study, target));
-    result.points.push_back(std::move(point));
-    if (options.progress) options.progress(i + 1, grid.size(), result.points.back().params);
+    points.push_back(finish_point(grid[i], std::move(measured), options));
+    if (options.progress) options.progress(i + 1, grid.size(), points.back().params);
   }
-  result.lines = crossover_lines(result);
-  return result;
+  return assemble_crossover(problem, base, options, std::move(points));
 }
 
 }  // namespace ordo

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -83,7 +84,23 @@ ChildMessage run_work(const std::function<void(MessageWriter&)>& work) {
 }
 
 /// The child's side: never returns.
+/// Closes every descriptor the child inherited but the standard ones and its own pipe end: the
+/// pipe of another thread's isolated run (studies run them concurrently, `ordo bench --jobs`),
+/// inherited at this fork, would keep that thread's reader from its end of file until this child
+/// exits.
+void close_inherited(int keep) {
+  const auto close_from_to = [](unsigned lo, unsigned hi) {
+    if (lo > hi) return;
+    if (::close_range(lo, hi, 0) == 0) return;
+    const long most = std::min<long>(::sysconf(_SC_OPEN_MAX), 65536);
+    for (long fd = lo; fd <= std::min<long>(hi, most); ++fd) ::close(static_cast<int>(fd));
+  };
+  close_from_to(3, static_cast<unsigned>(keep) - 1);
+  close_from_to(static_cast<unsigned>(keep) + 1, ~0U);
+}
+
 [[noreturn]] void child(int fd, const std::function<void(MessageWriter&)>& work) {
+  close_inherited(fd);
   const bool reset = reset_peak_rss();
   ChildMessage m = run_work(work);
   m.peak_reset = reset;

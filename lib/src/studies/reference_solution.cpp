@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 
@@ -265,6 +266,35 @@ Vector richardson_extrapolate(ConstVectorRef y_coarse, ConstVectorRef y_fine, Re
                               Real h_fine, Real p) {
   const Real factor = std::pow(h_coarse / h_fine, p) - 1;
   return y_fine + (y_fine - y_coarse) / factor;
+}
+
+namespace {
+
+/// FNV-1a over the bytes of the values: a hash of their exact bits.
+std::uint64_t bits_hash(const Real* values, std::size_t count) {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+  for (std::size_t i = 0; i < count * sizeof(Real); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::string reference_key(const Problem& problem, const ReferenceOptions& options,
+                          const std::vector<Real>& times) {
+  const auto g = [](Real x) { return format_number(x, 17); };
+  std::string key = "problem=" + problem.name + ";params=";
+  for (const auto& [name, value] : problem.params) key += name + "=" + g(value) + ",";
+  key += ";size=" + std::to_string(problem.y0.size()) + ";t0=" + g(problem.t0) +
+         ";t_end=" + g(problem.t_end) +
+         ";y0=" + std::to_string(bits_hash(problem.y0.data(), problem.y0.size())) +
+         ";times=" + std::to_string(times.size()) + ":" +
+         std::to_string(bits_hash(times.data(), times.size())) +
+         ";kind=" + std::string(to_string(options.kind)) + ";method=" + options.method +
+         ";rtol=" + g(options.rtol) + ";atol=" + g(options.atol) +
+         ";linsol=" + std::string(to_string(options.linsol)) + ";floors=" +
+         std::to_string(bits_hash(options.error_floors.data(), options.error_floors.size()));
+  return key;
 }
 
 }  // namespace ordo

@@ -76,9 +76,12 @@ StudySetup setup_study(const Problem& problem, const SweepFields& f,
   return s;
 }
 
-ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions& options,
-                                 const ReferenceSolution* file_reference,
-                                 const std::vector<Real>& times, bool parallel) {
+namespace {
+
+/// A reference computed by its kind (no cache).
+ReferenceSolution compute_reference(const Problem& problem, const ReferenceOptions& options,
+                                    const ReferenceSolution* file_reference,
+                                    const std::vector<Real>& times, bool parallel) {
   switch (options.kind) {
     case ReferenceKind::analytic:
       return ReferenceSolution::analytic(problem);
@@ -101,6 +104,25 @@ ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions&
                                        std::to_string(file.states().front().size()) +
                                        " components; the problem has " + std::to_string(size));
   return with_estimated_accuracy(problem, options, file, times, parallel);
+}
+
+}  // namespace
+
+ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions& options,
+                                 const ReferenceSolution* file_reference,
+                                 const std::vector<Real>& times, bool parallel, bool* cached) {
+  if (cached) *cached = false;
+  const bool cacheable =
+      options.cache && (options.kind == ReferenceKind::precise || options.kind == ReferenceKind::sundials);
+  if (!cacheable) return compute_reference(problem, options, file_reference, times, parallel);
+  const std::string key = reference_key(problem, options, times);
+  if (std::optional<ReferenceSolution> found = options.cache->find(key)) {
+    if (cached) *cached = true;
+    return std::move(*found);
+  }
+  ReferenceSolution reference = compute_reference(problem, options, file_reference, times, parallel);
+  options.cache->store(key, reference);
+  return reference;
 }
 
 Real solution_scale(const Problem& problem, ErrorNorm norm, ConstVectorRef y_end) {

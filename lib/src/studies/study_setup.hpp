@@ -84,9 +84,12 @@ StudySetup setup_study(const Problem& problem, const SweepFields& fields,
 /// at t_end and the problem's size, with their estimated error (with_estimated_accuracy()); an
 /// empty reference for richardson (the study makes its own).
 /// @throws OptionError on "reference" for a file that fails the checks; as sundials_reference().
+/// A precise or sundials reference is taken from options.cache when it holds reference_key()
+/// (*cached, when given, says so) and stored there after it is computed.
 ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions& options,
                                  const ReferenceSolution* file_reference,
-                                 const std::vector<Real>& times, bool parallel);
+                                 const std::vector<Real>& times, bool parallel,
+                                 bool* cached = nullptr);
 
 /// @brief The solution's size under the measure, for the round-off floor and "no correct digit":
 /// the largest |component| of y0 and y_end (positions only for the position measure); 1 for

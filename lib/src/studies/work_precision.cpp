@@ -41,6 +41,8 @@ struct Measurement {
   Real energy_drift_max = nan;
   std::vector<double> invariant_drift_max;
   long peak_rss_kb = -1;
+  double runs_s = 0;   ///< every run to t_end, warm-ups and timed runs (StudyTime)
+  double drift_s = 0;  ///< the untimed drift run
 };
 
 using Setting = detail::WorkPrecisionSetting;
@@ -54,6 +56,15 @@ struct Context {
   const std::function<double()>& clock;
   int output_times;  ///< of the drift run; 0: none (no energy, no invariants)
 };
+
+/// The study's clock: options.clock, or std::chrono::steady_clock in seconds.
+std::function<double()> study_clock(const WorkPrecisionOptions& options) {
+  if (options.clock) return options.clock;
+  return [] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+}
 
 /// Records the energy and invariant drifts at the output times of a run.
 class DriftObserver final : public Observer {
@@ -113,6 +124,7 @@ Measurement measure(const Context& c, const Setting& s) {
       const double start = c.clock();
       const std::unique_ptr<Integrator> integrator = run_once(c, s, &m.over_budget);
       const double stop = c.clock();
+      m.runs_s += stop - start;
       if (r == 0) {
         const Vector& y = integrator->state();  // outside the timed region from here
         m.stats = integrator->stats();
@@ -134,7 +146,11 @@ Measurement measure(const Context& c, const Setting& s) {
       else
         m.times.push_back(stop - start);
     }
-    if (c.output_times > 0) measure_drifts(c, s, m);  // after the timed runs, untimed
+    if (c.output_times > 0) {  // after the timed runs, untimed
+      const double start = c.clock();
+      measure_drifts(c, s, m);
+      m.drift_s = c.clock() - start;
+    }
   } catch (const std::exception& e) {
     m.ok = false;
     m.kind = m.over_budget ? Omission::budget_exhausted : Omission::solver_failed;
@@ -155,7 +171,7 @@ void write(detail::MessageWriter& out, const Measurement& m) {
        {st.steps, st.failed_steps, st.rhs_evals, st.jac_evals, st.lin_setups, st.lin_solves})
     out.put(c);
   for (double e : {m.errors.max, m.errors.wrms, m.errors.scd, m.errors.max_times, m.errors.position,
-                   m.energy_drift_max})
+                   m.energy_drift_max, m.runs_s, m.drift_s})
     out.put(e);
   out.put(m.invariant_drift_max);
 }
@@ -173,7 +189,7 @@ Measurement read_measurement(detail::MessageReader& in) {
        {&st.steps, &st.failed_steps, &st.rhs_evals, &st.jac_evals, &st.lin_setups, &st.lin_solves})
     *c = in.get_int();
   for (Real* e : {&m.errors.max, &m.errors.wrms, &m.errors.scd, &m.errors.max_times,
-                  &m.errors.position, &m.energy_drift_max})
+                  &m.errors.position, &m.energy_drift_max, &m.runs_s, &m.drift_s})
     *e = in.get_double();
   m.invariant_drift_max = in.get_doubles();
   return m;
@@ -341,8 +357,10 @@ Vector reference_at_end(const Problem& problem, const WorkPrecisionOptions& opti
                         WorkPrecisionResult& result, bool parallel) {
   ReferenceOptions reference_options = options.reference;
   reference_options.error_floors = floors;
-  const ReferenceSolution reference =
-      detail::make_reference(problem, reference_options, file_reference, {problem.t_end}, parallel);
+  bool cached = false;
+  const ReferenceSolution reference = detail::make_reference(
+      problem, reference_options, file_reference, {problem.t_end}, parallel, &cached);
+  result.time.references_cached = cached ? 1 : 0;
   result.reference = options.reference.kind;
   result.reference_description = reference.description();
   result.reference_accuracy = reference.accuracy();
@@ -434,6 +452,15 @@ using KeptSettings = std::vector<std::vector<const Setting*>>;
 bool measure_all(const Context& context, const std::vector<std::vector<Setting>>& plan,
                  const WorkPrecisionOptions& options, WorkPrecisionResult& result,
                  KeptSettings* kept) {
+  // The parts of the wall time: timed runs, warm-ups, drift runs, and the isolation around them.
+  const auto account = [&](const Measurement& meas, double wall_s) {
+    double timed_s = 0;
+    for (double t : meas.times) timed_s += t;
+    result.time.timed_s += timed_s;
+    result.time.warmup_s += meas.runs_s - timed_s;
+    result.time.untimed_runs_s += meas.drift_s;
+    if (options.isolate) result.time.isolation_s += wall_s - meas.runs_s - meas.drift_s;
+  };
   std::size_t total = 0, done = 0;
   for (const auto& settings : plan) total += settings.size();
   const auto finished = [&] {
@@ -452,8 +479,10 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
         continue;
       }
       bool reset = false;
+      const double start = context.clock();
       const Measurement meas =
           options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
+      account(meas, context.clock() - start);
       hwm_reset = hwm_reset && reset;
       finished();
       if (!meas.ok) {
@@ -514,6 +543,7 @@ struct Confirmation {
   std::vector<std::vector<double>> times;  ///< per contender, in run order
   int rounds = 0;
   double seconds = 0;
+  double warmup_s = 0;  ///< of the warm-ups before the rounds
   TieStop stop = TieStop::rounds;
 };
 
@@ -535,6 +565,7 @@ Confirmation confirm_runs(const Context& c, const std::vector<const Setting*>& s
   for (int w = 0; w < most_warmups; ++w)
     for (std::size_t k = 0; k < n; ++k)
       if (w < warmups[k]) run_once(c, *settings[k], nullptr);
+  conf.warmup_s = c.clock() - start;
   while (conf.rounds < ties.max_rounds) {
     if (c.clock() - start >= ties.budget_s) {
       conf.stop = TieStop::time;
@@ -563,6 +594,7 @@ Confirmation confirm_isolated(const Context& c, const std::vector<const Setting*
     const Confirmation conf = confirm_runs(c, settings, warmups, ties);
     out.put(static_cast<std::int64_t>(conf.rounds));
     out.put(conf.seconds);
+    out.put(conf.warmup_s);
     out.put(static_cast<std::int64_t>(conf.stop));
     for (const auto& t : conf.times) out.put(t);
   });
@@ -570,6 +602,7 @@ Confirmation confirm_isolated(const Context& c, const std::vector<const Setting*
   Confirmation conf;
   conf.rounds = static_cast<int>(run.result.get_int());
   conf.seconds = run.result.get_double();
+  conf.warmup_s = run.result.get_double();
   conf.stop = static_cast<TieStop>(run.result.get_int());
   for (std::size_t k = 0; k < settings.size(); ++k) conf.times.push_back(run.result.get_doubles());
   return conf;
@@ -586,7 +619,7 @@ std::size_t contender_count(const WorkPrecisionResult& r, const std::vector<Poin
 
 /// The cheapest answer at target, its contenders confirmed (options.ties) and re-ranked.
 CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
-                                const WorkPrecisionOptions& options, const WorkPrecisionResult& r,
+                                const WorkPrecisionOptions& options, WorkPrecisionResult& r,
                                 Real target) {
   CheapestAnswer a = detail::unconfirmed_answer(r, target, 0);
   if (a.ranked.size() < 2) return a;
@@ -600,9 +633,15 @@ CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
   }
   Confirmation conf;
   conf.times.resize(n);
-  if (options.ties.max_rounds > 0)
+  if (options.ties.max_rounds > 0) {
+    const double start = c.clock();
     conf = options.isolate ? confirm_isolated(c, settings, warmups, options.ties)
                            : confirm_runs(c, settings, warmups, options.ties);
+    for (const auto& times : conf.times)
+      for (double t : times) r.time.timed_s += t;
+    r.time.warmup_s += conf.warmup_s;
+    if (options.isolate) r.time.isolation_s += c.clock() - start - conf.seconds;
+  }
   const TieDecision d = decide_tie(conf.times, options.ties.level, options.ties.margin);
   std::vector<PointRef> ranked;
   for (std::size_t k : d.order) {
@@ -621,6 +660,18 @@ CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
 }
 
 }  // namespace
+
+StudyTime& StudyTime::operator+=(const StudyTime& other) {
+  wall_s += other.wall_s;
+  reference_s += other.reference_s;
+  timed_s += other.timed_s;
+  warmup_s += other.warmup_s;
+  untimed_runs_s += other.untimed_runs_s;
+  planning_s += other.planning_s;
+  isolation_s += other.isolation_s;
+  references_cached += other.references_cached;
+  return *this;
+}
 
 void WorkPrecisionOptions::validate() const {
   detail::validate_sweep_fields(detail::sweep_fields(*this), 1);
@@ -876,15 +927,22 @@ PreparedWorkPrecision prepare_work_precision(const Problem& problem,
                                              const ReferenceSolution* file_reference, int jobs) {
   options.validate();
   require_rebuild(problem, jobs);
+  const std::function<double()> clock = study_clock(options);
+  const double start = clock();
   StudySetup setup = setup_study(problem, sweep_fields(options), file_reference, false);
   check_accuracy(options.accuracy, setup.problem);
   PreparedWorkPrecision w{setup.problem, {}, empty_result(setup, options), {}, {}};
   w.floors = error_floors(options.atol_ratio, options.atol_ratios, w.problem.y0.size());
+  const double plan_start = clock();
   w.plan = plan_settings(setup.methods, w.problem, options, w.floors, jobs);
+  w.result.time.planning_s = clock() - plan_start;
   for (std::size_t m = 0; m < setup.methods.size(); ++m)
     w.result.methods.push_back(
         method_entry(*setup.methods[m], w.plan[m].front(), w.problem, options));
+  const double reference_start = clock();
   w.y_ref = reference_at_end(w.problem, options, w.floors, file_reference, w.result, jobs > 1);
+  w.result.time.reference_s = clock() - reference_start;
+  w.result.time.wall_s = clock() - start;
   return w;
 }
 
@@ -901,10 +959,8 @@ CheapestAnswer unconfirmed_answer(const WorkPrecisionResult& result, Real target
 WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
                                            const WorkPrecisionOptions& options,
                                            const std::vector<Real>& more_targets) {
-  const std::function<double()> clock = options.clock ? options.clock : [] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  };
+  const std::function<double()> clock = study_clock(options);
+  const double start = clock();
   const Context context{w.problem,      &w.y_ref,         &w.floors, options.warmup,
                         options.repeat, options.budget_s, clock,     w.result.output_times};
   KeptSettings kept;
@@ -916,6 +972,7 @@ WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
   for (Real target : more_targets)
     w.result.answers.push_back(confirmed_answer(context, kept, options, w.result, target));
   w.result.cheapest = w.result.answers.front().ranked;
+  w.result.time.wall_s += clock() - start;
   return std::move(w.result);
 }
 

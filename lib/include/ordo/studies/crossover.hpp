@@ -129,4 +129,24 @@ std::vector<CrossoverLine> crossover_lines(const CrossoverResult& result);
 CrossoverResult run_crossover(const std::string& problem, const ParamMap& base,
                               const CrossoverOptions& options);
 
+/// @name A crossover study in units of work, one grid point each (the tool's `--jobs`, `--resume`
+/// and MPI ranks: docs/scaling.md). run_crossover() is crossover_grid(), run_crossover_point() on
+/// every point and assemble_crossover(), apart from where the untimed parts run.
+/// @{
+/// @brief The grid, with the options and every point's problem, methods, norm and accuracy axis
+/// checked before any run.
+/// @throws InputError as run_crossover() before its first run
+std::vector<SweepPoint> crossover_grid(const std::string& problem, const ParamMap& base,
+                                       const CrossoverOptions& options);
+/// @brief Grid point `index`'s whole study (its untimed part with up to `jobs` threads, then its
+/// timed runs on the calling thread) and its answers; options.progress is not called.
+/// @throws InputError at a point after the first with the point in its message
+CrossoverPoint run_crossover_point(const std::vector<SweepPoint>& grid, std::size_t index,
+                                   const CrossoverOptions& options, int jobs);
+/// @brief The result of a study from its points, in grid order (the crossover lines).
+CrossoverResult assemble_crossover(const std::string& problem, const ParamMap& base,
+                                   const CrossoverOptions& options,
+                                   std::vector<CrossoverPoint> points);
+/// @}
+
 }  // namespace ordo

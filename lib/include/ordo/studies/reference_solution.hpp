@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +32,8 @@ std::string_view to_string(ReferenceKind kind);
 
 /// @brief How a reference is computed (the SUNDIALS settings also serve a precise reference that
 /// falls back to SUNDIALS, see precise_reference()).
+class ReferenceCache;
+
 struct ReferenceOptions {
   ReferenceKind kind = ReferenceKind::analytic;
   std::string method = "cvode-bdf";  ///< any adaptive method of the registry
@@ -52,6 +55,10 @@ struct ReferenceOptions {
   bool is_valid(std::string* why) const;
   /// The absolute tolerance used for initial state y0.
   Real scaled_atol(ConstVectorRef y0) const;
+  /// Computed references shared between studies (null: none). A precise or sundials reference
+  /// is looked up by reference_key() before it is computed, and stored after; analytic and file
+  /// references cost nothing to make and are never cached.
+  std::shared_ptr<ReferenceCache> cache;
 };
 
 /// @brief A reference: states at a sorted set of times, or the exact solution.
@@ -115,6 +122,26 @@ class ReferenceSolution {
 /// @throws OptionError on "reference.*" for a method that is not adaptive, needs a split the
 ///         problem lacks, or bad tolerances; SolverError when a run fails (the message says it
 ///         was the reference run)
+/// @brief A store of computed references, shared by the studies that use it (the tool keeps one
+/// in a JSON-lines file: `--reference-cache`, and the results file of `--results`).
+/// Thread-safe: the studies' worker threads call it concurrently.
+class ReferenceCache {
+ public:
+  virtual ~ReferenceCache() = default;
+  /// @return the reference stored under key, if any
+  virtual std::optional<ReferenceSolution> find(const std::string& key) = 0;
+  /// @brief Stores a computed reference under key (a second store of one key keeps the first).
+  virtual void store(const std::string& key, const ReferenceSolution& reference) = 0;
+};
+
+/// @brief The cache key of a reference: what it depends on, as text. The problem's name and
+/// resolved parameters, its size, t0, t_end, a hash of the exact bits of y0, the output times
+/// (count and hash of their bits), and the reference settings (kind, method, rtol, atol, linear
+/// solver, error floors). Not the system's code: a cache holding references of scene files or
+/// plugin systems must add their identity (the tool adds the file's content hash).
+std::string reference_key(const Problem& problem, const ReferenceOptions& options,
+                          const std::vector<Real>& times);
+
 ReferenceSolution sundials_reference(const Problem& problem, const ReferenceOptions& options,
                                      std::vector<Real> times, bool parallel = false);
 

@@ -249,6 +249,29 @@ struct CheapestAnswer {
   std::size_t contenders() const { return intervals.size(); }
 };
 
+/// @brief Where a study's wall time went, in seconds of the clock of the study
+/// (WorkPrecisionOptions::clock). The parts do not overlap; what is in none of them is
+/// other_s(): checks, error measures, Pareto fronts, the plan's bookkeeping.
+struct StudyTime {
+  double wall_s = 0;          ///< the whole study, from the first check to the last answer
+  double reference_s = 0;     ///< computing the reference (or taking it from a cache)
+  double timed_s = 0;         ///< the timed runs: the settings' and the confirmation rounds'
+  double warmup_s = 0;        ///< the warm-up runs before them
+  double untimed_runs_s = 0;  ///< the untimed drift runs (energy and invariants at output times)
+  double planning_s = 0;      ///< the default steps: the spectrum estimates of the stability limit
+  /// Process isolation: forking, reporting and reaping the measuring children (the parent's wall
+  /// time of each isolated measurement less the runs the child timed inside it).
+  double isolation_s = 0;
+  int references_cached = 0;  ///< references taken from ReferenceOptions::cache (0 or 1)
+
+  /// wall_s less every part: the study's own overhead.
+  double other_s() const {
+    return wall_s - reference_s - timed_s - warmup_s - untimed_runs_s - planning_s - isolation_s;
+  }
+  /// Adds every part and the wall time of another study (a crossover's points).
+  StudyTime& operator+=(const StudyTime& other);
+};
+
 /// @brief A whole study.
 struct WorkPrecisionResult {
   std::string problem;
@@ -275,6 +298,7 @@ struct WorkPrecisionResult {
   /// (the crossover's other target errors).
   std::vector<CheapestAnswer> answers;
   std::vector<std::string> warnings;
+  StudyTime time;  ///< where the wall time went (timings: not part of the study's answer)
 
   const WorkPrecisionPoint& at(const PointRef& r) const {
     return methods[r.method].points[r.point];
