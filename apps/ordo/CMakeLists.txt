@@ -555,9 +555,40 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(apps.bad_input.${case} PROPERTIES LABELS apps TIMEOUT 120
       SKIP_RETURN_CODE 77)
   endforeach()
+  # Studies in units of work (docs/scaling.md): SIGTERM midway and --resume, --jobs 2, and
+  # mpirun -n 2 each give the report of one uninterrupted process apart from timings
+  # (tests/scaling/check_units.py). A 3 x 3 grid small enough for the sanitizer passes.
+  set(ordo_units_study bench --problem membrane --param N=6 --t-end 0.1
+      --methods rk4,verlet,cvode-bdf --sweep k=1e3:1e5:3 --sweep c=0.01:1:3 --tie-budget 0.2
+      --format json)
+  set(ordo_check_units ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/scaling/check_units.py)
+  add_test(NAME apps.units.resume_after_sigterm
+    COMMAND ${ordo_check_units} resume $<TARGET_FILE:ordo_cli> ${ordo_units_study})
+  add_test(NAME apps.units.jobs_2
+    COMMAND ${ordo_check_units} jobs $<TARGET_FILE:ordo_cli> ${ordo_units_study})
+  set_tests_properties(apps.units.resume_after_sigterm apps.units.jobs_2 PROPERTIES
+    LABELS "apps;scaling" TIMEOUT 300)
+  if(ORDO_WITH_MPI AND MPIEXEC_EXECUTABLE)
+    add_test(NAME apps.units.mpirun_2
+      COMMAND ${ordo_check_units} mpi ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:ordo_cli>
+              ${ordo_units_study})
+    set_tests_properties(apps.units.mpirun_2 PROPERTIES LABELS "apps;scaling;mpi" TIMEOUT 300)
+  endif()
 else()
   message(STATUS "ordo: no Python >= 3.11, the bad-input corpus (apps.bad_input.*) is not run")
 endif()
+# Results files: refused before any work, nothing written.
+ordo_cli_check(results_exists STATUS 2
+  STDERR "^ordo bench: --results: '[^']*README.md' exists \\(use --resume [^ ]*README.md to continue that study, or another name\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --dts 0.1 --sweep k=1:4:2
+       --results ${PROJECT_SOURCE_DIR}/README.md)
+ordo_cli_check(resume_not_results STATUS 2
+  STDERR "^ordo bench: --resume: [^ ]*CMakeLists.txt:1: not a JSON line"
+  ARGS bench --problem harmonic --methods rk4 --dts 0.1 --sweep k=1:4:2
+       --resume ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+ordo_cli_check(resume_missing STATUS 2
+  STDERR "^ordo bench: --resume: cannot read 'no-such.jsonl' \\(start with --results FILE\\)\n$"
+  ARGS bench --problem harmonic --methods rk4 --dts 0.1 --sweep k=1:4:2 --resume no-such.jsonl)
 
 # Issue 12, library side: budgets, NaN step sizes, underflowing sweeps, reference files of
 # another problem, scene files too deep (each also has a library test).

@@ -82,7 +82,8 @@ void JsonLinesFile::append(const nlohmann::json& line) {
                              std::strerror(errno));
 }
 
-std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const std::string& path) {
+std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const std::string& path,
+                                                std::size_t* whole_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(flag + ": cannot read " + in_quotes(path) + ": " + std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -90,12 +91,7 @@ std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const s
   std::size_t start = 0, number = 0;
   while (start < text.size()) {
     const std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) {  // torn by a kill during its write: cut it off
-      if (::truncate(path.c_str(), static_cast<off_t>(start)) != 0)
-        throw InputError(flag + ": cannot cut the torn last line off " + in_quotes(path) + ": " +
-                         std::strerror(errno));
-      break;
-    }
+    if (end == std::string::npos) break;  // torn by a kill during its write
     ++number;
     try {
       lines.push_back(nlohmann::json::parse(text.begin() + static_cast<std::ptrdiff_t>(start),
@@ -106,7 +102,18 @@ std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const s
     }
     start = end + 1;
   }
+  if (whole_bytes) *whole_bytes = start;
   return lines;
+}
+
+void JsonLinesFile::cut_torn_line(const std::string& flag, const std::string& path,
+                                  std::size_t whole_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || static_cast<std::size_t>(st.st_size) == whole_bytes)
+    return;
+  if (::truncate(path.c_str(), static_cast<off_t>(whole_bytes)) != 0)
+    throw InputError(flag + ": cannot cut the torn last line off " + in_quotes(path) + ": " +
+                     std::strerror(errno));
 }
 
 // -------------------------------------------------------------------------------- ResultsFile
@@ -123,7 +130,8 @@ std::unique_ptr<ResultsFile> ResultsFile::create(const std::string& path,
 
 std::unique_ptr<ResultsFile> ResultsFile::resume(const std::string& path,
                                                  const nlohmann::json& study) {
-  const std::vector<nlohmann::json> lines = JsonLinesFile::read("--resume", path);
+  std::size_t whole_bytes = 0;
+  const std::vector<nlohmann::json> lines = JsonLinesFile::read("--resume", path, &whole_bytes);
   const std::string where = "--resume: " + path + ":1: ";
   if (lines.empty() || !lines.front().is_object() || !lines.front().contains("ordo_results"))
     throw InputError(where + "not a results file of ordo (no header line)");
@@ -141,14 +149,14 @@ std::unique_ptr<ResultsFile> ResultsFile::resume(const std::string& path,
     throw InputError(where + "it holds another study (" + differs +
                      " differs; resume with the options it was started with)");
   }
-  std::unique_ptr<ResultsFile> file(new ResultsFile("--resume", path, false));
-  for (std::size_t i = 1; i < lines.size(); ++i) {
+  for (std::size_t i = 1; i < lines.size(); ++i)
     if (!lines[i].is_object() || !lines[i].contains("data") ||
         !(lines[i].contains("unit") || lines[i].contains("reference")))
       throw InputError("--resume: " + path + ":" + std::to_string(i + 1) +
                        ": not a unit or reference line");
-    file->remember(lines[i]);
-  }
+  JsonLinesFile::cut_torn_line("--resume", path, whole_bytes);  // the file is a results file
+  std::unique_ptr<ResultsFile> file(new ResultsFile("--resume", path, false));
+  for (std::size_t i = 1; i < lines.size(); ++i) file->remember(lines[i]);
   file->resumed_units_ = file->units_.size();
   return file;
 }

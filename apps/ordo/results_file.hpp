@@ -35,9 +35,15 @@ class JsonLinesFile {
 
   /// @throws std::runtime_error "<flag>: cannot write '<path>': <why>"
   void append(const nlohmann::json& line);
-  /// @brief The whole lines of path, parsed; a torn last line (no newline) is cut off the file.
+  /// @brief The whole lines of path, parsed; a torn last line (no newline) is left out, and
+  /// *whole_bytes (when given) receives the size of the whole lines, to cut it off with
+  /// cut_torn_line() once the caller knows the file is its own.
   /// @throws InputError "<flag>: <path>:<line>: <why>" for a line that is not JSON
-  static std::vector<nlohmann::json> read(const std::string& flag, const std::string& path);
+  static std::vector<nlohmann::json> read(const std::string& flag, const std::string& path,
+                                          std::size_t* whole_bytes = nullptr);
+  /// @brief Cuts path to whole_bytes (a torn last line off). @throws InputError naming flag
+  static void cut_torn_line(const std::string& flag, const std::string& path,
+                            std::size_t whole_bytes);
 
  private:
   std::string flag_, path_;

@@ -58,6 +58,9 @@ void pin_to(int cpu) {
 nlohmann::json unit_line(const StudyUnits& units, std::size_t i, const std::function<void()>& poll) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::json data = units.run(i, poll);
+  // An interrupt during the unit may have ended some of its runs early (as failures): such a unit
+  // is not finished, and is never written.
+  ordo::throw_if_interrupted();
   return {{"unit", units.key(i)}, {"host", mpi::host()},         {"rank", mpi::rank()},
           {"core", sched_getcpu()},  {"seconds", seconds_since(start)}, {"data", std::move(data)}};
 }
@@ -271,10 +274,18 @@ ToolReferenceCache::ToolReferenceCache(std::string source, ResultsFile* file,
   if (file_)
     for (const auto& [key, data] : file_->references()) known_[key] = data;
   if (cache_path) {
-    if (std::ifstream(*cache_path).good())
-      for (const nlohmann::json& line : JsonLinesFile::read("--reference-cache", *cache_path))
-        if (line.is_object() && line.contains("reference") && line.contains("data"))
-          known_.emplace(line["reference"].get<std::string>(), line["data"]);
+    if (std::ifstream(*cache_path).good()) {
+      std::size_t whole_bytes = 0;
+      const std::vector<nlohmann::json> lines =
+          JsonLinesFile::read("--reference-cache", *cache_path, &whole_bytes);
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (!lines[i].is_object() || !lines[i].contains("reference") || !lines[i].contains("data"))
+          throw InputError("--reference-cache: " + *cache_path + ":" + std::to_string(i + 1) +
+                           ": not a reference line (is it a reference cache of ordo?)");
+        known_.emplace(lines[i]["reference"].get<std::string>(), lines[i]["data"]);
+      }
+      if (mpi::rank() == 0) JsonLinesFile::cut_torn_line("--reference-cache", *cache_path, whole_bytes);
+    }
     if (mpi::rank() == 0)
       cache_file_ = std::make_unique<JsonLinesFile>("--reference-cache", *cache_path, false);
   }
