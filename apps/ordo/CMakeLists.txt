@@ -566,7 +566,10 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${ordo_check_units} resume $<TARGET_FILE:ordo_cli> ${ordo_units_study})
   add_test(NAME apps.units.jobs_2
     COMMAND ${ordo_check_units} jobs $<TARGET_FILE:ordo_cli> ${ordo_units_study})
-  set_tests_properties(apps.units.resume_after_sigterm apps.units.jobs_2 PROPERTIES
+  add_test(NAME apps.units.reference_cache
+    COMMAND ${ordo_check_units} cache $<TARGET_FILE:ordo_cli> ${ordo_units_study})
+  set_tests_properties(apps.units.resume_after_sigterm apps.units.jobs_2
+    apps.units.reference_cache PROPERTIES
     LABELS "apps;scaling" TIMEOUT 300)
   if(ORDO_WITH_MPI AND MPIEXEC_EXECUTABLE)
     add_test(NAME apps.units.mpirun_2
@@ -578,6 +581,11 @@ else()
   message(STATUS "ordo: no Python >= 3.11, the bad-input corpus (apps.bad_input.*) is not run")
 endif()
 # Results files: refused before any work, nothing written.
+ordo_cli_check(sweep_jobs_over_cores STATUS 2
+  STDERR "^ordo bench: --jobs 256: timed runs take a core each, and this process may use [0-9]+ \\(sched_getaffinity\\); use --jobs [0-9]+ or fewer\n$"
+  NO_FILES sweep-jobs.jsonl
+  ARGS bench --problem harmonic --methods rk4 --dts 0.1 --sweep k=1:4:2 --jobs 256
+       --results sweep-jobs.jsonl)
 ordo_cli_check(results_exists STATUS 2
   STDERR "^ordo bench: --results: '[^']*README.md' exists \\(use --resume [^ ]*README.md to continue that study, or another name\\)\n$"
   ARGS bench --problem harmonic --methods rk4 --dts 0.1 --sweep k=1:4:2

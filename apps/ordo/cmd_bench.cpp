@@ -439,6 +439,7 @@ void print_table(std::ostream& out, const nlohmann::json& j, const WorkPrecision
     out << (i ? ", " : "") << r.methods[r.pareto[i].method].method << " "
         << r.at(r.pareto[i]).setting();
   out << "\ncheapest   " << r.cheapest_sentence() << '\n';
+  out << "time       " << time_split_text(j["time"]) << '\n';
   for (const auto& w : r.warnings) out << "warning: " << w << '\n';
 }
 
@@ -662,6 +663,7 @@ int run_sweep(const BenchRequest& request, const Problem& base, const Invocation
   options.study = request.study;
   const std::vector<SweepPoint> grid =
       crossover_grid(request.problem.problem, request.problem.params, options);  // checks
+  check_unit_jobs(request.study.jobs, true);
   const std::unique_ptr<ResultsFile> file =
       open_results(request.results, study_identity("bench", invocation.args));
   const std::shared_ptr<ToolReferenceCache> cache =
@@ -772,10 +774,25 @@ int cmd_bench(const Invocation& invocation) {
       request.study.reference.kind != ReferenceKind::precise)
     throw InputError("--reference-linsol: only with --reference sundials or precise");
   if (!request.crossover.sweeps.empty()) return run_sweep(request, problem, invocation);
-  // 2. The study, then the report.
-  const WorkPrecisionResult result =
-      run_work_precision(problem, request.study, file_reference ? &*file_reference : nullptr);
-  const nlohmann::json json = bench_json(request, result, problem, invocation.argv);
+  // 2. The study, one unit of work (its timed runs compare on one machine), then the report.
+  const std::unique_ptr<ResultsFile> file =
+      open_results(request.results, study_identity("bench", invocation.args));
+  WorkPrecisionOptions study = request.study;
+  const std::shared_ptr<ToolReferenceCache> cache = reference_cache(request, file.get(), study);
+  StudyUnits units;
+  units.command = "bench";
+  units.count = 1;
+  units.key = [](std::size_t) { return std::string("study"); };
+  units.run = [&](std::size_t, const std::function<void()>&) {
+    return to_json_lossless(
+        run_work_precision(problem, study, file_reference ? &*file_reference : nullptr));
+  };
+  UnitsTime time;
+  const std::vector<nlohmann::json> lines = run_units(units, file.get(), 1, cache.get(), &time);
+  if (mpi::rank() != 0) return exit_ok;
+  const WorkPrecisionResult result = work_precision_from_json(lines.front()["data"]);
+  nlohmann::json json = bench_json(request, result, problem, invocation.argv);
+  json["time"] = time_split_json(time, 1, time.fresh.front() ? result.time : StudyTime{});
   switch (request.format) {
     case Format::json:
       std::cout << json.dump(2) << '\n';

@@ -65,7 +65,12 @@ void init(int* argc, char*** argv) {
   if (launched_ranks() <= 1) return;
 #ifdef ORDO_HAVE_MPI
   int provided = 0;
-  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided);
+  if (provided < MPI_THREAD_SERIALIZED) {
+    MPI_Finalize();
+    throw InputError("the MPI library does not give MPI_THREAD_SERIALIZED (rank 0's coordinator "
+                     "thread needs it)");
+  }
   MPI_Comm_rank(MPI_COMM_WORLD, &my_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   started = true;

@@ -17,8 +17,8 @@ bool built_with_mpi();
 /// (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE... ); 1 when started directly.
 int launched_ranks();
 
-/// @brief MPI_Init (MPI_THREAD_FUNNELED: only the main thread calls MPI) when launched with more
-/// than one rank and built with MPI; nothing otherwise. On ranks other than 0, std::cerr is
+/// @brief MPI_Init (MPI_THREAD_SERIALIZED: one thread at a time calls MPI, rank 0's coordinator
+/// while it runs) when launched with more than one rank and built with MPI; nothing otherwise. On ranks other than 0, std::cerr is
 /// silenced: what every rank finds alike (bad input) is said once, by rank 0; speak() lets a
 /// rank say what only it knows (its unit failed).
 /// @throws InputError when launched with several ranks but built without MPI

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <exception>
 #include <fstream>
@@ -107,49 +108,68 @@ void run_on_threads(const StudyUnits& units, const std::vector<std::size_t>& tod
   if (failure) std::rethrow_exception(failure);
 }
 
-/// Rank 0 under MPI: hands out the units one at a time on request (each rank asks for its next
-/// unit when it starts one, so it never waits), runs its own share between the requests, and
-/// writes every line that comes back.
+/// Rank 0 under MPI. A coordinator thread hands out the units one at a time on request (each
+/// rank asks for its next unit when it starts one, so it never waits) and writes every line that
+/// comes back; it sleeps 10 ms whenever no message is waiting, so it takes next to nothing from
+/// the core that the main thread times its own share of the units on. The main thread makes no
+/// MPI call meanwhile (MPI_THREAD_SERIALIZED).
 void coordinate_ranks(const StudyUnits& units, const std::vector<std::size_t>& todo,
                       ResultsFile* file, ToolReferenceCache* cache,
                       std::vector<nlohmann::json>& lines) {
-  std::size_t next = 0, in_flight = 0;
-  int working = mpi::size() - 1;  // ranks not yet told that no unit is left
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> local_done{false}, stop{false};
+  std::mutex lines_mutex;
+  std::exception_ptr coordinator_failure;
   std::map<std::string, std::size_t> index_of;
   for (std::size_t i : todo) index_of[units.key(i)] = i;
-  const auto handle = [&](const mpi::Message& m) {
-    if (m.tag == tag_request) {
-      if (next < todo.size()) {
-        mpi::send(m.source, tag_assign, std::to_string(todo[next++]));
-        ++in_flight;
-      } else {
-        mpi::send(m.source, tag_assign, "-1");
-        --working;
+  const auto keep = [&](std::size_t i, nlohmann::json line) {
+    if (file) file->append(line);
+    const std::lock_guard<std::mutex> lock(lines_mutex);
+    lines[i] = std::move(line);
+  };
+  std::thread coordinator([&] {
+    int working = mpi::size() - 1;  // ranks not yet told that no unit is left
+    std::size_t in_flight = 0;      // units handed out and not yet back
+    try {
+      while (!stop.load()) {
+        bool any = false;
+        while (std::optional<mpi::Message> m = mpi::poll()) {
+          any = true;
+          if (m->tag == tag_request) {
+            const std::size_t k = next.fetch_add(1);
+            const bool left = k < todo.size();
+            mpi::send(m->source, tag_assign, left ? std::to_string(todo[k]) : "-1");
+            left ? ++in_flight : --working;
+            continue;
+          }
+          nlohmann::json line = nlohmann::json::parse(m->text);
+          if (line.contains("reference")) {
+            if (cache) cache->accept_line(line);
+            continue;
+          }
+          const std::size_t i = index_of.at(line["unit"].get<std::string>());
+          keep(i, std::move(line));
+          --in_flight;
+        }
+        if (local_done.load() && working == 0 && in_flight == 0) return;
+        if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      return;
+    } catch (...) {
+      coordinator_failure = std::current_exception();
+      stop.store(true);
     }
-    nlohmann::json line = nlohmann::json::parse(m.text);
-    if (line.contains("reference")) {
-      if (cache) cache->accept_line(line);
-      return;
-    }
-    if (file) file->append(line);
-    const std::size_t i = index_of.at(line["unit"].get<std::string>());
-    lines[i] = std::move(line);
-    --in_flight;
-  };
-  const auto serve = [&] {
-    while (std::optional<mpi::Message> m = mpi::poll()) handle(*m);
-  };
-  while (next < todo.size()) {
-    serve();
-    if (next >= todo.size()) break;
-    const std::size_t i = todo[next++];
-    nlohmann::json line = unit_line(units, i, serve);
-    if (file) file->append(line);
-    lines[i] = std::move(line);
+  });
+  try {
+    for (std::size_t k; !stop.load() && (k = next.fetch_add(1)) < todo.size();)
+      keep(todo[k], unit_line(units, todo[k], [] {}));
+  } catch (...) {
+    stop.store(true);
+    coordinator.join();
+    throw;
   }
-  while (working > 0 || in_flight > 0) handle(mpi::wait());
+  local_done.store(true);
+  coordinator.join();
+  if (coordinator_failure) std::rethrow_exception(coordinator_failure);
 }
 
 /// A rank other than 0: asks for a unit, and for the next one as soon as it starts it.
@@ -212,18 +232,22 @@ std::unique_ptr<ResultsFile> open_results(const ResultsRequest& request,
   return nullptr;
 }
 
-std::vector<nlohmann::json> run_units(const StudyUnits& units, ResultsFile* file, int jobs,
-                                      ToolReferenceCache* cache, UnitsTime* time) {
-  const auto start = std::chrono::steady_clock::now();
+void check_unit_jobs(int jobs, bool timed) {
   const std::size_t cores = usable_cores().size();
   if (mpi::active() && jobs > 1)
     throw InputError("--jobs " + std::to_string(jobs) +
                      ": one job per rank under mpirun (start more ranks instead)");
-  if (units.timed && static_cast<std::size_t>(jobs) > std::max<std::size_t>(cores, 1))
+  if (timed && static_cast<std::size_t>(jobs) > std::max<std::size_t>(cores, 1))
     throw InputError("--jobs " + std::to_string(jobs) +
                      ": timed runs take a core each, and this process may use " +
                      std::to_string(cores) + " (sched_getaffinity); use --jobs " +
                      std::to_string(cores) + " or fewer");
+}
+
+std::vector<nlohmann::json> run_units(const StudyUnits& units, ResultsFile* file, int jobs,
+                                      ToolReferenceCache* cache, UnitsTime* time) {
+  const auto start = std::chrono::steady_clock::now();
+  check_unit_jobs(jobs, units.timed);
   std::vector<nlohmann::json> lines(units.count);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < units.count; ++i) {
@@ -363,8 +387,9 @@ std::string time_split_text(const nlohmann::json& split) {
       {"other_s", "other"}};
   for (const auto& [key, name] : parts) {
     const double share = worker_s > 0 ? 100 * split[key].get<double>() / worker_s : 0;
-    text += std::string(key == parts[0].first ? " " : ", ") + name + " " +
-            format_number(share, 2) + "%";
+    char percent[32];
+    std::snprintf(percent, sizeof percent, "%.1f%%", share);
+    text += std::string(key == parts[0].first ? " " : ", ") + name + " " + percent;
   }
   if (split["references_cached"].get<int>() > 0)
     text += " (" + std::to_string(split["references_cached"].get<int>()) +

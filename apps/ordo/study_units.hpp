@@ -76,6 +76,9 @@ struct UnitsTime {
 ///         failing on a rank other than 0 ends the whole job (MPI_Abort) after its message
 /// Checks before any unit: with `timed`, jobs <= the usable cores; under MPI, jobs == 1.
 class ToolReferenceCache;
+/// @brief The checks of run_units() on jobs, for a command to make before it writes anything.
+/// @throws InputError on --jobs
+void check_unit_jobs(int jobs, bool timed);
 std::vector<nlohmann::json> run_units(const StudyUnits& units, ResultsFile* file, int jobs,
                                       ToolReferenceCache* cache, UnitsTime* time);
 

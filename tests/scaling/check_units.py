@@ -5,6 +5,7 @@
   check_units.py resume ORDO ARGS...        SIGTERM midway, --resume, same report as uninterrupted
   check_units.py jobs ORDO ARGS...          --jobs 2 gives the report of --jobs 1
   check_units.py mpi MPIEXEC ORDO ARGS...   mpirun -n 2 gives the report of one process
+  check_units.py cache ORDO ARGS...         a second study with --reference-cache computes none
 
 ARGS is a study (bench, converge or stability) with --format json. "The same report" is the JSON
 with what measures time taken out (same_report()): the rest -- every setting, error, counter,
@@ -133,12 +134,29 @@ def check_mpi(mpiexec, ordo, args, scratch):
     print(f"OK: mpirun -n 2 gives the report of one process; units on {sorted(used)}")
 
 
+def check_cache(ordo, args, scratch):
+    cache = os.path.join(scratch, "references.jsonl")
+    first = run([ordo] + args + ["--reference-cache", cache])
+    second = run([ordo] + args + ["--reference-cache", cache])
+    units = first["time"]["units_run"]
+    if first["time"]["references_cached"] != 0 or second["time"]["references_cached"] != units:
+        sys.exit(f"FAIL: references from the cache: {first['time']['references_cached']} then "
+                 f"{second['time']['references_cached']} (expected 0 then {units})")
+    if not second["time"]["reference_s"] < 0.1 * first["time"]["reference_s"]:
+        sys.exit(f"FAIL: the second study spent {second['time']['reference_s']} s on references "
+                 f"(the first {first['time']['reference_s']} s)")
+    same_report(first, second)
+    print(f"OK: the second study took all {units} references from the cache; same report")
+
+
 def main():
-    if len(sys.argv) < 3 or sys.argv[1] not in ("resume", "jobs", "mpi"):
+    if len(sys.argv) < 3 or sys.argv[1] not in ("resume", "jobs", "mpi", "cache"):
         sys.exit(__doc__)
     with tempfile.TemporaryDirectory() as scratch:
         if sys.argv[1] == "mpi":
             check_mpi(sys.argv[2], sys.argv[3], sys.argv[4:], scratch)
+        elif sys.argv[1] == "cache":
+            check_cache(sys.argv[2], sys.argv[3:], scratch)
         elif sys.argv[1] == "resume":
             check_resume(sys.argv[2], sys.argv[3:], scratch)
         else:

@@ -19,3 +19,4 @@ target_include_directories(studies_test_isolated_run PRIVATE ${PROJECT_SOURCE_DI
 ordo_add_test(FOLDER threads SOURCE test_threads.cpp TIMEOUT 300)
 ordo_add_test(FOLDER studies SOURCE test_study_tolerances.cpp)
 ordo_add_test(FOLDER studies SOURCE test_invariants.cpp)
+ordo_add_test(FOLDER studies SOURCE test_study_units.cpp)
