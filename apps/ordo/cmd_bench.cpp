@@ -14,8 +14,8 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -27,6 +27,7 @@
 #include "converge_io.hpp"
 #include "jobs_option.hpp"
 #include "method_options.hpp"
+#include "mpi_ranks.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
@@ -36,7 +37,6 @@
 #include "problem_options.hpp"
 #include "provenance.hpp"
 #include "results_json.hpp"
-#include "mpi_ranks.hpp"
 #include "study_units.hpp"
 #include "trajectory_csv.hpp"
 
@@ -644,8 +644,9 @@ std::string grid_point_text(const CrossoverOptions& options, const SweepPoint& p
 std::shared_ptr<ToolReferenceCache> reference_cache(const BenchRequest& request, ResultsFile* file,
                                                     WorkPrecisionOptions& study) {
   auto cache = std::make_shared<ToolReferenceCache>(
-      system_source(request.problem.scene.empty() ? std::nullopt
-                                                  : std::optional<std::string>(request.problem.scene),
+      system_source(request.problem.scene.empty()
+                        ? std::nullopt
+                        : std::optional<std::string>(request.problem.scene),
                     std::nullopt, request.problem.problem),
       file, request.results.reference_cache);
   study.reference.cache = cache;
@@ -705,8 +706,8 @@ int run_sweep(const BenchRequest& request, const Problem& base, const Invocation
     points.push_back(crossover_point_from_json(lines[i]["data"]));
     if (time.fresh[i]) parts += points.back().study.time;
   }
-  const CrossoverResult result = assemble_crossover(request.problem.problem,
-                                                    request.problem.params, options, std::move(points));
+  const CrossoverResult result = assemble_crossover(request.problem.problem, request.problem.params,
+                                                    options, std::move(points));
   nlohmann::json json = crossover_json(request, result, base, invocation.argv);
   for (std::size_t i = 0; i < lines.size(); ++i) json["grid"][i]["timed_on"] = timed_on(lines[i]);
   json["time"] = time_split_json(time, lines.size(), parts);

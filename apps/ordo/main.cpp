@@ -48,11 +48,11 @@
 #include <vector>
 
 #include "build_info.hpp"
-#include "ordo/core/errors.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "interruption.hpp"
 #include "mpi_ranks.hpp"
+#include "ordo/core/errors.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
-#include <stdexcept>
 #include <list>
+#include <stdexcept>
 #include <thread>
 
 #include "ordo/core/errors.hpp"
@@ -68,8 +68,9 @@ void init(int* argc, char*** argv) {
   MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided);
   if (provided < MPI_THREAD_SERIALIZED) {
     MPI_Finalize();
-    throw InputError("the MPI library does not give MPI_THREAD_SERIALIZED (rank 0's coordinator "
-                     "thread needs it)");
+    throw InputError(
+        "the MPI library does not give MPI_THREAD_SERIALIZED (rank 0's coordinator "
+        "thread needs it)");
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &my_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
@@ -135,7 +136,10 @@ std::optional<Message> poll() {
   return m;
 }
 
-void abort(int status) { MPI_Abort(MPI_COMM_WORLD, status); std::_Exit(status); }
+void abort(int status) {
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::_Exit(status);
+}
 #else
 void send(int, int, std::string) {}
 void progress() {}

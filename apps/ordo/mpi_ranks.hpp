@@ -18,9 +18,9 @@ bool built_with_mpi();
 int launched_ranks();
 
 /// @brief MPI_Init (MPI_THREAD_SERIALIZED: one thread at a time calls MPI, rank 0's coordinator
-/// while it runs) when launched with more than one rank and built with MPI; nothing otherwise. On ranks other than 0, std::cerr is
-/// silenced: what every rank finds alike (bad input) is said once, by rank 0; speak() lets a
-/// rank say what only it knows (its unit failed).
+/// while it runs) when launched with more than one rank and built with MPI; nothing otherwise. On
+/// ranks other than 0, std::cerr is silenced: what every rank finds alike (bad input) is said once,
+/// by rank 0; speak() lets a rank say what only it knows (its unit failed).
 /// @throws InputError when launched with several ranks but built without MPI
 void init(int* argc, char*** argv);
 /// Restores std::cerr on this rank.

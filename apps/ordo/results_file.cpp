@@ -85,7 +85,8 @@ void JsonLinesFile::append(const nlohmann::json& line) {
 std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const std::string& path,
                                                 std::size_t* whole_bytes) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(flag + ": cannot read " + in_quotes(path) + ": " + std::strerror(errno));
+  if (!in)
+    throw InputError(flag + ": cannot read " + in_quotes(path) + ": " + std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<nlohmann::json> lines;
   std::size_t start = 0, number = 0;
@@ -97,8 +98,8 @@ std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const s
       lines.push_back(nlohmann::json::parse(text.begin() + static_cast<std::ptrdiff_t>(start),
                                             text.begin() + static_cast<std::ptrdiff_t>(end)));
     } catch (const nlohmann::json::exception& e) {
-      throw InputError(flag + ": " + path + ":" + std::to_string(number) +
-                       ": not a JSON line (" + e.what() + ")");
+      throw InputError(flag + ": " + path + ":" + std::to_string(number) + ": not a JSON line (" +
+                       e.what() + ")");
     }
     start = end + 1;
   }
@@ -109,8 +110,7 @@ std::vector<nlohmann::json> JsonLinesFile::read(const std::string& flag, const s
 void JsonLinesFile::cut_torn_line(const std::string& flag, const std::string& path,
                                   std::size_t whole_bytes) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || static_cast<std::size_t>(st.st_size) == whole_bytes)
-    return;
+  if (::stat(path.c_str(), &st) != 0 || static_cast<std::size_t>(st.st_size) == whole_bytes) return;
   if (::truncate(path.c_str(), static_cast<off_t>(whole_bytes)) != 0)
     throw InputError(flag + ": cannot cut the torn last line off " + in_quotes(path) + ": " +
                      std::strerror(errno));

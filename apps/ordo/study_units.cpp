@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <functional>
@@ -18,11 +18,11 @@
 
 #include "cli.hpp"
 #include "interruption.hpp"
-#include "output_files.hpp"
 #include "mpi_ranks.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/core/interrupt.hpp"
+#include "output_files.hpp"
 #include "results_json.hpp"
 
 namespace ordo::cli {
@@ -56,14 +56,19 @@ void pin_to(int cpu) {
 }
 
 /// Unit i run on this thread, as its line.
-nlohmann::json unit_line(const StudyUnits& units, std::size_t i, const std::function<void()>& poll) {
+nlohmann::json unit_line(const StudyUnits& units, std::size_t i,
+                         const std::function<void()>& poll) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::json data = units.run(i, poll);
   // An interrupt during the unit may have ended some of its runs early (as failures): such a unit
   // is not finished, and is never written.
   ordo::throw_if_interrupted();
-  return {{"unit", units.key(i)}, {"host", mpi::host()},         {"rank", mpi::rank()},
-          {"core", sched_getcpu()},  {"seconds", seconds_since(start)}, {"data", std::move(data)}};
+  return {{"unit", units.key(i)},
+          {"host", mpi::host()},
+          {"rank", mpi::rank()},
+          {"core", sched_getcpu()},
+          {"seconds", seconds_since(start)},
+          {"data", std::move(data)}};
 }
 
 /// The units on `workers` threads of this process, each pinned to its own core when timed; the
@@ -71,7 +76,8 @@ nlohmann::json unit_line(const StudyUnits& units, std::size_t i, const std::func
 void run_on_threads(const StudyUnits& units, const std::vector<std::size_t>& todo,
                     std::size_t workers, ResultsFile* file, std::vector<nlohmann::json>& lines) {
   const std::vector<int> cores = usable_cores();
-  const bool pin = units.timed;  // also one worker: no migration between cores mid-run
+  // Timed units are pinned, one worker per core, also a single worker: no migration mid-run.
+  const bool pin = units.timed && cores.size() >= workers;
   cpu_set_t saved;
   CPU_ZERO(&saved);
   if (pin) pthread_getaffinity_np(pthread_self(), sizeof saved, &saved);
@@ -308,7 +314,8 @@ ToolReferenceCache::ToolReferenceCache(std::string source, ResultsFile* file,
                            ": not a reference line (is it a reference cache of ordo?)");
         known_.emplace(lines[i]["reference"].get<std::string>(), lines[i]["data"]);
       }
-      if (mpi::rank() == 0) JsonLinesFile::cut_torn_line("--reference-cache", *cache_path, whole_bytes);
+      if (mpi::rank() == 0)
+        JsonLinesFile::cut_torn_line("--reference-cache", *cache_path, whole_bytes);
     }
     if (mpi::rank() == 0)
       cache_file_ = std::make_unique<JsonLinesFile>("--reference-cache", *cache_path, false);
@@ -381,9 +388,9 @@ std::string time_split_text(const nlohmann::json& split) {
     text += ", " + std::to_string(split["units_resumed"].get<std::size_t>()) + " resumed";
   text += ":";
   const std::pair<const char*, const char*> parts[] = {
-      {"reference_s", "references"},     {"timed_s", "timed runs"},
-      {"warmup_s", "warm-ups"},          {"untimed_runs_s", "untimed runs"},
-      {"planning_s", "planning"},        {"isolation_s", "isolation"},
+      {"reference_s", "references"}, {"timed_s", "timed runs"},
+      {"warmup_s", "warm-ups"},      {"untimed_runs_s", "untimed runs"},
+      {"planning_s", "planning"},    {"isolation_s", "isolation"},
       {"other_s", "other"}};
   for (const auto& [key, name] : parts) {
     const double share = worker_s > 0 ? 100 * split[key].get<double>() / worker_s : 0;

@@ -215,11 +215,12 @@ CrossoverPoint run_crossover_point(const std::vector<SweepPoint>& grid, std::siz
   const std::vector<Real> more_targets(options.target_errors.begin() + 1,
                                        options.target_errors.end());
   try {
-    return finish_point(grid[index],
-                        detail::measure_work_precision(
-                            detail::prepare_work_precision(grid[index].problem, study, nullptr, jobs),
-                            study, more_targets),
-                        options);
+    return finish_point(
+        grid[index],
+        detail::measure_work_precision(
+            detail::prepare_work_precision(grid[index].problem, study, nullptr, jobs), study,
+            more_targets),
+        options);
   } catch (const InputError& e) {
     if (index == 0) throw;
     rethrow_at(e, options, grid[index].values);

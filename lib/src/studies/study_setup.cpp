@@ -112,15 +112,16 @@ ReferenceSolution make_reference(const Problem& problem, const ReferenceOptions&
                                  const ReferenceSolution* file_reference,
                                  const std::vector<Real>& times, bool parallel, bool* cached) {
   if (cached) *cached = false;
-  const bool cacheable =
-      options.cache && (options.kind == ReferenceKind::precise || options.kind == ReferenceKind::sundials);
+  const bool cacheable = options.cache && (options.kind == ReferenceKind::precise ||
+                                           options.kind == ReferenceKind::sundials);
   if (!cacheable) return compute_reference(problem, options, file_reference, times, parallel);
   const std::string key = reference_key(problem, options, times);
   if (std::optional<ReferenceSolution> found = options.cache->find(key)) {
     if (cached) *cached = true;
     return std::move(*found);
   }
-  ReferenceSolution reference = compute_reference(problem, options, file_reference, times, parallel);
+  ReferenceSolution reference =
+      compute_reference(problem, options, file_reference, times, parallel);
   options.cache->store(key, reference);
   return reference;
 }
