@@ -575,7 +575,11 @@ if(Python3_Interpreter_FOUND)
     add_test(NAME apps.units.mpirun_2
       COMMAND ${ordo_check_units} mpi ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:ordo_cli>
               ${ordo_units_study})
-    set_tests_properties(apps.units.mpirun_2 PROPERTIES LABELS "apps;scaling;mpi" TIMEOUT 300)
+    add_test(NAME apps.units.mpi_rank_dies
+      COMMAND ${ordo_check_units} rank_dies ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:ordo_cli>
+              ${ordo_units_study})
+    set_tests_properties(apps.units.mpirun_2 apps.units.mpi_rank_dies PROPERTIES
+      LABELS "apps;scaling;mpi" TIMEOUT 300)
   endif()
 else()
   message(STATUS "ordo: no Python >= 3.11, the bad-input corpus (apps.bad_input.*) is not run")

@@ -6,6 +6,7 @@
   check_units.py jobs ORDO ARGS...          --jobs 2 gives the report of --jobs 1
   check_units.py mpi MPIEXEC ORDO ARGS...   mpirun -n 2 gives the report of one process
   check_units.py cache ORDO ARGS...         a second study with --reference-cache computes none
+  check_units.py rank_dies MPIEXEC ORDO ARGS...  rank 1 killed midway: --resume runs the rest
 
 ARGS is a study (bench, converge or stability) with --format json. "The same report" is the JSON
 with what measures time taken out (same_report()): the rest -- every setting, error, counter,
@@ -134,6 +135,43 @@ def check_mpi(mpiexec, ordo, args, scratch):
     print(f"OK: mpirun -n 2 gives the report of one process; units on {sorted(used)}")
 
 
+def rank_pid(parent, rank):
+    """The pid of MPI rank `rank` among the children of mpirun (Open MPI's environment)."""
+    for child in subprocess.run(["pgrep", "-P", str(parent)], capture_output=True,
+                                text=True).stdout.split():
+        try:
+            with open(f"/proc/{child}/environ", "rb") as f:
+                if f"OMPI_COMM_WORLD_RANK={rank}".encode() in f.read().split(b"\0"):
+                    return int(child)
+        except OSError:
+            pass
+    return None
+
+
+def check_rank_dies(mpiexec, ordo, args, scratch):
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    serial = run([ordo] + args)
+    results = os.path.join(scratch, "dies.jsonl")
+    p = subprocess.Popen([mpiexec, "-n", "2", ordo] + args + ["--results", results], env=env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while len(unit_lines(results)) < 2 and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    victim = rank_pid(p.pid, 1)
+    if victim is None or p.poll() is not None:
+        sys.exit("FAIL: the job ended before rank 1 could be killed (make the study longer)")
+    os.kill(victim, signal.SIGKILL)
+    p.wait(timeout=60)
+    done = unit_lines(results)
+    if p.returncode == 0 or not 2 <= len(done) < len(serial["grid"]):
+        sys.exit(f"FAIL: after rank 1 was killed: exit {p.returncode}, {len(done)} units kept")
+    resumed = run([mpiexec, "-n", "2", ordo] + args + ["--resume", results], env=env)
+    same_report(serial, resumed)
+    print(f"OK: rank 1 killed with {len(done)} units done (mpirun exit {p.returncode}); "
+          "--resume under mpirun gives the report of one process")
+
+
 def check_cache(ordo, args, scratch):
     cache = os.path.join(scratch, "references.jsonl")
     first = run([ordo] + args + ["--reference-cache", cache])
@@ -150,11 +188,13 @@ def check_cache(ordo, args, scratch):
 
 
 def main():
-    if len(sys.argv) < 3 or sys.argv[1] not in ("resume", "jobs", "mpi", "cache"):
+    if len(sys.argv) < 3 or sys.argv[1] not in ("resume", "jobs", "mpi", "cache", "rank_dies"):
         sys.exit(__doc__)
     with tempfile.TemporaryDirectory() as scratch:
         if sys.argv[1] == "mpi":
             check_mpi(sys.argv[2], sys.argv[3], sys.argv[4:], scratch)
+        elif sys.argv[1] == "rank_dies":
+            check_rank_dies(sys.argv[2], sys.argv[3], sys.argv[4:], scratch)
         elif sys.argv[1] == "cache":
             check_cache(sys.argv[2], sys.argv[3:], scratch)
         elif sys.argv[1] == "resume":
