@@ -558,7 +558,12 @@ if(Python3_Interpreter_FOUND)
   # Studies in units of work (docs/scaling.md): SIGTERM midway and --resume, --jobs 2, and
   # mpirun -n 2 each give the report of one uninterrupted process apart from timings
   # (tests/scaling/check_units.py). A 3 x 3 grid small enough for the sanitizer passes.
-  set(ordo_units_study bench --problem membrane --param N=6 --t-end 0.1
+  # About 1 s in Release; the rank_dies check needs longer grid points (about 0.25 s each) to
+  # kill rank 1 between them.
+  set(ordo_units_study bench --problem membrane --param N=4 --t-end 0.05
+      --methods rk4,verlet,cvode-bdf --dts 5e-4,2.5e-4 --tols 1e-4,1e-6
+      --sweep k=1e3:1e5:3 --sweep c=0.01:1:3 --tie-budget 0.2 --format json)
+  set(ordo_units_longer_study bench --problem membrane --param N=6 --t-end 0.1
       --methods rk4,verlet,cvode-bdf --sweep k=1e3:1e5:3 --sweep c=0.01:1:3 --tie-budget 0.2
       --format json)
   set(ordo_check_units ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/scaling/check_units.py)
@@ -577,7 +582,7 @@ if(Python3_Interpreter_FOUND)
               ${ordo_units_study})
     add_test(NAME apps.units.mpi_rank_dies
       COMMAND ${ordo_check_units} rank_dies ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:ordo_cli>
-              ${ordo_units_study})
+              ${ordo_units_longer_study})
     set_tests_properties(apps.units.mpirun_2 apps.units.mpi_rank_dies PROPERTIES
       LABELS "apps;scaling;mpi" TIMEOUT 300)
   endif()
