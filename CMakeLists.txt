@@ -86,6 +86,45 @@ if(ORDO_BUILD_APPS OR ORDO_BUILD_TESTS)
                    "(install libvtk9-dev)")
   endif()
 endif()
+# MPI is optional and for the tool only: with it, `mpirun -n P ordo bench|converge|stability`
+# spreads a study's units over ranks (Open MPI: libopenmpi-dev, openmpi-bin). apps/ reads
+# ORDO_WITH_MPI (links MPI::MPI_CXX, defines ORDO_HAVE_MPI); ordo::ordo never links MPI, so the
+# installed package and add_subdirectory users do not need it. Tests start ranks with
+# MPIEXEC_EXECUTABLE, MPIEXEC_NUMPROC_FLAG and MPIEXEC_PREFLAGS (FindMPI's cache variables) in
+# the environment ORDO_MPI_TEST_ENVIRONMENT, and carry the label mpi, which the sanitizer test
+# presets leave out (CMakePresets.json: Open MPI is not built with the sanitizers).
+option(ORDO_MPI "Build the ordo tool with MPI when it is found (Open MPI: libopenmpi-dev)" ON)
+set(ORDO_WITH_MPI FALSE)
+if(NOT ORDO_BUILD_APPS)
+  set(ordo_mpi_note "OFF (no tool)")
+elseif(NOT ORDO_MPI)
+  set(ordo_mpi_note "OFF")
+  message(STATUS "ordo: MPI turned off (ORDO_MPI=OFF): the tool runs each study in one process")
+else()
+  set(MPI_DETERMINE_LIBRARY_VERSION TRUE)  # MPI_CXX_LIBRARY_VERSION_STRING, for the line below
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(ORDO_WITH_MPI TRUE)
+    set(ordo_mpi_version "MPI ${MPI_CXX_VERSION}")
+    if(MPI_CXX_LIBRARY_VERSION_STRING AND NOT MPI_CXX_LIBRARY_VERSION_STRING STREQUAL "NOTFOUND")
+      # Open MPI's string is "Open MPI v4.1.4, package: ...": the part before the first comma.
+      string(REGEX REPLACE ",.*" "" ordo_mpi_version "${MPI_CXX_LIBRARY_VERSION_STRING}")
+    endif()
+    set(ordo_mpi_note "ON (${ordo_mpi_version})")
+    # For tests that start ranks (label mpi), as their ENVIRONMENT: Open MPI refuses to run as
+    # root (CI does) and more ranks than cores unless told so. These variables tell it; other
+    # MPIs ignore them, where MPICH's mpiexec rejects the flags --allow-run-as-root and
+    # --oversubscribe. Checked with Open MPI 4.1.4's mpirun -n 3 as root on 2 cores.
+    set(ORDO_MPI_TEST_ENVIRONMENT OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+                                  OMPI_MCA_rmaps_base_oversubscribe=1)
+    message(STATUS "ordo: MPI found (${ordo_mpi_version}, ${MPIEXEC_EXECUTABLE}): "
+                   "mpirun -n P ordo bench|converge|stability spreads a study over ranks")
+  else()
+    set(ordo_mpi_note "OFF (not found)")
+    message(STATUS "ordo: MPI not found: the tool runs each study in one process; install "
+                   "libopenmpi-dev and openmpi-bin for MPI")
+  endif()
+endif()
 if(ORDO_BUILD_TESTS OR ORDO_BUILD_VALIDATION)
   enable_testing()
   include(OrdoTest)
@@ -103,4 +142,5 @@ endif()
 message(STATUS "ordo ${PROJECT_VERSION}: SUNDIALS ${SUNDIALS_VERSION}, Eigen ${Eigen3_VERSION}, "
                "KLU ${KLU_VERSION}, tests=${ORDO_BUILD_TESTS} apps=${ORDO_BUILD_APPS} "
                "validation=${ORDO_BUILD_VALIDATION} "
-               "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} vtk=${ordo_vtk} sanitize=${ORDO_SANITIZE} tsan=${ORDO_TSAN}")
+               "benchmarks=${ordo_benchmarks}${ordo_benchmarks_note} vtk=${ordo_vtk} "
+               "mpi=${ordo_mpi_note} sanitize=${ORDO_SANITIZE} tsan=${ORDO_TSAN}")

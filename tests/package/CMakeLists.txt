@@ -26,13 +26,28 @@ add_test(NAME package.scene_file
 set_tests_properties(package.scene_file PROPERTIES FIXTURES_REQUIRED ordo_installed
                      LABELS package TIMEOUT 600)
 
+# The consumer compiles ordo's library again (64 files, about 240 s on one core). With this
+# build's compiler launcher (ccache: scripts/dev.sh, CI) and warning options it passes the
+# compiler the same flags, so ccache returns the main build's objects: preprocessor-mode hits,
+# since only the generated include folder differs and ccache leaves -I out of that hash. Run by
+# build_and_run.cmake rather than ctest --build-and-test, whose locale settings ccache hashes
+# (see there). The configure, the subproject logic, the compile of user_rhs, the link and the
+# run are checked as before; what is not repeated is compiling the same files with the same
+# flags. Measured on a clean clone: 242 s without ccache (CI log, loaded machine), 34 s with it
+# (62 of the 64 files hit; the two that include the generated ordo/version.hpp, whose path is
+# in their preprocessed text, and user_rhs.cpp compile). A high COST starts it first on a clean
+# build, where ctest has no timings yet, instead of last and alone (without ccache that alone
+# takes pass 1's ctest from 335 to 261 s, by list scheduling of CI's measured test times).
+set(consumer_options -DORDO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release
+                     -DORDO_WERROR=${ORDO_WERROR})
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  list(APPEND consumer_options "-DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endif()
 add_test(NAME package.add_subdirectory
-  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
-    ${CMAKE_CURRENT_SOURCE_DIR}/add_subdirectory ${CMAKE_CURRENT_BINARY_DIR}/add_subdirectory
-    --build-generator ${CMAKE_GENERATOR}
-    --build-options -DORDO_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=Release
-    --test-command user_rhs)
-set_tests_properties(package.add_subdirectory PROPERTIES LABELS package TIMEOUT 900)
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/add_subdirectory
+          -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/add_subdirectory "-DGENERATOR=${CMAKE_GENERATOR}"
+          -DRUN=user_rhs -P ${CMAKE_CURRENT_SOURCE_DIR}/build_and_run.cmake -- ${consumer_options})
+set_tests_properties(package.add_subdirectory PROPERTIES LABELS package TIMEOUT 900 COST 1000)
 
 # The example plugin (docs/examples/plugin/) built outside the tree against the installed package,
 # then run through the installed `ordo`: converge on its oscillator must give the orders, bench
