@@ -95,6 +95,7 @@ endif()
 # presets leave out (CMakePresets.json: Open MPI is not built with the sanitizers).
 option(ORDO_MPI "Build the ordo tool with MPI when it is found (Open MPI: libopenmpi-dev)" ON)
 set(ORDO_WITH_MPI FALSE)
+set(ORDO_MPI_TEST_ENVIRONMENT "")
 if(NOT ORDO_BUILD_APPS)
   set(ordo_mpi_note "OFF (no tool)")
 elseif(NOT ORDO_MPI)
