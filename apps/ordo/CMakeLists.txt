@@ -70,9 +70,6 @@ endif()
 # MPI (ORDO_WITH_MPI, set by the top-level CMakeLists.txt): mpi_ranks.cpp only; the library
 # ordo::ordo never depends on it.
 if(ORDO_WITH_MPI)
-  if(NOT TARGET MPI::MPI_CXX)
-    find_package(MPI REQUIRED COMPONENTS CXX)
-  endif()
   target_link_libraries(ordo_tool PRIVATE MPI::MPI_CXX)
   set_property(SOURCE mpi_ranks.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORDO_HAVE_MPI)
 endif()
