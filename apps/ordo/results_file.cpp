@@ -19,9 +19,12 @@
 namespace ordo::cli {
 namespace {
 
-/// Options that change how or where a study runs and reports, not what it finds.
-const std::set<std::string> run_only_options = {"--jobs",   "--results", "--resume",
+/// Whether an option changes how or where a study runs and reports, not what it finds.
+bool run_only(const std::string& flag) {
+  static const std::set<std::string> options = {"--jobs",   "--results", "--resume",
                                                 "--format", "--plot",    "--reference-cache"};
+  return options.count(flag) > 0;
+}
 
 std::string in_quotes(const std::string& path) { return "'" + path + "'"; }
 
@@ -37,7 +40,7 @@ nlohmann::json study_identity(const std::string& command, const std::vector<std:
   std::vector<std::string> options;
   for (const auto& group : groups) {
     const std::string flag = group.front().substr(0, group.front().find('='));
-    if (run_only_options.count(flag)) continue;
+    if (run_only(flag)) continue;
     std::string text;
     for (const std::string& part : group) text += (text.empty() ? "" : " ") + part;
     options.push_back(text);

@@ -4,6 +4,7 @@
 # when VTK was found).
 ordo_add_test(FOLDER apps SOURCE test_scene_snapshot.cpp LIBS ordo_tool)
 ordo_add_test(FOLDER apps SOURCE test_results_json.cpp LIBS ordo_tool)
+ordo_add_test(FOLDER apps SOURCE test_results_file.cpp LIBS ordo_tool)
 
 if(ordo_vtk)
   ordo_add_test(FOLDER apps SOURCE test_vtk_series.cpp
