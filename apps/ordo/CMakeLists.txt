@@ -28,6 +28,7 @@ add_library(ordo_tool STATIC
   series_folder.cpp
   vtk_series.cpp
   cmd_converge.cpp
+  converge_units.cpp
   cmd_stability.cpp
   cmd_bench.cpp
   results_file.cpp
@@ -525,6 +526,24 @@ ordo_jobs_check(bench_sweep bench --problem harmonic --methods rk4,cvode-bdf --s
   --repeat 1 --warmup 0)
 ordo_jobs_check(stability stability --problem harmonic --param k=1e4
   --methods rk4,symplectic-euler,verlet,cvode-bdf --sweep k=1e2:1e4:3)
+# --results FILE, then --resume FILE after its first line: the same report, and an existing
+# --results refused (check_jobs.cmake -DRESULTS). Converge as one unit per method, the reference
+# computed by the first and found in the cache by the others; and as one unit (mixed kinds).
+function(ordo_resume_check name)
+  add_test(NAME apps.resume.${name}
+    COMMAND ${CMAKE_COMMAND} -DRESULTS=resume_${name}.jsonl
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_jobs.cmake
+            -- $<TARGET_FILE:ordo_cli> ${ARGN} --format json
+    WORKING_DIRECTORY ${ordo_cli_work_dir})
+  set_tests_properties(apps.resume.${name} PROPERTIES LABELS apps TIMEOUT 120)
+endfunction()
+ordo_resume_check(converge converge --problem harmonic --methods euler,rk4,verlet
+  --dt0 0.05 --levels 4 --reference sundials --trace resume_trace.csv --trace-method rk4)
+ordo_resume_check(converge_one_unit converge --problem harmonic --methods rk4,cvode-bdf
+  --dt0 0.05 --levels 3 --reference precise)
+ordo_resume_check(stability stability --problem harmonic --param k=1e4
+  --methods rk4,verlet,cvode-bdf --sweep k=1e2:1e4:3)
+ordo_resume_check(stability_one_unit stability --problem harmonic --methods rk4,cvode-bdf)
 foreach(command converge bench stability)
   set(sweep "")
   if(NOT command STREQUAL "stability")

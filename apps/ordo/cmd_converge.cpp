@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `ordo converge`: convergence-order study of methods on one problem against a reference
 // (analytic, precise, sundials, richardson or a file). Parses and checks every flag, calls
-// ordo::run_convergence_study, and prints the result as a table, JSON or CSV; optional plot,
-// trace and saved reference. The numerics are all the library's.
+// ordo::run_convergence_study once per method as units of work (study_units.hpp: --results,
+// --resume, --jobs, MPI ranks; merged exactly, converge_units.hpp), and prints the result as a
+// table, JSON or CSV; optional plot, trace and saved reference. The numerics are all the
+// library's.
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -20,14 +23,18 @@
 
 #include "commands.hpp"
 #include "converge_io.hpp"
+#include "converge_units.hpp"
 #include "jobs_option.hpp"
 #include "method_options.hpp"
+#include "mpi_ranks.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/core/format.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/convergence.hpp"
 #include "problem_options.hpp"
 #include "provenance.hpp"
+#include "results_json.hpp"
+#include "study_units.hpp"
 #include "trajectory_csv.hpp"
 
 namespace po = boost::program_options;
@@ -49,6 +56,7 @@ struct ConvergeRequest {
   /// The methods `--methods fixed` selected: those that do not apply to the problem are dropped
   /// once it is built (a scene-only or second-order method on another system).
   std::vector<std::string> selected_by_fixed;
+  ResultsRequest results;  ///< --results, --resume, --reference-cache
 };
 
 po::options_description converge_options_description() {
@@ -92,7 +100,10 @@ po::options_description converge_options_description() {
        "after the report, exit 4 unless every method's verdict is pass or exact (the order "
        "verdict of fixed-step methods, the tolerance verdict of adaptive ones)")  //
       ("help", "print this help");
-  add_jobs_option(o, "threads for the runs and the reference's two runs");
+  add_jobs_option(o,
+                  "threads: the methods' studies at once, each on one (the first, which makes "
+                  "the reference, alone on all of them)");
+  add_results_options(o);
   add_method_options(o);
   return o;
 }
@@ -427,7 +438,7 @@ void print_summary_tables(std::ostream& out, const ConvergenceResult& r) {
   }
 }
 
-void print_table(std::ostream& out, const ConvergenceResult& r) {
+void print_table(std::ostream& out, const ConvergenceResult& r, const nlohmann::json& time) {
   out << "problem    " << r.problem << ", t in [" << table_number(r.t0) << ", "
       << table_number(r.t_end) << "]\n"
       << "reference  " << to_string(r.reference) << ": " << r.reference_description;
@@ -438,6 +449,7 @@ void print_table(std::ostream& out, const ConvergenceResult& r) {
       << ", round-off floor " << sci(r.error_floor, 1) << "\n";
   for (const auto& m : r.methods) print_method(out, r, m);
   print_summary_tables(out, r);
+  out << "\ntime       " << time_split_text(time) << '\n';
   for (const auto& w : r.warnings) out << "warning: " << w << '\n';
 }
 
@@ -493,31 +505,232 @@ int check_verdicts(const ConvergenceResult& r) {
   return exit_check_failed;
 }
 
-/// A progress bar on stderr, drawn only when stderr is a terminal and after the first second.
+/// A progress bar on stderr, drawn only on rank 0 when stderr is a terminal and after the first
+/// second: the runs done of the units run now (on several threads), of all the study's runs.
 class Progress {
  public:
-  Progress() : enabled_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
-  ~Progress() {
-    if (drawn_) std::cerr << '\r' << std::string(60, ' ') << '\r' << std::flush;
-  }
+  Progress(std::size_t units, std::size_t total_runs)
+      : enabled_(isatty(STDERR_FILENO) == 1 && mpi::rank() == 0),
+        start_(std::chrono::steady_clock::now()),
+        done_(units, 0),
+        total_(total_runs) {}
+  ~Progress() { clear(); }
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
-  void update(std::size_t done, std::size_t total) {
+  /// Unit `unit` has done `done` of its runs.
+  void update(std::size_t unit, std::size_t done) {
     if (!enabled_) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    done_.at(unit) = done;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed < 1.0) return;
-    const std::size_t width = 30, filled = total ? done * width / total : width;
+    std::size_t sum = 0;
+    for (std::size_t d : done_) sum += d;
+    const std::size_t width = 30, filled = total_ ? std::min(sum, total_) * width / total_ : width;
     std::cerr << "\rordo converge [" << std::string(filled, '#') << std::string(width - filled, '.')
-              << "] " << done << '/' << total << " runs" << std::flush;
+              << "] " << sum << '/' << total_ << " runs" << std::flush;
     drawn_ = true;
+  }
+  /// Removes the bar (before anything is printed).
+  void clear() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (drawn_) std::cerr << '\r' << std::string(60, ' ') << '\r' << std::flush;
+    drawn_ = false;
   }
 
  private:
   bool enabled_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_;
+  std::vector<std::size_t> done_;
+  std::size_t total_;
+  std::mutex mutex_;
 };
+
+/// A unit's view of the study's reference cache: it counts the references the unit takes from
+/// the cache and times the one it computes (from the miss to the store), for the time split.
+/// Called by the unit's study on its calling thread only.
+class UnitReferenceCache final : public ReferenceCache {
+ public:
+  explicit UnitReferenceCache(ReferenceCache& shared) : shared_(shared) {}
+  std::optional<ReferenceSolution> find(const std::string& key) override {
+    std::optional<ReferenceSolution> found = shared_.find(key);
+    if (found) ++cached_;
+    miss_ = std::chrono::steady_clock::now();
+    return found;
+  }
+  void store(const std::string& key, const ReferenceSolution& reference) override {
+    reference_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - miss_).count();
+    shared_.store(key, reference);
+  }
+  /// {"reference_s", "references_cached"}
+  nlohmann::json time_json() const {
+    return {{"reference_s", reference_s_}, {"references_cached", cached_}};
+  }
+
+ private:
+  ReferenceCache& shared_;
+  std::chrono::steady_clock::time_point miss_;
+  double reference_s_ = 0;
+  int cached_ = 0;
+};
+
+/// The study's units of work: one per method when their merge is exact, else the whole study.
+struct ConvergeUnits {
+  std::vector<ConvergenceOptions> options;  ///< the study of each unit
+  std::vector<std::string> keys;            ///< "method rk4", or "methods rk4,cvode-bdf"
+};
+
+/// The key of the whole study as one unit.
+std::string whole_study_key(const ConvergenceOptions& study) {
+  std::string key = study.methods.size() == 1 ? "method " : "methods ";
+  for (std::size_t i = 0; i < study.methods.size(); ++i) key += (i ? "," : "") + study.methods[i];
+  return key;
+}
+
+ConvergeUnits plan_units(const Problem& problem, const ConvergenceOptions& study) {
+  ConvergeUnits u;
+  if (study.methods.size() > 1 && per_method_obstacle(problem, study).empty()) {
+    for (std::size_t i = 0; i < study.methods.size(); ++i) {
+      u.options.push_back(method_unit_options(study, i));
+      u.keys.push_back("method " + study.methods[i]);
+    }
+  } else {
+    u.options = {study};
+    u.keys = {whole_study_key(study)};
+  }
+  return u;
+}
+
+/// The problem with a system of its own (Problem::rebuild), for a unit on another thread.
+Problem own_instance(const Problem& problem) {
+  Problem instance = problem;
+  const Problem fresh = problem.rebuild();
+  instance.system = fresh.system;
+  instance.exact = fresh.exact;
+  return instance;
+}
+
+/// What every unit of a study shares.
+struct UnitContext {
+  const Problem& problem;
+  const ReferenceSolution* file_reference;
+  ResultsFile* file;
+  ToolReferenceCache* cache;
+  int jobs;  ///< --jobs
+  Progress* progress;
+};
+
+/// Units [first, first + count) of the plan, over --jobs workers (or the MPI ranks); a unit
+/// alone uses the --jobs threads itself, units side by side one each, on instances of their own.
+std::vector<nlohmann::json> run_range(const UnitContext& c, const ConvergeUnits& plan,
+                                      std::size_t first, std::size_t count, UnitsTime& time) {
+  const bool side_by_side = count > 1 && c.jobs > 1;
+  StudyUnits units;
+  units.command = "converge";
+  units.count = count;
+  units.key = [&](std::size_t i) { return plan.keys[first + i]; };
+  units.run = [&](std::size_t i, const std::function<void()>& poll) {
+    ConvergenceOptions o = plan.options[first + i];
+    o.jobs = side_by_side ? 1 : c.jobs;
+    const auto unit_cache = std::make_shared<UnitReferenceCache>(*c.cache);
+    o.reference.cache = unit_cache;
+    o.progress = [&, i](std::size_t done, std::size_t) {
+      poll();
+      c.progress->update(first + i, done);
+    };
+    const Problem instance = side_by_side ? own_instance(c.problem) : c.problem;
+    const ConvergenceResult r = run_convergence_study(instance, o, c.file_reference);
+    return nlohmann::json{{"result", to_json_lossless(r)}, {"time", unit_cache->time_json()}};
+  };
+  return run_units(units, c.file, c.jobs, c.cache, &time);
+}
+
+/// Appends the lines and the time of a later call of run_units().
+void append_units(std::vector<nlohmann::json>& lines, UnitsTime& time,
+                  std::vector<nlohmann::json> more, const UnitsTime& more_time) {
+  for (nlohmann::json& line : more) lines.push_back(std::move(line));
+  time.wall_s += more_time.wall_s;
+  time.workers = std::max(time.workers, more_time.workers);
+  time.run += more_time.run;
+  time.fresh.insert(time.fresh.end(), more_time.fresh.begin(), more_time.fresh.end());
+}
+
+/// The study's result from its units' lines (rank 0), and where their time went.
+struct StudyOutcome {
+  ConvergenceResult result;
+  nlohmann::json time;
+};
+
+/// Runs the plan: unit 0 first and alone, so that the others find its reference in the cache,
+/// then the rest; merged. When the merge is not exact, the whole study as one more unit.
+/// @return the outcome on rank 0; nothing on the other ranks
+std::optional<StudyOutcome> run_study(const UnitContext& c, const ConvergenceOptions& study) {
+  const ConvergeUnits plan = plan_units(c.problem, study);
+  UnitsTime time;
+  std::vector<nlohmann::json> lines = run_range(c, plan, 0, 1, time);
+  if (plan.keys.size() > 1) {
+    UnitsTime rest;
+    std::vector<nlohmann::json> more = run_range(c, plan, 1, plan.keys.size() - 1, rest);
+    append_units(lines, time, std::move(more), rest);
+  }
+  if (mpi::rank() != 0) return std::nullopt;
+  std::vector<ConvergenceResult> parts;
+  for (const nlohmann::json& line : lines)
+    parts.push_back(convergence_from_json(line["data"]["result"], &c.problem));
+  std::optional<ConvergenceResult> result;
+  std::string why;
+  if (parts.size() == 1)
+    result = std::move(parts.front());
+  else
+    result = merge_method_units(c.problem, std::move(parts), &why);
+  StudyTime split;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (!time.fresh[i]) continue;
+    const nlohmann::json& t = lines[i]["data"]["time"];
+    split.reference_s += t["reference_s"].get<double>();
+    split.untimed_runs_s += lines[i]["seconds"].get<double>() - t["reference_s"].get<double>();
+    split.references_cached += t["references_cached"].get<int>();
+  }
+  if (!result) {  // the whole study on rank 0 (the other ranks are done), its reference cached
+    std::cerr << "ordo converge: note: " << why << ": the whole study is run once more\n";
+    const auto start = std::chrono::steady_clock::now();
+    ConvergenceOptions o = study;
+    o.progress = nullptr;
+    result = run_convergence_study(c.problem, o, c.file_reference);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    time.wall_s += seconds;
+    split.untimed_runs_s += seconds;
+  }
+  return StudyOutcome{std::move(*result), time_split_json(time, lines.size(), split)};
+}
+
+/// All the runs of the study (for the progress bar).
+std::size_t total_runs(const ConvergenceOptions& study) {
+  std::size_t runs = 0;
+  for (const std::string& m : study.methods)
+    runs += method_info(m).adaptive ? study.tolerances.size() : study.steps.size();
+  return runs;
+}
+
+std::optional<std::string> optional_path(const std::string& path) {
+  return path.empty() ? std::nullopt : std::optional<std::string>(path);
+}
+
+/// @brief What the library checks of each method before any run, for all of them before the
+/// first unit (a later unit must not fail on it after the first has run); and units side by
+/// side need instances of the problem of their own.
+/// @throws OptionError as the all-methods study would, InputError on --jobs
+void check_units(const Problem& problem, const ConvergenceOptions& study) {
+  study_methods(study.methods, *problem.system, study.method_options);
+  if (study.jobs > 1 && !problem.rebuild)
+    throw InputError(
+        "--jobs: more than one job needs a problem that rebuilds (one system "
+        "instance per thread); '" +
+        problem.name + "' has none: use --jobs 1");
+}
 
 }  // namespace
 
@@ -545,9 +758,11 @@ int cmd_converge(const Invocation& invocation) {
 
   // 1. Every flag, every output path, the problem and the reference file: bad input writes
   // nothing, and no output can name an input or another output.
-  ConvergeRequest request = read_request(parse_options(options, invocation.args));
+  const po::variables_map vm = parse_options(options, invocation.args);
+  ConvergeRequest request = read_request(vm);
   OutputPlan plan;
   add_problem_inputs(plan, request.problem);
+  request.results = read_results_options(vm, plan);
   if (!request.reference_file.empty()) plan.add_input("--reference", request.reference_file);
   std::optional<OutputTarget> trace_target, reference_target, plot_target;
   if (request.trace) trace_target = plan.add_output("--trace", *request.trace);
@@ -565,19 +780,31 @@ int cmd_converge(const Invocation& invocation) {
                    request.study.atol_ratios);
   const std::optional<ReferenceSolution> file_reference = resolve_reference(
       problem, request.reference_given, request.study.reference, request.reference_file);
+  check_units(problem, request.study);
   std::optional<AtomicFile> trace_file, reference_out;
-  if (trace_target) trace_file.emplace(*trace_target);
-  if (reference_target) reference_out.emplace(*reference_target);
+  if (trace_target && mpi::rank() == 0) trace_file.emplace(*trace_target);
+  if (reference_target && mpi::rank() == 0) reference_out.emplace(*reference_target);
 
-  // 2. The study.
+  // 2. The study, in units of work (every rank), its reference shared through the cache.
+  const std::unique_ptr<ResultsFile> file =
+      open_results(request.results, study_identity("converge", invocation.args));
+  const auto cache = std::make_shared<ToolReferenceCache>(
+      system_source(optional_path(request.problem.scene), optional_path(request.problem.system),
+                    request.problem.problem),
+      file.get(), request.results.reference_cache);
+  request.study.reference.cache = cache;
   std::optional<Progress> progress;
-  progress.emplace();
-  request.study.progress = [&progress](std::size_t done, std::size_t total) {
-    if (progress) progress->update(done, total);
-  };
-  const ConvergenceResult result =
-      run_convergence_study(problem, request.study, file_reference ? &*file_reference : nullptr);
-  progress.reset();  // clears the bar before anything is printed
+  progress.emplace(request.study.methods.size(), total_runs(request.study));
+  const UnitContext context{problem,
+                            file_reference ? &*file_reference : nullptr,
+                            file.get(),
+                            cache.get(),
+                            request.study.jobs,
+                            &*progress};
+  std::optional<StudyOutcome> outcome = run_study(context, request.study);
+  progress.reset();              // clears the bar before anything is printed
+  if (!outcome) return exit_ok;  // a rank other than 0: rank 0 reports
+  const ConvergenceResult& result = outcome->result;
 
   // 3. Files, then the report.
   if (trace_file) {
@@ -595,6 +822,7 @@ int cmd_converge(const Invocation& invocation) {
     reference_out->commit();
   }
   nlohmann::json json = study_json(result, problem);
+  json["time"] = outcome->time;
   json["provenance"] = provenance_json(
       invocation.argv,
       study_method_settings(request.study.methods, request.study.method_options, problem));
@@ -606,7 +834,7 @@ int cmd_converge(const Invocation& invocation) {
       print_csv(std::cout, result);
       break;
     case Format::table:
-      print_table(std::cout, result);
+      print_table(std::cout, result, json["time"]);
       break;
   }
   std::cout.flush();

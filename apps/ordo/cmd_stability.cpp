@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `ordo stability`: the largest stable fixed step of each method on a problem, measured by
 // bracketing and bisection and predicted from the estimated spectrum, optionally over a
-// parameter sweep; the work of adaptive and implicit methods instead. Numerics: the library's
-// ordo/studies/stability.hpp. Options and output: docs/stability.md.
+// parameter sweep; the work of adaptive and implicit methods instead, one unit of work per
+// studied problem (study_units.hpp: --results, --resume, --jobs, MPI ranks). Numerics: the
+// library's ordo/studies/stability.hpp. Options and output: docs/stability.md.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,12 +22,15 @@
 #include "converge_io.hpp"
 #include "jobs_option.hpp"
 #include "method_options.hpp"
+#include "mpi_ranks.hpp"
 #include "ordo/core/errors.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/studies/stability.hpp"
 #include "output_files.hpp"
 #include "problem_options.hpp"
 #include "provenance.hpp"
+#include "results_json.hpp"
+#include "study_units.hpp"
 
 namespace po = boost::program_options;
 using nlohmann::json;
@@ -42,6 +47,7 @@ struct StabilityRequest {
   std::optional<ParameterSweep> sweep;
   Format format = Format::table;
   std::optional<std::string> plot;  ///< --plot's path, when given
+  ResultsRequest results;           ///< --results, --resume, --reference-cache
 };
 
 /// One studied parameter value (or the base problem, value empty).
@@ -83,7 +89,10 @@ po::options_description stability_options_description() {
       ("plot", po::value<std::string>()->value_name("FILE"),                                //
        "with --sweep: plot h_max against the parameter (log-log) to FILE (png, pdf, svg)")  //
       ("help", "print this help");
-  add_jobs_option(options, "threads: methods and sweep points are measured in parallel");
+  add_jobs_option(options,
+                  "threads: with --sweep, points measured at once, one thread each; without, "
+                  "the methods in parallel");
+  add_results_options(options);
   add_method_options(options);
   return options;
 }
@@ -379,7 +388,8 @@ void print_rows(std::ostream& out, const ProblemStability& s, const std::string&
 }
 
 void print_table(std::ostream& out, const std::string& problem, bool base_exact,
-                 const StabilityRequest& r, const Point& base, const std::vector<Point>& sweep) {
+                 const StabilityRequest& r, const Point& base, const std::vector<Point>& sweep,
+                 const json& time) {
   const ProblemStability& b = base.result;
   const StabilityCriterion& c = b.criterion;
   out << "problem    " << problem;
@@ -408,9 +418,8 @@ void print_table(std::ostream& out, const std::string& problem, bool base_exact,
       << "runs\n";
   print_rows(out, b, r.sweep ? r.sweep->key : "", std::nullopt);
   for (const Point& p : sweep) print_rows(out, p.result, r.sweep->key, p.value);
-  const std::vector<std::string> lines = all_warnings(r, base, sweep);
-  if (!lines.empty()) out << '\n';
-  for (const std::string& line : lines) out << "warning: " << line << '\n';
+  out << "\ntime       " << time_split_text(time) << '\n';
+  for (const std::string& line : all_warnings(r, base, sweep)) out << "warning: " << line << '\n';
 }
 
 void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
@@ -443,6 +452,26 @@ void print_csv(std::ostream& out, const StabilityRequest& r, const Point& base,
     std::cerr << "ordo stability: warning: " << line << '\n';
 }
 
+/// @brief The study of each problem as a unit of work, its lossless JSON the unit's data: one
+/// problem uses the --jobs threads itself (its methods in parallel), several run --jobs at once,
+/// one thread each. Their measurements are untimed (timed = false).
+/// @return every unit's line on rank 0; nothing on the other ranks
+std::vector<json> run_studies(const StabilityRequest& request,
+                              const std::vector<const Problem*>& studied,
+                              const std::vector<std::string>& keys, ResultsFile* file,
+                              UnitsTime& time) {
+  StudyUnits units;
+  units.command = "stability";
+  units.count = studied.size();
+  units.key = [&](std::size_t i) { return keys[i]; };
+  units.run = [&](std::size_t i, const std::function<void()>&) {
+    StabilityOptions o = request.options;
+    o.jobs = studied.size() == 1 ? request.options.jobs : 1;
+    return to_json_lossless(study_stability(*studied[i], request.methods, o));
+  };
+  return run_units(units, file, request.options.jobs, nullptr, &time);
+}
+
 }  // namespace
 
 int cmd_stability(const Invocation& invocation) {
@@ -469,9 +498,11 @@ int cmd_stability(const Invocation& invocation) {
   }
 
   // 1. Every flag, the output path, the problem and the sweep's problems, before any work.
-  StabilityRequest request = read_request(parse_options(options, invocation.args));
+  const po::variables_map vm = parse_options(options, invocation.args);
+  StabilityRequest request = read_request(vm);
   OutputPlan plan;
   add_problem_inputs(plan, request.problem);
+  request.results = read_results_options(vm, plan);
   std::optional<OutputTarget> plot_target;
   if (request.plot) plot_target = plan.add_output("--plot", *request.plot, plot_extensions);
   const std::string python = plot_target ? find_plot_python() : std::string();
@@ -487,17 +518,29 @@ int cmd_stability(const Invocation& invocation) {
          sweep_grid(request.problem.problem, request.problem.params, {*request.sweep}))
       sweep_problems.emplace_back(point.values.front(), std::move(point.problem));
 
-  // 2. The studies, on --jobs threads (a sweep value equal to the base problem is not studied
-  // twice).
+  // 2. The studies, one unit of work per problem (a sweep value equal to the base problem is
+  // not studied twice), on --jobs threads or the MPI ranks.
   std::vector<const Problem*> studied = {&base_problem};
+  std::vector<std::string> keys = {"base"};
   std::vector<std::size_t> slot;  // sweep point -> index into studied
   for (const auto& [value, problem] : sweep_problems) {
     const bool is_base = problem.params == base_problem.params;
     slot.push_back(is_base ? 0 : studied.size());
-    if (!is_base) studied.push_back(&problem);
+    if (is_base) continue;
+    studied.push_back(&problem);
+    keys.push_back("point " + request.sweep->key + "=" + format_param_value(value));
   }
-  std::vector<ProblemStability> results =
-      study_stability(studied, request.methods, request.options);
+  const std::unique_ptr<ResultsFile> file =
+      open_results(request.results, study_identity("stability", invocation.args));
+  UnitsTime time;
+  const std::vector<json> lines = run_studies(request, studied, keys, file.get(), time);
+  if (mpi::rank() != 0) return exit_ok;  // rank 0 reports
+  std::vector<ProblemStability> results;
+  StudyTime parts;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    results.push_back(stability_from_json(lines[i]["data"]));
+    if (time.fresh[i]) parts.untimed_runs_s += lines[i]["seconds"].get<double>();
+  }
   Point base{std::nullopt, results.front()};
   std::vector<Point> sweep;
   for (std::size_t i = 0; i < sweep_problems.size(); ++i)
@@ -505,6 +548,7 @@ int cmd_stability(const Invocation& invocation) {
 
   // 3. The report, then the plot.
   json report = report_json(base_problem.name, request, base, sweep);
+  report["time"] = time_split_json(time, lines.size(), parts);
   report["provenance"] = provenance_json(
       invocation.argv,
       study_method_settings(request.methods, request.options.method_options, base_problem));
@@ -513,7 +557,8 @@ int cmd_stability(const Invocation& invocation) {
   else if (request.format == Format::csv)
     print_csv(std::cout, request, base, sweep);
   else
-    print_table(std::cout, base_problem.name, base_problem.exact != nullptr, request, base, sweep);
+    print_table(std::cout, base_problem.name, base_problem.exact != nullptr, request, base, sweep,
+                report["time"]);
   std::cout.flush();
   if (plot_target) draw_plot(report, *plot_target, python, plot_stability_script);
   return exit_ok;

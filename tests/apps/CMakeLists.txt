@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Tests of the `ordo` tool's own sources (label: apps), on the library of those sources
-# (ordo_tool, apps/ordo/CMakeLists.txt): the scene outputs of `ordo run` (--snapshot, and --vtk
+# (ordo_tool, apps/ordo/CMakeLists.txt): the lossless results JSON, the merge of converge's
+# per-method units, the scene outputs of `ordo run` (--snapshot, and --vtk
 # when VTK was found).
 ordo_add_test(FOLDER apps SOURCE test_scene_snapshot.cpp LIBS ordo_tool)
 ordo_add_test(FOLDER apps SOURCE test_results_json.cpp LIBS ordo_tool)
+ordo_add_test(FOLDER apps SOURCE test_converge_units.cpp LIBS ordo_tool)
 
 if(ordo_vtk)
   ordo_add_test(FOLDER apps SOURCE test_vtk_series.cpp

@@ -13,7 +13,7 @@ set_tests_properties(validation.membrane_modes PROPERTIES LABELS validation TIME
 if(TARGET ordo_cli)
   add_test(NAME validation.stability_cli_json
     COMMAND ${CMAKE_COMMAND} -DSTATUS=0
-            "-DJSON_KEYS=problem,params,criterion,sweep_param,methods,spectrum,trajectory,warnings,provenance"
+            "-DJSON_KEYS=problem,params,criterion,sweep_param,methods,spectrum,trajectory,warnings,time,provenance"
             -P ${PROJECT_SOURCE_DIR}/apps/ordo/check_cli.cmake
             -- $<TARGET_FILE:ordo_cli> stability --problem harmonic --param k=1e4
             --methods rk4,symplectic-euler,verlet --format json)
