@@ -520,6 +520,9 @@ function(ordo_jobs_check name)
 endfunction()
 ordo_jobs_check(converge converge --problem harmonic --methods euler,rk4,verlet,cvode-bdf
   --dt0 0.05 --levels 4 --reference sundials)
+# One unit per method side by side, the later ones waiting for the first's reference.
+ordo_jobs_check(converge_units converge --problem harmonic --methods euler,rk4,verlet,midpoint
+  --dt0 0.05 --levels 4 --reference sundials)
 ordo_jobs_check(bench bench --problem harmonic --methods rk4,verlet,cvode-bdf --reference sundials
   --repeat 1 --warmup 0)
 ordo_jobs_check(bench_sweep bench --problem harmonic --methods rk4,cvode-bdf --sweep k=1:100:3

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -101,8 +102,8 @@ po::options_description converge_options_description() {
        "verdict of fixed-step methods, the tolerance verdict of adaptive ones)")  //
       ("help", "print this help");
   add_jobs_option(o,
-                  "threads: the methods' studies at once, each on one (the first, which makes "
-                  "the reference, alone on all of them)");
+                  "threads: the methods' studies at once, one thread each (the first on all "
+                  "while it makes the reference), or one study's runs");
   add_results_options(o);
   add_method_options(o);
   return o;
@@ -548,21 +549,49 @@ class Progress {
   std::mutex mutex_;
 };
 
+/// @brief Holds the units after the first until the first has its reference in the cache (when
+/// they run side by side in this process), so that they take it from there instead of computing
+/// it at the same time. Opened for good: by the first unit's reference, or its end, or at once.
+class ReferenceGate {
+ public:
+  void open() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      open_ = true;
+    }
+    opened_.notify_all();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    opened_.wait(lock, [this] { return open_; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable opened_;
+  bool open_ = false;
+};
+
 /// A unit's view of the study's reference cache: it counts the references the unit takes from
-/// the cache and times the one it computes (from the miss to the store), for the time split.
-/// Called by the unit's study on its calling thread only.
+/// the cache and times the one it computes (from the miss to the store), for the time split;
+/// and opens the gate (the first unit's) once it has the reference. Called by the unit's study
+/// on its calling thread only.
 class UnitReferenceCache final : public ReferenceCache {
  public:
-  explicit UnitReferenceCache(ReferenceCache& shared) : shared_(shared) {}
+  UnitReferenceCache(ReferenceCache& shared, ReferenceGate* gate) : shared_(shared), gate_(gate) {}
   std::optional<ReferenceSolution> find(const std::string& key) override {
     std::optional<ReferenceSolution> found = shared_.find(key);
-    if (found) ++cached_;
+    if (found) {
+      ++cached_;
+      if (gate_) gate_->open();
+    }
     miss_ = std::chrono::steady_clock::now();
     return found;
   }
   void store(const std::string& key, const ReferenceSolution& reference) override {
     reference_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - miss_).count();
     shared_.store(key, reference);
+    if (gate_) gate_->open();
   }
   /// {"reference_s", "references_cached"}
   nlohmann::json time_json() const {
@@ -571,6 +600,7 @@ class UnitReferenceCache final : public ReferenceCache {
 
  private:
   ReferenceCache& shared_;
+  ReferenceGate* gate_;
   std::chrono::steady_clock::time_point miss_;
   double reference_s_ = 0;
   int cached_ = 0;
@@ -622,39 +652,46 @@ struct UnitContext {
   Progress* progress;
 };
 
-/// Units [first, first + count) of the plan, over --jobs workers (or the MPI ranks); a unit
-/// alone uses the --jobs threads itself, units side by side one each, on instances of their own.
-std::vector<nlohmann::json> run_range(const UnitContext& c, const ConvergeUnits& plan,
-                                      std::size_t first, std::size_t count, UnitsTime& time) {
-  const bool side_by_side = count > 1 && c.jobs > 1;
+/// @brief The units over --jobs threads (or the MPI ranks), handed out in order. One unit alone
+/// uses the --jobs threads itself; side by side each has one thread and an instance of the
+/// problem of its own, and the later ones wait at the gate while the first, on all the threads,
+/// computes a precise or sundials reference (under MPI each rank computes it once: the ranks'
+/// caches learn nothing from each other during a run).
+std::vector<nlohmann::json> run_plan(const UnitContext& c, const ConvergeUnits& plan,
+                                     UnitsTime& time) {
+  const bool side_by_side = plan.keys.size() > 1 && c.jobs > 1;
+  const ReferenceKind kind = plan.options.front().reference.kind;
+  const bool gated = side_by_side && !mpi::active() &&
+                     (kind == ReferenceKind::precise || kind == ReferenceKind::sundials) &&
+                     !(c.file && c.file->unit(plan.keys.front()));
+  ReferenceGate gate;
+  if (!gated) gate.open();
   StudyUnits units;
   units.command = "converge";
-  units.count = count;
-  units.key = [&](std::size_t i) { return plan.keys[first + i]; };
+  units.count = plan.keys.size();
+  units.key = [&](std::size_t i) { return plan.keys[i]; };
   units.run = [&](std::size_t i, const std::function<void()>& poll) {
-    ConvergenceOptions o = plan.options[first + i];
-    o.jobs = side_by_side ? 1 : c.jobs;
-    const auto unit_cache = std::make_shared<UnitReferenceCache>(*c.cache);
+    if (i > 0) gate.wait();
+    ConvergenceOptions o = plan.options[i];
+    o.jobs = side_by_side && !(gated && i == 0) ? 1 : c.jobs;
+    const auto unit_cache =
+        std::make_shared<UnitReferenceCache>(*c.cache, i == 0 ? &gate : nullptr);
     o.reference.cache = unit_cache;
     o.progress = [&, i](std::size_t done, std::size_t) {
       poll();
-      c.progress->update(first + i, done);
+      c.progress->update(i, done);
     };
-    const Problem instance = side_by_side ? own_instance(c.problem) : c.problem;
-    const ConvergenceResult r = run_convergence_study(instance, o, c.file_reference);
-    return nlohmann::json{{"result", to_json_lossless(r)}, {"time", unit_cache->time_json()}};
+    try {
+      const Problem instance = side_by_side ? own_instance(c.problem) : c.problem;
+      const ConvergenceResult r = run_convergence_study(instance, o, c.file_reference);
+      if (i == 0) gate.open();
+      return nlohmann::json{{"result", to_json_lossless(r)}, {"time", unit_cache->time_json()}};
+    } catch (...) {
+      if (i == 0) gate.open();  // the others go on, and meet the runner's stop
+      throw;
+    }
   };
   return run_units(units, c.file, c.jobs, c.cache, &time);
-}
-
-/// Appends the lines and the time of a later call of run_units().
-void append_units(std::vector<nlohmann::json>& lines, UnitsTime& time,
-                  std::vector<nlohmann::json> more, const UnitsTime& more_time) {
-  for (nlohmann::json& line : more) lines.push_back(std::move(line));
-  time.wall_s += more_time.wall_s;
-  time.workers = std::max(time.workers, more_time.workers);
-  time.run += more_time.run;
-  time.fresh.insert(time.fresh.end(), more_time.fresh.begin(), more_time.fresh.end());
 }
 
 /// The study's result from its units' lines (rank 0), and where their time went.
@@ -663,18 +700,12 @@ struct StudyOutcome {
   nlohmann::json time;
 };
 
-/// Runs the plan: unit 0 first and alone, so that the others find its reference in the cache,
-/// then the rest; merged. When the merge is not exact, the whole study as one more unit.
+/// Runs the plan and merges its units. When the merge is not exact, the whole study once more.
 /// @return the outcome on rank 0; nothing on the other ranks
 std::optional<StudyOutcome> run_study(const UnitContext& c, const ConvergenceOptions& study) {
   const ConvergeUnits plan = plan_units(c.problem, study);
   UnitsTime time;
-  std::vector<nlohmann::json> lines = run_range(c, plan, 0, 1, time);
-  if (plan.keys.size() > 1) {
-    UnitsTime rest;
-    std::vector<nlohmann::json> more = run_range(c, plan, 1, plan.keys.size() - 1, rest);
-    append_units(lines, time, std::move(more), rest);
-  }
+  const std::vector<nlohmann::json> lines = run_plan(c, plan, time);
   if (mpi::rank() != 0) return std::nullopt;
   std::vector<ConvergenceResult> parts;
   for (const nlohmann::json& line : lines)
@@ -732,6 +763,28 @@ void check_units(const Problem& problem, const ConvergenceOptions& study) {
         problem.name + "' has none: use --jobs 1");
 }
 
+/// The study in units of work (every rank), its reference shared through the study's cache (of
+/// the results file and --reference-cache); the progress bar cleared before it returns.
+/// @return the outcome on rank 0; nothing on the other ranks
+std::optional<StudyOutcome> run_in_units(const ConvergeRequest& request, const Problem& problem,
+                                         const ReferenceSolution* file_reference,
+                                         const Invocation& invocation) {
+  const std::unique_ptr<ResultsFile> file =
+      open_results(request.results, study_identity("converge", invocation.args));
+  const auto cache = std::make_shared<ToolReferenceCache>(
+      system_source(optional_path(request.problem.scene), optional_path(request.problem.system),
+                    request.problem.problem),
+      file.get(), request.results.reference_cache);
+  ConvergenceOptions study = request.study;
+  study.reference.cache = cache;
+  Progress progress(study.methods.size(), total_runs(study));
+  const UnitContext context{problem,     file_reference, file.get(),
+                            cache.get(), study.jobs,     &progress};
+  std::optional<StudyOutcome> outcome = run_study(context, study);
+  progress.clear();  // before anything is printed
+  return outcome;
+}
+
 }  // namespace
 
 int cmd_converge(const Invocation& invocation) {
@@ -744,7 +797,8 @@ int cmd_converge(const Invocation& invocation) {
         "              (--dt0 H [--levels K] [--refine R] | --dts h1,h2,...) [--rtol0 R]\n"
         "              [--reference analytic|sundials|richardson|FILE] [--error global|local]\n"
         "              [--norm NAME] [--output-at interpolate|stop] [--format table|json|csv]\n"
-        "              [--plot FILE.png] [--jobs J] [--check]",
+        "              [--plot FILE.png] [--jobs J] [--check]\n"
+        "              [--results FILE | --resume FILE] [--reference-cache FILE]",
         "Measures the order of convergence of each method: a sweep of steps (fixed-step\n"
         "methods) or tolerances (adaptive ones) against one reference, a least-squares fit of\n"
         "log(error) over log(h) on the asymptotic range only (round-off and pre-asymptotic\n"
@@ -785,24 +839,9 @@ int cmd_converge(const Invocation& invocation) {
   if (trace_target && mpi::rank() == 0) trace_file.emplace(*trace_target);
   if (reference_target && mpi::rank() == 0) reference_out.emplace(*reference_target);
 
-  // 2. The study, in units of work (every rank), its reference shared through the cache.
-  const std::unique_ptr<ResultsFile> file =
-      open_results(request.results, study_identity("converge", invocation.args));
-  const auto cache = std::make_shared<ToolReferenceCache>(
-      system_source(optional_path(request.problem.scene), optional_path(request.problem.system),
-                    request.problem.problem),
-      file.get(), request.results.reference_cache);
-  request.study.reference.cache = cache;
-  std::optional<Progress> progress;
-  progress.emplace(request.study.methods.size(), total_runs(request.study));
-  const UnitContext context{problem,
-                            file_reference ? &*file_reference : nullptr,
-                            file.get(),
-                            cache.get(),
-                            request.study.jobs,
-                            &*progress};
-  std::optional<StudyOutcome> outcome = run_study(context, request.study);
-  progress.reset();              // clears the bar before anything is printed
+  // 2. The study.
+  const std::optional<StudyOutcome> outcome =
+      run_in_units(request, problem, file_reference ? &*file_reference : nullptr, invocation);
   if (!outcome) return exit_ok;  // a rank other than 0: rank 0 reports
   const ConvergenceResult& result = outcome->result;
 

@@ -483,7 +483,8 @@ int cmd_stability(const Invocation& invocation) {
         "           --methods A,B,... [--t-end T] [--rel-tol R] [--growth G]\n"
         "           [--sweep KEY=LO:HI:N]\n"
         "           [--rtol R] [--atol A|A1,..|--atol-file F] [--max-steps N]\n"
-        "           [--format table|json|csv] [--plot FILE] [--jobs J]",
+        "           [--format table|json|csv] [--plot FILE] [--jobs J]\n"
+        "           [--results FILE | --resume FILE] [--reference-cache FILE]",
         "For each fixed-step method, the largest stable step h: measured by bracketing and\n"
         "bisection on runs judged by a growth bound (energy for particle scenes, the state\n"
         "norm otherwise); predicted from the method's stability function on the estimated\n"
