@@ -481,7 +481,7 @@ ordo_cli_check(bench_tie_rounds_bad STATUS 2
 set(crossover_args bench --problem harmonic --methods euler,rk4 --dts 1e-2,5e-3
                    --sweep k=1:9:3 --repeat 1 --warmup 0)
 ordo_cli_check(bench_sweep_json STATUS 0
-  JSON_KEYS problem,sweeps,target_errors,machine,provenance,grid,crossover
+  JSON_KEYS problem,sweeps,target_errors,machine,provenance,grid,crossover,time
   STDOUT "\"answers\": .\n +{\n +\"cheapest\": {\n +\"confirmed\": (null|{[^}]*}),\n +\"error\": [0-9.e+-]+,\n +\"kind\": \"explicit\",\n +\"median_s\": [0-9.e+-]+,\n +\"method\": \"rk4\""
   ARGS ${crossover_args} --format json)
 ordo_cli_check(bench_sweep_csv STATUS 0

@@ -644,11 +644,8 @@ std::string grid_point_text(const CrossoverOptions& options, const SweepPoint& p
 std::shared_ptr<ToolReferenceCache> reference_cache(const BenchRequest& request, ResultsFile* file,
                                                     WorkPrecisionOptions& study) {
   auto cache = std::make_shared<ToolReferenceCache>(
-      system_source(request.problem.scene.empty()
-                        ? std::nullopt
-                        : std::optional<std::string>(request.problem.scene),
-                    std::nullopt, request.problem.problem),
-      file, request.results.reference_cache);
+      system_source(request.problem.scene, request.problem.system, request.problem.problem), file,
+      request.results.reference_cache);
   study.reference.cache = cache;
   return cache;
 }

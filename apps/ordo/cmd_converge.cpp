@@ -746,10 +746,6 @@ std::size_t total_runs(const ConvergenceOptions& study) {
   return runs;
 }
 
-std::optional<std::string> optional_path(const std::string& path) {
-  return path.empty() ? std::nullopt : std::optional<std::string>(path);
-}
-
 /// @brief What the library checks of each method before any run, for all of them before the
 /// first unit (a later unit must not fail on it after the first has run); and units side by
 /// side need instances of the problem of their own.
@@ -772,8 +768,7 @@ std::optional<StudyOutcome> run_in_units(const ConvergeRequest& request, const P
   const std::unique_ptr<ResultsFile> file =
       open_results(request.results, study_identity("converge", invocation.args));
   const auto cache = std::make_shared<ToolReferenceCache>(
-      system_source(optional_path(request.problem.scene), optional_path(request.problem.system),
-                    request.problem.problem),
+      system_source(request.problem.scene, request.problem.system, request.problem.problem),
       file.get(), request.results.reference_cache);
   ConvergenceOptions study = request.study;
   study.reference.cache = cache;

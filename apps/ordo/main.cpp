@@ -121,7 +121,13 @@ int main(int argc, char** argv) {
           const int status = c.run(invocation);
           ordo::cli::mpi::finalize();
           return status;
-        } catch (...) {  // found alike on every rank (bad input): all end, rank 0 says why
+        } catch (...) {
+          // Failed before the study: tell the ranks waiting for this one. A rank other than 0
+          // says why itself when rank 0 passed (else rank 0's message, found alike, is enough).
+          if (!ordo::cli::mpi::agreed()) {
+            const std::vector<int> failed = ordo::cli::mpi::agree(false);
+            if (ordo::cli::mpi::rank() != 0 && failed.front() != 0) ordo::cli::mpi::speak();
+          }
           ordo::cli::mpi::finalize();
           throw;
         }

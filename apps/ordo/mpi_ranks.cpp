@@ -23,6 +23,8 @@ namespace {
 bool started = false;
 int my_rank = 0, ranks = 1;
 std::streambuf* saved_cerr = nullptr;
+bool agreement_made = false;
+std::vector<int> failed_ranks;
 
 #ifdef ORDO_HAVE_MPI
 /// A send in flight and its buffer.
@@ -102,6 +104,29 @@ void speak() {
 }
 
 bool active() { return started; }
+
+std::vector<int> agree(bool passed) {
+  if (agreement_made || !started) return failed_ranks;
+  agreement_made = true;
+#ifdef ORDO_HAVE_MPI
+  std::vector<int> all(static_cast<std::size_t>(ranks), 0);
+  int mine = passed ? 1 : 0;
+  MPI_Allgather(&mine, 1, MPI_INT, all.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 0; r < ranks; ++r)
+    if (!all[static_cast<std::size_t>(r)]) failed_ranks.push_back(r);
+#else
+  (void)passed;
+#endif
+  return failed_ranks;
+}
+
+bool agreed() { return agreement_made; }
+
+void barrier() {
+#ifdef ORDO_HAVE_MPI
+  if (started) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
 int rank() { return my_rank; }
 int size() { return ranks; }
 

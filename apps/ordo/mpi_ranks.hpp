@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ordo::cli::mpi {
 
@@ -31,6 +32,18 @@ void finalize();
 bool active();
 int rank();  ///< 0 without MPI
 int size();  ///< 1 without MPI
+
+/// @brief Every rank's word on whether it passed its checks, so that no rank waits in the study
+/// for one that has stopped (MPI_Allgather). The first call on each rank is the collective one:
+/// open_results() and run_units() call it with true, main() with false for a rank that failed
+/// before either. Later calls return the first answer.
+/// @return the ranks that failed (empty: all passed; always empty without MPI)
+std::vector<int> agree(bool passed);
+/// Whether agree() was called on this rank.
+bool agreed();
+/// MPI_Barrier (nothing without MPI): after each run_units(), so that the requests of one
+/// study's units never meet the coordinator of the one before.
+void barrier();
 
 /// The host name of this process (gethostname).
 std::string host();

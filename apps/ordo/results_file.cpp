@@ -21,8 +21,9 @@ namespace {
 
 /// Whether an option changes how or where a study runs and reports, not what it finds.
 bool run_only(const std::string& flag) {
-  static const std::set<std::string> options = {"--jobs",   "--results", "--resume",
-                                                "--format", "--plot",    "--reference-cache"};
+  static const std::set<std::string> options = {"--jobs",   "--results",       "--resume",
+                                                "--format", "--plot",          "--reference-cache",
+                                                "--check",  "--save-reference"};
   return options.count(flag) > 0;
 }
 

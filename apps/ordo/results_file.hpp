@@ -18,7 +18,8 @@ namespace ordo::cli {
 /// @brief The study a results file holds: {"command", "options"}, the options every
 /// "--flag value..." group of args that decides the numbers, sorted (so their order on the
 /// command line does not matter). Left out: --jobs, --results, --resume, --reference-cache,
-/// --format and --plot, which change how or where a study runs and reports, not what it finds.
+/// --format, --plot, --check and --save-reference, which change how or where a study runs and
+/// reports, not what it finds.
 nlohmann::json study_identity(const std::string& command, const std::vector<std::string>& args);
 
 /// @brief A file of JSON lines opened for appending: every append() is one write(2) of one whole

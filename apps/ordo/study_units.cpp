@@ -191,6 +191,14 @@ void work_for_rank_0(const StudyUnits& units) {
   }
 }
 
+/// agree(true) on every rank: throws, quietly on the ranks that passed, when another failed.
+void require_every_rank() {
+  const std::vector<int> failed = mpi::agree(true);
+  if (failed.empty()) return;
+  throw InputError("rank " + std::to_string(failed.front()) +
+                   " stopped before the study (its message says why)");
+}
+
 }  // namespace
 
 void add_results_options(boost::program_options::options_description& options) {
@@ -215,6 +223,7 @@ ResultsRequest read_results_options(const boost::program_options::variables_map&
   r.reference_cache = option_value(vm, "reference-cache");
   if (r.results && r.resume)
     throw InputError("--resume: not with --results (--resume FILE appends to FILE)");
+  if (mpi::rank() != 0) return r;  // rank 0 alone writes (and sees) the files
   if (r.results) {
     if (std::ifstream(*r.results).good())
       throw InputError("--results: '" + *r.results + "' exists (use --resume " + *r.results +
@@ -232,6 +241,7 @@ ResultsRequest read_results_options(const boost::program_options::variables_map&
 
 std::unique_ptr<ResultsFile> open_results(const ResultsRequest& request,
                                           const nlohmann::json& study) {
+  require_every_rank();  // before rank 0 creates anything
   if (mpi::rank() != 0) return nullptr;
   if (request.results) return ResultsFile::create(*request.results, study);
   if (request.resume) return ResultsFile::resume(*request.resume, study);
@@ -254,6 +264,7 @@ std::vector<nlohmann::json> run_units(const StudyUnits& units, ResultsFile* file
                                       ToolReferenceCache* cache, UnitsTime* time) {
   const auto start = std::chrono::steady_clock::now();
   check_unit_jobs(jobs, units.timed);
+  require_every_rank();
   std::vector<nlohmann::json> lines(units.count);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < units.count; ++i) {
@@ -284,6 +295,7 @@ std::vector<nlohmann::json> run_units(const StudyUnits& units, ResultsFile* file
       if (ordo::interrupt_requested()) mpi::abort(exit_interrupted);
       mpi::abort(report_error(units.command));
     }
+    mpi::barrier();
     if (mpi::rank() != 0) lines.clear();
   }
   if (time) {
@@ -404,15 +416,14 @@ std::string time_split_text(const nlohmann::json& split) {
   return text;
 }
 
-std::string system_source(const std::optional<std::string>& scene_file,
-                          const std::optional<std::string>& plugin_file,
+std::string system_source(const std::string& scene_file, const std::string& plugin_file,
                           const std::string& system_name) {
-  const std::optional<std::string>& path = scene_file ? scene_file : plugin_file;
-  if (!path) return "";
-  std::ifstream in(*path, std::ios::binary);
+  const std::string& path = scene_file.empty() ? plugin_file : scene_file;
+  if (path.empty()) return "";
+  std::ifstream in(path, std::ios::binary);
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a of the file's bytes
   for (char c; in.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return (scene_file ? "scene:" : "plugin:") + std::to_string(h) + ":" + system_name + ";";
+  return (scene_file.empty() ? "plugin:" : "scene:") + std::to_string(h) + ":" + system_name + ";";
 }
 
 }  // namespace ordo::cli

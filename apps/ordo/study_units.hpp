@@ -118,9 +118,9 @@ nlohmann::json time_split_json(const UnitsTime& time, std::size_t units, const S
 std::string time_split_text(const nlohmann::json& split);
 
 /// @brief The identity of the system a study runs, for the reference keys: "" for a built-in
-/// problem; the content hash of the scene file or plugin library (and the system's name).
-std::string system_source(const std::optional<std::string>& scene_file,
-                          const std::optional<std::string>& plugin_file,
+/// problem; the content hash of the scene file or plugin library (and the system's name). An
+/// empty path: none.
+std::string system_source(const std::string& scene_file, const std::string& plugin_file,
                           const std::string& system_name);
 
 }  // namespace ordo::cli

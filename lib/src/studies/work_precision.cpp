@@ -57,13 +57,16 @@ struct Context {
   int output_times;  ///< of the drift run; 0: none (no energy, no invariants)
 };
 
-/// The study's clock: options.clock, or std::chrono::steady_clock in seconds.
+/// std::chrono::steady_clock in seconds: the clock of the time split (StudyTime), never the
+/// injected clock of the timed region, whose calls a test counts.
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// The study's clock of the timed region: options.clock, or now_s().
 std::function<double()> study_clock(const WorkPrecisionOptions& options) {
   if (options.clock) return options.clock;
-  return [] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  };
+  return now_s;
 }
 
 /// Records the energy and invariant drifts at the output times of a run.
@@ -147,9 +150,9 @@ Measurement measure(const Context& c, const Setting& s) {
         m.times.push_back(stop - start);
     }
     if (c.output_times > 0) {  // after the timed runs, untimed
-      const double start = c.clock();
+      const double start = now_s();
       measure_drifts(c, s, m);
-      m.drift_s = c.clock() - start;
+      m.drift_s = now_s() - start;
     }
   } catch (const std::exception& e) {
     m.ok = false;
@@ -479,10 +482,10 @@ bool measure_all(const Context& context, const std::vector<std::vector<Setting>>
         continue;
       }
       bool reset = false;
-      const double start = context.clock();
+      const double start = now_s();
       const Measurement meas =
           options.isolate ? measure_isolated(context, s, &reset) : measure(context, s);
-      account(meas, context.clock() - start);
+      account(meas, now_s() - start);
       hwm_reset = hwm_reset && reset;
       finished();
       if (!meas.ok) {
@@ -561,11 +564,12 @@ Confirmation confirm_runs(const Context& c, const std::vector<const Setting*>& s
   const std::size_t n = settings.size();
   conf.times.resize(n);
   const double start = c.clock();
+  const double warmup_start = now_s();
   const int most_warmups = *std::max_element(warmups.begin(), warmups.end());
   for (int w = 0; w < most_warmups; ++w)
     for (std::size_t k = 0; k < n; ++k)
       if (w < warmups[k]) run_once(c, *settings[k], nullptr);
-  conf.warmup_s = c.clock() - start;
+  conf.warmup_s = now_s() - warmup_start;
   while (conf.rounds < ties.max_rounds) {
     if (c.clock() - start >= ties.budget_s) {
       conf.stop = TieStop::time;
@@ -634,13 +638,13 @@ CheapestAnswer confirmed_answer(const Context& c, const KeptSettings& kept,
   Confirmation conf;
   conf.times.resize(n);
   if (options.ties.max_rounds > 0) {
-    const double start = c.clock();
+    const double start = now_s();
     conf = options.isolate ? confirm_isolated(c, settings, warmups, options.ties)
                            : confirm_runs(c, settings, warmups, options.ties);
     for (const auto& times : conf.times)
       for (double t : times) r.time.timed_s += t;
     r.time.warmup_s += conf.warmup_s;
-    if (options.isolate) r.time.isolation_s += c.clock() - start - conf.seconds;
+    if (options.isolate) r.time.isolation_s += now_s() - start - conf.seconds;
   }
   const TieDecision d = decide_tie(conf.times, options.ties.level, options.ties.margin);
   std::vector<PointRef> ranked;
@@ -927,22 +931,21 @@ PreparedWorkPrecision prepare_work_precision(const Problem& problem,
                                              const ReferenceSolution* file_reference, int jobs) {
   options.validate();
   require_rebuild(problem, jobs);
-  const std::function<double()> clock = study_clock(options);
-  const double start = clock();
+  const double start = now_s();
   StudySetup setup = setup_study(problem, sweep_fields(options), file_reference, false);
   check_accuracy(options.accuracy, setup.problem);
   PreparedWorkPrecision w{setup.problem, {}, empty_result(setup, options), {}, {}};
   w.floors = error_floors(options.atol_ratio, options.atol_ratios, w.problem.y0.size());
-  const double plan_start = clock();
+  const double plan_start = now_s();
   w.plan = plan_settings(setup.methods, w.problem, options, w.floors, jobs);
-  w.result.time.planning_s = clock() - plan_start;
+  w.result.time.planning_s = now_s() - plan_start;
   for (std::size_t m = 0; m < setup.methods.size(); ++m)
     w.result.methods.push_back(
         method_entry(*setup.methods[m], w.plan[m].front(), w.problem, options));
-  const double reference_start = clock();
+  const double reference_start = now_s();
   w.y_ref = reference_at_end(w.problem, options, w.floors, file_reference, w.result, jobs > 1);
-  w.result.time.reference_s = clock() - reference_start;
-  w.result.time.wall_s = clock() - start;
+  w.result.time.reference_s = now_s() - reference_start;
+  w.result.time.wall_s = now_s() - start;
   return w;
 }
 
@@ -960,7 +963,7 @@ WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
                                            const WorkPrecisionOptions& options,
                                            const std::vector<Real>& more_targets) {
   const std::function<double()> clock = study_clock(options);
-  const double start = clock();
+  const double start = now_s();
   const Context context{w.problem,      &w.y_ref,         &w.floors, options.warmup,
                         options.repeat, options.budget_s, clock,     w.result.output_times};
   KeptSettings kept;
@@ -972,7 +975,7 @@ WorkPrecisionResult measure_work_precision(PreparedWorkPrecision w,
   for (Real target : more_targets)
     w.result.answers.push_back(confirmed_answer(context, kept, options, w.result, target));
   w.result.cheapest = w.result.answers.front().ranked;
-  w.result.time.wall_s += clock() - start;
+  w.result.time.wall_s += now_s() - start;
   return std::move(w.result);
 }
 

@@ -249,9 +249,10 @@ struct CheapestAnswer {
   std::size_t contenders() const { return intervals.size(); }
 };
 
-/// @brief Where a study's wall time went, in seconds of the clock of the study
-/// (WorkPrecisionOptions::clock). The parts do not overlap; what is in none of them is
-/// other_s(): checks, error measures, Pareto fronts, the plan's bookkeeping.
+/// @brief Where a study's wall time went, in seconds of std::chrono::steady_clock; the timed runs
+/// and warm-ups in those of the study's clock (WorkPrecisionOptions::clock, the same unless a
+/// test injects one). The parts do not overlap; what is in none of them is other_s(): checks,
+/// error measures, Pareto fronts, the plan's bookkeeping.
 struct StudyTime {
   double wall_s = 0;          ///< the whole study, from the first check to the last answer
   double reference_s = 0;     ///< computing the reference (or taking it from a cache)
