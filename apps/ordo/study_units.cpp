@@ -114,9 +114,8 @@ void run_on_threads(const StudyUnits& units, const std::vector<std::size_t>& tod
   if (failure) std::rethrow_exception(failure);
 }
 
-/// Rank 0 under MPI. A coordinator thread hands out the units one at a time on request (each
-/// rank asks for its next unit when it starts one, so it never waits) and writes every line that
-/// comes back; it sleeps 10 ms whenever no message is waiting, so it takes next to nothing from
+/// Rank 0 under MPI. A coordinator thread hands out the units one at a time on request and
+/// writes every line that comes back; it sleeps 10 ms whenever no message is waiting, so it takes next to nothing from
 /// the core that the main thread times its own share of the units on. The main thread makes no
 /// MPI call meanwhile (MPI_THREAD_SERIALIZED).
 void coordinate_ranks(const StudyUnits& units, const std::vector<std::size_t>& todo,
@@ -178,14 +177,15 @@ void coordinate_ranks(const StudyUnits& units, const std::vector<std::size_t>& t
   if (coordinator_failure) std::rethrow_exception(coordinator_failure);
 }
 
-/// A rank other than 0: asks for a unit, and for the next one as soon as it starts it.
+/// A rank other than 0: asks rank 0 for a unit, runs it, sends its line, and asks again. No
+/// asking ahead: rank 0's coordinator answers within its 10 ms sleep, and a unit reserved ahead
+/// would wait at the end while another rank idles.
 void work_for_rank_0(const StudyUnits& units) {
-  mpi::send(0, tag_request, "");
   for (;;) {
+    mpi::send(0, tag_request, "");
     const mpi::Message m = mpi::wait();
     const long i = std::stol(m.text);
     if (i < 0) return;
-    mpi::send(0, tag_request, "");
     nlohmann::json line = unit_line(units, static_cast<std::size_t>(i), [] { mpi::progress(); });
     mpi::send(0, tag_line, line.dump());
   }
