@@ -115,9 +115,9 @@ void run_on_threads(const StudyUnits& units, const std::vector<std::size_t>& tod
 }
 
 /// Rank 0 under MPI. A coordinator thread hands out the units one at a time on request and
-/// writes every line that comes back; it sleeps 10 ms whenever no message is waiting, so it takes next to nothing from
-/// the core that the main thread times its own share of the units on. The main thread makes no
-/// MPI call meanwhile (MPI_THREAD_SERIALIZED).
+/// writes every line that comes back; it sleeps 10 ms whenever no message is waiting, so it takes
+/// next to nothing from the core that the main thread times its own share of the units on. The main
+/// thread makes no MPI call meanwhile (MPI_THREAD_SERIALIZED).
 void coordinate_ranks(const StudyUnits& units, const std::vector<std::size_t>& todo,
                       ResultsFile* file, ToolReferenceCache* cache,
                       std::vector<nlohmann::json>& lines) {
