@@ -592,9 +592,14 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${ordo_check_units} jobs $<TARGET_FILE:ordo_cli> ${ordo_units_study})
   add_test(NAME apps.units.reference_cache
     COMMAND ${ordo_check_units} cache $<TARGET_FILE:ordo_cli> ${ordo_units_study})
-  set_tests_properties(apps.units.resume_after_sigterm apps.units.jobs_2
-    apps.units.reference_cache PROPERTIES
+  set_tests_properties(apps.units.resume_after_sigterm apps.units.reference_cache PROPERTIES
     LABELS "apps;scaling" TIMEOUT 300)
+  # Label fork-threads: two threads each forking measuring children. GCC 12's AddressSanitizer
+  # allocator is not fork-safe with threads (a child blocks for ever on the allocator mutex that
+  # the other thread held at the fork: seen in CI, the child in SizeClassAllocator64::
+  # GetFromAllocator), so the sanitizer presets leave it out; glibc's malloc is fork-safe.
+  set_tests_properties(apps.units.jobs_2 PROPERTIES LABELS "apps;scaling;fork-threads"
+    TIMEOUT 300)
   if(ORDO_WITH_MPI AND MPIEXEC_EXECUTABLE)
     add_test(NAME apps.units.mpirun_2
       COMMAND ${ordo_check_units} mpi ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:ordo_cli>
