@@ -48,6 +48,16 @@ std::vector<DistanceConstraint> OdeSystem::distance_constraints() const {
   absent(*this, "distance constraints");
 }
 Real OdeSystem::energy(Real, ConstVectorRef) const { absent(*this, "energy"); }
+void OdeSystem::dissipation_rates(Real, ConstVectorRef, VectorRef) const {
+  absent(*this, "dissipation rates");
+}
+void OdeSystem::jacobian_pattern_at(Real, ConstVectorRef, SparseMatrix& J) const {
+  jacobian_pattern(J);
+}
+void OdeSystem::acceleration_jacobian_pattern_at(Real, ConstVectorRef, SparseMatrix& K,
+                                                 SparseMatrix& C) const {
+  acceleration_jacobian_pattern(K, C);
+}
 bool OdeSystem::preconditioner_setup(Real, ConstVectorRef, Real) const {
   absent(*this, "preconditioner");
 }

@@ -4,6 +4,8 @@
 // An integrator asks for a capability only when it needs it.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -56,6 +58,26 @@ class OdeSystem {
   virtual void jacobian_pattern(SparseMatrix& J) const;
   /// @param[in,out] J a matrix from jacobian_pattern(); its values are overwritten.
   virtual void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const;
+  ///@}
+
+  /// @name A Jacobian whose pattern follows the state (contacts, neighbour lists).
+  /// A system whose nonzeros come and go with y (grains in contact, SPH neighbours) says so with
+  /// jacobian_pattern_varies() and gives the pattern at a state through the (t, y) forms below.
+  /// jacobian(t, y, J), implicit_jacobian() and the acceleration_jacobian() forms then expect a
+  /// matrix with the pattern at that same (t, y); jacobian_pattern(J) without a state is the
+  /// pattern at the system's initial state. jacobian_pattern_key(t, y) names the pattern: equal
+  /// keys mean equal patterns. A consumer compares keys at every Jacobian evaluation and rebuilds
+  /// its pattern and re-analyses (KLU's symbolic factorisation) only when the key changed;
+  /// IntegrationStats::pattern_changes counts those. For a system with a fixed pattern the forms
+  /// below are the fixed ones and the key is 0.
+  ///@{
+  virtual bool jacobian_pattern_varies() const { return false; }
+  virtual std::uint64_t jacobian_pattern_key(Real /*t*/, ConstVectorRef /*y*/) const { return 0; }
+  /// The pattern of jacobian() at (t, y) (default: jacobian_pattern(J)).
+  virtual void jacobian_pattern_at(Real t, ConstVectorRef y, SparseMatrix& J) const;
+  /// The patterns of acceleration_jacobian() at (t, y) (default: acceleration_jacobian_pattern()).
+  virtual void acceleration_jacobian_pattern_at(Real t, ConstVectorRef y, SparseMatrix& K,
+                                                SparseMatrix& C) const;
   ///@}
 
   /// @name Analytic Jacobian J = df/dy as a dense n x n matrix (the common case for small stiff
@@ -123,6 +145,18 @@ class OdeSystem {
   ///@{
   virtual bool has_energy() const { return false; }
   virtual Real energy(Real t, ConstVectorRef y) const;
+  ///@}
+
+  /// @name Dissipation by mechanism, for the energy ledger (docs/grains.md).
+  /// A system with an energy that dissipative forces lower gives the power each mechanism takes
+  /// out, P_m(t, y) >= 0 with dE/dt = -sum_m P_m along the exact flow (E = energy()). The ledger
+  /// (make_energy_ledger()) integrates them beside the state, so that E + sum_m W_m is conserved
+  /// and its drift is numerical error only.
+  ///@{
+  /// Names of the mechanisms ("contact_damping", "drag", "viscosity"; empty: none).
+  virtual std::vector<std::string> dissipation_mechanisms() const { return {}; }
+  /// power[m] = P_m(t, y) for the mechanisms in that order (power has their number of entries).
+  virtual void dissipation_rates(Real t, ConstVectorRef y, VectorRef power) const;
   ///@}
 
   /// @name A preconditioner P ~ I - gamma J for the Krylov solver (--linsol gmres

@@ -27,7 +27,10 @@ struct IntegrationStats {
   std::int64_t lin_fallbacks = 0;    ///< reduced-cg solves that fell back to a direct solve
   std::int64_t matrix_nonzeros = 0;  ///< nonzeros of the matrix the linear solver works on
   std::int64_t factor_nonzeros = 0;  ///< nonzeros of the LU factors (KLU's L + U)
-  double wall_s = 0.0;               ///< wall time spent inside the integrator, seconds
+  /// Jacobian pattern changes seen, each a rebuilt pattern and a new symbolic analysis of the
+  /// sparse solver (systems whose pattern follows the state: grains, SPH; 0 otherwise)
+  std::int64_t pattern_changes = 0;
+  double wall_s = 0.0;  ///< wall time spent inside the integrator, seconds
 
   /// One line, e.g. "steps 100, failed 0, rhs 400, jac 0, setups 0, solves 0, 1.2e-03 s".
   std::string brief_report() const;
