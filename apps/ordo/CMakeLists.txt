@@ -154,7 +154,7 @@ function(ordo_cli_check name)
 endfunction()
 
 set(summary_keys "method,problem,steps,failed_steps,rhs_evals,dense_output_evals,jac_evals,lin_setups,lin_solves")
-string(APPEND summary_keys ",factorizations,lin_iters,lin_fallbacks,matrix_nonzeros,factor_nonzeros")
+string(APPEND summary_keys ",factorizations,lin_iters,lin_fallbacks,matrix_nonzeros,factor_nonzeros,pattern_changes")
 string(APPEND summary_keys ",wall_s,t_end,error,energy_drift,diverged,params,provenance")
 set(sidecar_keys "provenance,method,integrator_options,problem,summary")
 

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 
 #include "ordo/core/errors.hpp"
+#include "ordo/problems/energy_ledger.hpp"
 #include "ordo/problems/plugin_loader.hpp"
 #include "ordo/scenes/mass_spring.hpp"
 #include "ordo/scenes/scene_file.hpp"
@@ -17,15 +18,18 @@ namespace po = boost::program_options;
 namespace ordo::cli {
 
 void add_problem_options(po::options_description& options) {
-  options.add_options()                                                          //
-      ("problem", po::value<std::string>()->value_name("NAME"),                  //
-       "built-in problem (see the list below)")                                  //
-      ("param", po::value<std::vector<std::string>>()->value_name("KEY=VALUE"),  //
-       "problem parameter, repeatable: --param N=16 --param k=2e3")              //
-      ("scene", po::value<std::string>()->value_name("FILE"),                    //
-       "scene file (TOML) instead of --problem")                                 //
-      ("system", po::value<std::string>()->value_name("LIB.so"),                 //
-       "plugin library (docs/plugins.md); --problem then names one of its systems");
+  options.add_options()                                                              //
+      ("problem", po::value<std::string>()->value_name("NAME"),                      //
+       "built-in problem (see the list below)")                                      //
+      ("param", po::value<std::vector<std::string>>()->value_name("KEY=VALUE"),      //
+       "problem parameter, repeatable: --param N=16 --param k=2e3")                  //
+      ("scene", po::value<std::string>()->value_name("FILE"),                        //
+       "scene file (TOML) instead of --problem")                                     //
+      ("system", po::value<std::string>()->value_name("LIB.so"),                     //
+       "plugin library (docs/plugins.md); --problem then names one of its systems")  //
+      ("energy-ledger",                                                              //
+       "integrate the energy each dissipative mechanism takes out beside the state, so that "
+       "energy_drift is numerical error only (docs/energy_ledger.md)");
 }
 
 ProblemSpec read_problem_spec(const po::variables_map& vm) {
@@ -51,6 +55,10 @@ ProblemSpec read_problem_spec(const po::variables_map& vm) {
     spec.scene = vm["scene"].as<std::string>();
     if (spec.scene.empty()) throw InputError("--scene: must not be empty");
   }
+  spec.energy_ledger = vm.count("energy-ledger") > 0;
+  if (spec.energy_ledger && vm.count("sweep"))
+    throw InputError(
+        "--energy-ledger: not with --sweep (a grid point is built from its parameters)");
   if (vm.count("param")) {
     if (has_scene)
       throw InputError("--param: only with --problem (a scene file sets its own parameters)");
@@ -75,11 +83,18 @@ void add_problem_inputs(OutputPlan& plan, const ProblemSpec& spec) {
   if (!spec.system.empty()) plan.add_input("--system", spec.system);
 }
 
-Problem build_problem(const ProblemSpec& spec) {
+namespace {
+Problem build_plain_problem(const ProblemSpec& spec) {
   if (!spec.scene.empty()) return load_scene_file(spec.scene);
   if (!spec.system.empty())
     return make_plugin_problem(load_plugin(spec.system).system(spec.problem), spec.params);
   return make_problem(spec.problem, spec.params);
+}
+}  // namespace
+
+Problem build_problem(const ProblemSpec& spec) {
+  Problem problem = build_plain_problem(spec);
+  return spec.energy_ledger ? with_energy_ledger(problem) : problem;
 }
 
 namespace {

@@ -17,17 +17,18 @@ namespace ordo::cli {
 
 /// What the user asked for, validated but not yet built.
 struct ProblemSpec {
-  std::string problem;  ///< built-in problem or plugin system name; empty for a scene file
-  std::string scene;    ///< scene file path; empty otherwise
-  std::string system;   ///< plugin library path (--system); empty otherwise
-  ParamMap params;      ///< --param overrides, key -> value text
+  std::string problem;         ///< built-in problem or plugin system name; empty for a scene file
+  std::string scene;           ///< scene file path; empty otherwise
+  std::string system;          ///< plugin library path (--system); empty otherwise
+  ParamMap params;             ///< --param overrides, key -> value text
+  bool energy_ledger = false;  ///< --energy-ledger: with_energy_ledger() around the problem
 };
 
 /// @brief Names the problem's input files (--scene, --system) to the command's output plan, so
 /// that no output may name them.
 void add_problem_inputs(OutputPlan& plan, const ProblemSpec& spec);
 
-/// Adds --problem, --param, --scene and --system to a command's options.
+/// Adds --problem, --param, --scene, --system and --energy-ledger to a command's options.
 void add_problem_options(boost::program_options::options_description& options);
 
 /// @brief Reads the options added by add_problem_options.
@@ -36,7 +37,8 @@ void add_problem_options(boost::program_options::options_description& options);
 ///         twice.
 ProblemSpec read_problem_spec(const boost::program_options::variables_map& vm);
 
-/// @brief Builds the problem through the library; its InputErrors propagate.
+/// @brief Builds the problem through the library, with its energy ledger when asked; its
+/// InputErrors propagate.
 Problem build_problem(const ProblemSpec& spec);
 
 /// @brief CSV column names of the state: the problem's component_names when it has them (plugin

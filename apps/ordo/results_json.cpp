@@ -373,6 +373,7 @@ void transfer(const Io& io, IntegrationStats& s) {
   io("lin_fallbacks", s.lin_fallbacks);
   io("matrix_nonzeros", s.matrix_nonzeros);
   io("factor_nonzeros", s.factor_nonzeros);
+  io("pattern_changes", s.pattern_changes);
   io("wall_s", s.wall_s);
 }
 

@@ -6,6 +6,7 @@ ordo_add_test(FOLDER unit SOURCE test_registry.cpp)
 ordo_add_test(FOLDER unit SOURCE test_method_table.cpp)
 ordo_add_test(FOLDER unit SOURCE test_run.cpp)
 ordo_add_test(FOLDER unit SOURCE test_newton_system.cpp)
+ordo_add_test(FOLDER unit SOURCE test_varying_pattern.cpp)
 if(NOT ORDO_SANITIZE)  # counts malloc calls by interposing malloc, which the sanitizers own
   ordo_add_test(FOLDER unit SOURCE test_no_allocation.cpp)
 endif()

@@ -79,6 +79,7 @@ std::string IntegrationStats::brief_report() const {
   if (factorizations > 0 || lin_iters > 0)
     s += ", factorizations " + to_string(factorizations) + ", lin iters " + to_string(lin_iters) +
          ", fallbacks " + to_string(lin_fallbacks);
+  if (pattern_changes > 0) s += ", pattern changes " + to_string(pattern_changes);
   return s + ", " + format_scientific(wall_s, 3) + " s";
 }
 

@@ -34,6 +34,8 @@ class BlockJacobi {
 
   Index block_size() const { return block_; }
   std::int64_t jacobian_evaluations() const { return evaluations_; }
+  /// Jacobian pattern changes (a system whose pattern follows the state).
+  std::int64_t pattern_changes() const { return jac_.changes(); }
   std::int64_t factorizations() const { return factorizations_; }
 
  private:

@@ -29,6 +29,8 @@ class KluFactorization {
   void analyze(Index n, const std::int64_t* colptr, const std::int64_t* rowind,
                KluOrdering ordering);
   bool analyzed() const { return symbolic_ != nullptr; }
+  /// Drops the analysis and the factors (a new pattern is coming: analyze() it).
+  void reset() noexcept { release(); }
   /// @brief Numeric factorisation of the values (refactorisation after the first).
   /// @return false when the matrix is singular to working precision.
   bool factor(const Real* values);

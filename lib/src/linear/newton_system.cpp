@@ -110,11 +110,24 @@ struct NewtonSystem::Impl {
 
   NewtonStats stats;
 
-  void build_full_pattern();
-  void build_reduced_pattern();
+  // A system whose pattern follows the state: the key of the pattern in use.
+  bool varies = false;
+  bool key_known = false;
+  std::uint64_t key = 0;
+
+  /// The state a pattern is taken at (none: the system's fixed or initial pattern).
+  struct State {
+    Real t;
+    ConstVectorRef y;
+  };
+  void build_full_pattern(const State* at);
+  void build_reduced_pattern(const State* at);
   /// The pattern of the matrix solved with (the Jacobian's, or K's and C's, and the diagonal)
   /// and the slots the Jacobian entries are added into.
-  void build_matrix_pattern();
+  void build_matrix_pattern(const State* at = nullptr);
+  /// Rebuilds every pattern at (t, y) when the system's pattern key changed there (or is not
+  /// known yet), and drops the analyses made on the old one.
+  void follow_pattern(Real t, ConstVectorRef y);
   /// reduced-cg: the mass diagonal, the block-Jacobi slots and CG's vectors.
   void build_cg_workspace();
   void evaluate(Real t, ConstVectorRef y);
@@ -136,12 +149,31 @@ struct NewtonSystem::Impl {
   void multiply(const Vector& in, Vector& out) const;
 };
 
-void NewtonSystem::Impl::build_full_pattern() {
+void NewtonSystem::Impl::build_full_pattern(const State* at) {
   jac.init(*sys, part);
+  if (at != nullptr) jac.follow_pattern(at->t, at->y);
   nnz_j = jac.matrix().nonZeros();
 }
 
-void NewtonSystem::Impl::build_reduced_pattern() {
+void NewtonSystem::Impl::follow_pattern(Real t, ConstVectorRef y) {
+  if (!varies) return;
+  const std::uint64_t now = sys->jacobian_pattern_key(t, y);
+  if (key_known && now == key) return;
+  if (key_known) ++stats.pattern_changes;
+  key = now;
+  key_known = true;
+  a = Pattern{};
+  klu.reset();
+  complex_klu.reset();
+  factored = false;
+  jacobian_valid = false;
+  const State at{t, y};
+  build_matrix_pattern(&at);
+  if (kind == LinearSolver::reduced_cg) build_cg_workspace();
+  if (kind == LinearSolver::dense) stats.matrix_nonzeros = m * m;
+}
+
+void NewtonSystem::Impl::build_reduced_pattern(const State* at) {
   const auto from_columns = [](Index size, const std::vector<std::vector<StorageIndex>>& cols,
                                SparseMatrix& out) {
     std::vector<StorageIndex> outer{0};
@@ -155,7 +187,11 @@ void NewtonSystem::Impl::build_reduced_pattern() {
                                          inner.data(), zeros.data());
   };
   if (native_blocks) {
-    sys->acceleration_jacobian_pattern(K, C);
+    if (at != nullptr) {
+      sys->acceleration_jacobian_pattern_at(at->t, at->y, K, C);
+    } else {
+      sys->acceleration_jacobian_pattern(K, C);
+    }
     K.makeCompressed();
     C.makeCompressed();
     if (K.rows() != m || K.cols() != m || C.rows() != m || C.cols() != m) {
@@ -165,7 +201,7 @@ void NewtonSystem::Impl::build_reduced_pattern() {
     }
   } else {
     // Cut K (rows m.., columns ..m) and C (rows m.., columns m..) out of J = [[0, I], [K, C]].
-    build_full_pattern();
+    build_full_pattern(at);
     std::vector<std::vector<StorageIndex>> kcols(static_cast<std::size_t>(m));
     std::vector<std::vector<StorageIndex>> ccols(static_cast<std::size_t>(m));
     for (Index j = 0; j < n; ++j) {
@@ -236,6 +272,7 @@ void NewtonSystem::Impl::evaluate(Real t, ConstVectorRef y) {
 void NewtonSystem::Impl::refresh_jacobian(Real t, ConstVectorRef y, bool reuse) {
   ++stats.setups;
   if (reuse && jacobian_valid) return;
+  follow_pattern(t, y);
   evaluate(t, y);
   ++stats.jac_evals;
   jacobian_valid = true;
@@ -385,12 +422,12 @@ bool NewtonSystem::Impl::cg(ConstVectorRef rhs, VectorRef x, Real tol, const Vec
   return false;
 }
 
-void NewtonSystem::Impl::build_matrix_pattern() {
+void NewtonSystem::Impl::build_matrix_pattern(const State* at) {
   // Pattern of the matrix solved with: the Jacobian's (or K's and C's) and the diagonal.
   std::vector<std::vector<StorageIndex>> cols(static_cast<std::size_t>(m));
   for (Index j = 0; j < m; ++j) cols[static_cast<std::size_t>(j)].push_back(j);
   if (reduced) {
-    build_reduced_pattern();
+    build_reduced_pattern(at);
     for (const SparseMatrix* B : {&K, &C}) {
       for (Index j = 0; j < m; ++j) {
         for_each_in_column(*B, j, [&](StorageIndex row, StorageIndex) {
@@ -399,7 +436,7 @@ void NewtonSystem::Impl::build_matrix_pattern() {
       }
     }
   } else {
-    build_full_pattern();
+    build_full_pattern(at);
     for (Index j = 0; j < m; ++j) {
       for_each_in_column(jac.matrix(), j, [&](StorageIndex row, StorageIndex) {
         cols[static_cast<std::size_t>(j)].push_back(row);
@@ -473,6 +510,7 @@ NewtonSystem::NewtonSystem(const OdeSystem& sys, LinearSolver kind, JacobianPart
   s.reduced = is_reduced(kind);
   s.native_blocks = s.reduced && sys.has_acceleration_jacobian();
   s.m = s.reduced ? s.n / 2 : s.n;
+  s.varies = sys.jacobian_pattern_varies();
   s.build_matrix_pattern();
   if (kind == LinearSolver::reduced_cg) s.build_cg_workspace();
   if (kind == LinearSolver::dense) {

@@ -41,6 +41,30 @@ void SparseJacobian::init(const OdeSystem& sys, JacobianPart part) {
                      std::to_string(n) + " x " + std::to_string(n));
   }
   nnz_ = J_.nonZeros();
+  varies_ = !dense_ && sys.jacobian_pattern_varies();
+  key_known_ = false;
+  ++generation_;
+  rebuilds_ = 0;
+}
+
+bool SparseJacobian::follow_pattern(Real t, ConstVectorRef y) {
+  if (!varies_) return false;
+  const std::uint64_t key = sys_->jacobian_pattern_key(t, y);
+  if (key_known_ && key == key_) return false;
+  sys_->jacobian_pattern_at(t, y, J_);
+  J_.makeCompressed();
+  const Index n = sys_->size();
+  if (J_.rows() != n || J_.cols() != n) {
+    throw SolverError("system " + std::string(sys_->name()) + ": jacobian_pattern_at() is " +
+                      std::to_string(J_.rows()) + " x " + std::to_string(J_.cols()) +
+                      ", expected " + std::to_string(n) + " x " + std::to_string(n));
+  }
+  nnz_ = J_.nonZeros();
+  key_ = key;
+  key_known_ = true;
+  ++generation_;
+  ++rebuilds_;
+  return true;
 }
 
 void SparseJacobian::evaluate(Real t, ConstVectorRef y) {
@@ -50,6 +74,7 @@ void SparseJacobian::evaluate(Real t, ConstVectorRef y) {
     sys_->dense_jacobian(t, y, values);
     return;
   }
+  follow_pattern(t, y);
   if (part_ == JacobianPart::full) {
     sys_->jacobian(t, y, J_);
   } else {

@@ -5,6 +5,8 @@
 // KLU (ordo's NewtonSystem and SUNDIALS' klu), the reduced solvers and block-Jacobi.
 #pragma once
 
+#include <cstdint>
+
 #include "ordo/core/ode_system.hpp"
 #include "ordo/linear/newton_system.hpp"
 
@@ -24,7 +26,21 @@ class SparseJacobian {
  public:
   /// @throws InputError for a system without the Jacobian asked for, or a pattern of wrong size.
   void init(const OdeSystem& sys, JacobianPart part);
+  /// @brief Refills the values at (t, y); for a system whose pattern follows the state, first
+  /// follow_pattern(t, y).
   void evaluate(Real t, ConstVectorRef y);
+  /// @brief For a system whose pattern follows the state (jacobian_pattern_varies()): rebuilds
+  /// the pattern as jacobian_pattern_at(t, y) when jacobian_pattern_key(t, y) differs from the
+  /// key of the pattern in use, or when no key is known yet (the pattern of init() is the one
+  /// at the initial state, whose key is not known). Allocates only then.
+  /// @return true when the pattern was rebuilt (false always for a fixed pattern)
+  bool follow_pattern(Real t, ConstVectorRef y);
+  /// Patterns built so far (init() and every rebuild): a consumer that derives a structure
+  /// from the pattern (a KLU analysis) compares it before and after evaluate().
+  std::int64_t generation() const { return generation_; }
+  /// Rebuilds after the first evaluation's: the pattern changes of a run.
+  std::int64_t changes() const { return rebuilds_ > 0 ? rebuilds_ - 1 : 0; }
+  bool varies() const { return varies_; }
   const SparseMatrix& matrix() const { return J_; }
   /// True when the values come from dense_jacobian().
   bool dense_source() const { return dense_; }
@@ -35,6 +51,11 @@ class SparseJacobian {
   bool dense_ = false;
   SparseMatrix J_;
   Index nnz_ = 0;
+  bool varies_ = false;
+  bool key_known_ = false;
+  std::uint64_t key_ = 0;
+  std::int64_t generation_ = 0;
+  std::int64_t rebuilds_ = 0;
 };
 
 /// @brief True when sys has an analytic Jacobian of the part: for full, a sparse or dense J; for

@@ -115,6 +115,13 @@ void DampedOscillator::jacobian(Real, ConstVectorRef, SparseMatrix& J) const {
   val[2] = -c_ / m_;  // (1, 1)
 }
 
+std::vector<std::string> DampedOscillator::dissipation_mechanisms() const {
+  return c_ > 0 ? std::vector<std::string>{"damping"} : std::vector<std::string>{};
+}
+void DampedOscillator::dissipation_rates(Real, ConstVectorRef y, VectorRef power) const {
+  power[0] = c_ * y[1] * y[1];
+}
+
 Real DampedOscillator::energy(Real, ConstVectorRef y) const {
   return 0.5 * m_ * y[1] * y[1] + 0.5 * k_ * y[0] * y[0];
 }

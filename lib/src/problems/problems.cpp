@@ -228,6 +228,11 @@ Real measure_error(const Problem& problem, ConstVectorRef y, ConstVectorRef y_re
   if (y.size() != y_ref.size() || (problem.system && y.size() != problem.system->size())) {
     throw std::invalid_argument("measure_error: the states have different sizes");
   }
+  if (problem.measured_size > 0 && problem.measured_size < y.size()) {
+    Problem own;
+    own.measure = problem.measure;
+    return measure_error(own, y.head(problem.measured_size), y_ref.head(problem.measured_size));
+  }
   if (problem.measure == ErrorMeasure::max_norm) {
     return y.size() == 0 ? Real(0) : (y - y_ref).cwiseAbs().maxCoeff();
   }

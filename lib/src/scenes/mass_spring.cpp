@@ -733,6 +733,40 @@ Real MassSpringSystem::energy(Real, ConstVectorRef y) const {
   return kinetic + elastic + gravitational;
 }
 
+std::vector<std::string> MassSpringSystem::dissipation_mechanisms() const {
+  std::vector<std::string> names;
+  if (damped_) names.emplace_back("spring_damping");
+  if (drag_ > 0) names.emplace_back("drag");
+  return names;
+}
+
+void MassSpringSystem::dissipation_rates(Real, ConstVectorRef y, VectorRef power) const {
+  // A damper c along u takes out c ((v_b - v_a) . u)^2; drag takes out c_drag |v|^2 per free
+  // particle (a pinned end has zero velocity). dE/dt = -(their sum) exactly (docs/energy_ledger.md).
+  const Index n3 = dofs();
+  const auto position = [&](Index p) -> Vector3 {
+    const Index s = slot(p);
+    if (s < 0) return scene_.particles[static_cast<std::size_t>(p)].position;
+    return y.segment<3>(3 * s);
+  };
+  const auto velocity = [&](Index p) -> Vector3 {
+    const Index s = slot(p);
+    return s < 0 ? Vector3::Zero() : Vector3(y.segment<3>(n3 + 3 * s));
+  };
+  Index m = 0;
+  if (damped_) {
+    Real damping = 0;
+    for (const Spring& s : scene_.springs) {
+      if (s.damping == 0 || (slot(s.a) < 0 && slot(s.b) < 0)) continue;
+      const Vector3 u = (position(s.b) - position(s.a)).normalized();
+      const Real rate = (velocity(s.b) - velocity(s.a)).dot(u);
+      damping += s.damping * rate * rate;
+    }
+    power[m++] = damping;
+  }
+  if (drag_ > 0) power[m++] = drag_ * y.tail(n3).squaredNorm();
+}
+
 Vector MassSpringSystem::initial_state() const {
   const Index n3 = dofs();
   Vector y(2 * n3);

@@ -104,6 +104,7 @@ void NewtonStepper::linear_stats(IntegrationStats& stats) const {
   stats.factorizations += s.factorizations;
   stats.lin_iters += s.cg_iterations;
   stats.lin_fallbacks += s.cg_fallbacks;
+  stats.pattern_changes += s.pattern_changes;
   stats.matrix_nonzeros = std::max(stats.matrix_nonzeros, s.matrix_nonzeros);
   stats.factor_nonzeros = std::max(stats.factor_nonzeros, s.factor_nonzeros);
 }

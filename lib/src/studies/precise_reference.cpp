@@ -71,7 +71,11 @@ class GbsStepper {
   /// y <- y + T_kk, the extrapolated increment over [t, t + H].
   void step(const OdeSystem& sys, Real t, Real H, WideVector& y) {
     point_ = y.cast<Real>();
-    if (corrects_) sys.jacobian(t, point_, jacobian_);
+    if (corrects_) {
+      // A pattern that follows the state is taken at this point (allocating only then).
+      if (sys.jacobian_pattern_varies()) sys.jacobian_pattern_at(t, point_, jacobian_);
+      sys.jacobian(t, point_, jacobian_);
+    }
     f0_ = rhs_at(sys, t, y);
     for (int j = 0; j < columns; ++j) {
       const int n = 2 * (j + 1);

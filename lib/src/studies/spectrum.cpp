@@ -302,7 +302,7 @@ Spectrum estimate_spectrum(const OdeSystem& sys, Real t, ConstVectorRef y,
   SparseMatrix J;
   const bool analytic = sys.has_jacobian();
   if (analytic) {
-    sys.jacobian_pattern(J);
+    sys.jacobian_pattern_at(t, y, J);
     sys.jacobian(t, y, J);
   }
   if (analytic && sys.is_second_order()) estimate_modes(J, options, s);  // work on the modes
@@ -316,7 +316,7 @@ Eigen::MatrixXd dense_jacobian(const OdeSystem& sys, Real t, ConstVectorRef y) {
   const Index n = sys.size();
   if (sys.has_jacobian()) {
     SparseMatrix J;
-    sys.jacobian_pattern(J);
+    sys.jacobian_pattern_at(t, y, J);
     sys.jacobian(t, y, J);
     return Eigen::MatrixXd(J);
   }
@@ -381,7 +381,7 @@ std::vector<EigenPair> jacobian_eigenpairs(const OdeSystem& sys, Real t, ConstVe
   }
   SparseMatrix J;
   if (sys.has_jacobian()) {
-    sys.jacobian_pattern(J);
+    sys.jacobian_pattern_at(t, y, J);
     sys.jacobian(t, y, J);
   }
   const RitzEstimate r =
@@ -400,7 +400,7 @@ std::vector<EigenPair> soft_eigenpairs(const OdeSystem& sys, Real t, ConstVector
                                        Real lambda_max, const SpectrumOptions& options) {
   if (!sys.has_jacobian() || !(lambda_max > 0)) return {};
   SparseMatrix J;
-  sys.jacobian_pattern(J);
+  sys.jacobian_pattern_at(t, y, J);
   sys.jacobian(t, y, J);
   // just right of 0: zero modes are common at rest, so sigma = 0 would be singular
   return eigenpairs_near(J, 1e-4 * lambda_max, options);

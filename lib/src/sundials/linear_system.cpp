@@ -106,6 +106,11 @@ void LinearSystem::create(LinearSolver kind, const OdeSystem& sys, JacobianOf wh
                                     std::string(sys.name()) + " has none");
   }
   read_pattern();
+  if (kind == LinearSolver::band && jac_.varies()) {
+    throw OptionError("linsol", "band: the Jacobian pattern of system " + std::string(sys.name()) +
+                                    " follows its state, so no bandwidth holds (use dense, klu, "
+                                    "gmres, reduced-klu or reduced-cg)");
+  }
   switch (kind) {
     case LinearSolver::dense:
       matrix_.reset(SUNDenseMatrix(sunindex(sys.size()), sunindex(sys.size()), ctx));
@@ -253,6 +258,7 @@ void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
   switch (kind_) {
     case LinearSolver::dense:
       s.factorizations = setups;
+      s.pattern_changes = jac_.changes();
       if (matrix_) s.matrix_nonzeros = SM_ROWS_D(matrix_.get()) * SM_COLUMNS_D(matrix_.get());
       break;
     case LinearSolver::band:
@@ -264,6 +270,7 @@ void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
       break;
     case LinearSolver::klu: {
       s.factorizations = setups;
+      s.pattern_changes = jac_.changes();
       s.matrix_nonzeros = colptr_.empty() ? 0 : colptr_.back();
       const auto* numeric = solver_ ? SUNLinSol_KLUGetNumeric(solver_.get()) : nullptr;
       if (numeric != nullptr) s.factor_nonzeros = numeric->lnz + numeric->unz + numeric->nzoff;
@@ -273,6 +280,7 @@ void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
       if (block_jacobi_) {  // the preconditioner's Jacobians and block factorisations
         s.jac_evals = block_jacobi_->jacobian_evaluations();
         s.factorizations = block_jacobi_->factorizations();
+        s.pattern_changes = block_jacobi_->pattern_changes();
       }
       break;
     case LinearSolver::automatic:
@@ -285,6 +293,7 @@ void LinearSystem::add_stats(IntegrationStats& s, long setups) const {
       s.lin_fallbacks = ns.cg_fallbacks;
       s.matrix_nonzeros = ns.matrix_nonzeros;
       s.factor_nonzeros = ns.factor_nonzeros;
+      s.pattern_changes = ns.pattern_changes;
       break;
     }
   }
@@ -324,6 +333,17 @@ void LinearSystem::build_klu_pattern() {
   }
 }
 
+void LinearSystem::follow_new_pattern(SUNMatrix A) {
+  nnz_ = jac_.matrix().nonZeros();
+  if (kind_ != LinearSolver::klu) return;  // dense: the values are scattered by the pattern
+  build_klu_pattern();
+  // A new pattern needs a new symbolic analysis: KLU's refactorisation keeps the old one.
+  const sunindextype nnz = std::max<sunindextype>(colptr_.back(), 1);
+  const int reinit = SM_NNZ_S(A) < nnz ? SUNKLU_REINIT_FULL : SUNKLU_REINIT_PARTIAL;
+  if (SUNLinSol_KLUReInit(solver_.get(), A, nnz, reinit) != SUNLS_SUCCESS)
+    throw SolverError("SUNLinSol_KLUReInit failed for a new Jacobian pattern");
+}
+
 void LinearSystem::fill(Real t, N_Vector y, SUNMatrix A) {
   const auto y_map = as_const_eigen(y);
   const Index n = sys_->size();
@@ -332,7 +352,9 @@ void LinearSystem::fill(Real t, N_Vector y, SUNMatrix A) {
     sys_->dense_jacobian(t, y_map, J);
     return;
   }
+  const std::int64_t generation = jac_.generation();
   jac_.evaluate(t, y_map);
+  if (jac_.generation() != generation) follow_new_pattern(A);
   const auto* outer = jac_.matrix().outerIndexPtr();
   const auto* inner = jac_.matrix().innerIndexPtr();
   const Real* values = jac_.matrix().valuePtr();

@@ -147,7 +147,7 @@ class OdeSystem {
   virtual Real energy(Real t, ConstVectorRef y) const;
   ///@}
 
-  /// @name Dissipation by mechanism, for the energy ledger (docs/grains.md).
+  /// @name Dissipation by mechanism, for the energy ledger (docs/energy_ledger.md).
   /// A system with an energy that dissipative forces lower gives the power each mechanism takes
   /// out, P_m(t, y) >= 0 with dE/dt = -sum_m P_m along the exact flow (E = energy()). The ledger
   /// (make_energy_ledger()) integrates them beside the state, so that E + sum_m W_m is conserved

@@ -50,6 +50,10 @@ struct NewtonStats {
       0;  ///< nonzeros of KLU's L + U, real and complex factors (0: none yet)
   std::int64_t complex_setups = 0;  ///< setup_complex() calls (also counted in setups)
   std::int64_t complex_solves = 0;  ///< solve_complex() calls (also counted in solves)
+  /// Jacobian pattern changes (a system whose pattern follows the state): each rebuilt the
+  /// patterns (and, for KLU, redid the symbolic analysis); the first evaluation's pattern is not
+  /// counted
+  std::int64_t pattern_changes = 0;
 };
 
 /// @brief (I - gamma J) dy = r for one system, with the Jacobian J = df/dy at a point.

@@ -80,6 +80,9 @@ class DampedOscillator final : public SecondOrderSystem, public ExactSolution {
   void jacobian(Real t, ConstVectorRef y, SparseMatrix& J) const override;
   bool has_energy() const override { return true; }
   Real energy(Real t, ConstVectorRef y) const override;
+  /// "damping" when c > 0: power c v^2 (dE/dt = -c v^2).
+  std::vector<std::string> dissipation_mechanisms() const override;
+  void dissipation_rates(Real t, ConstVectorRef y, VectorRef power) const override;
   void exact(Real t, VectorRef y) const override;
   Vector initial_state() const;
   /// The regime by the sign of mu = w0^2 - gamma^2 as computed (critical only when mu == 0).

@@ -45,6 +45,9 @@ struct Problem {
   Real t_end = 1;
   std::shared_ptr<const ExactSolution> exact;  ///< null when no exact solution is known
   ErrorMeasure measure = ErrorMeasure::max_norm;
+  /// The error is measured on y.head(measured_size) (0: the whole state). The energy ledger
+  /// (with_energy_ledger()) sets it to the size of the state without its ledger components.
+  Index measured_size = 0;
   std::map<std::string, Real> params;  ///< every parameter with its resolved value
   /// @brief Builds a fresh, independent instance of this problem: the same parameters, new
   /// system and exact-solution objects. Studies call it once per worker thread, so that no system

@@ -104,6 +104,9 @@ class MassSpringSystem final : public SecondOrderSystem {
 
   bool has_energy() const override { return true; }
   Real energy(Real t, ConstVectorRef y) const override;
+  /// "spring_damping" when some spring with a free end is damped, "drag" when drag > 0.
+  std::vector<std::string> dissipation_mechanisms() const override;
+  void dissipation_rates(Real t, ConstVectorRef y, VectorRef power) const override;
 
   /// @name The scene behind the state.
   ///@{

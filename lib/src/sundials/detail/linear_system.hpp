@@ -113,6 +113,8 @@ class LinearSystem {
   void create_gmres(N_Vector y, SUNContext ctx, std::string_view method);
   void create_preconditioner(Preconditioner preconditioner);
   void build_klu_pattern();
+  /// After the Jacobian's pattern changed: the KLU pattern and a new symbolic analysis of A.
+  void follow_new_pattern(SUNMatrix A);
 
   LinearSolver kind_ = LinearSolver::dense;
   bool analytic_ = false;
