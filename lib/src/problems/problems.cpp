@@ -11,6 +11,7 @@
 #include "ordo/problems/builtin.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/scenes/builders.hpp"
+#include "ordo/scenes/grains.hpp"
 #include "ordo/scenes/mass_spring.hpp"
 #include "problems/params.hpp"
 
@@ -123,6 +124,56 @@ Problem scene_problem(const char* name, const ResolvedParams& p) {
   return problem;
 }
 
+Problem make_grain_collision(const ResolvedParams& p) {
+  const ContactLaw law = p.at("law") != 0 ? ContactLaw::hertz : ContactLaw::linear;
+  auto collision =
+      std::make_shared<GrainCollision>(law, p.at("k"), p.at("zeta"), p.at("v"), p.at("e"));
+  Problem problem = make_grain_problem("grain-collision", collision->scene(), collision->t_end());
+  if (law == ContactLaw::linear) problem.exact = collision;
+  problem.params = p;
+  return problem;
+}
+Problem make_grain_pile_problem(const ResolvedParams& p) {
+  // 1.5 s: the lattice (8 layers of 25 at the defaults) lands by 0.3 s; docs/grains.md shows
+  // the kinetic energy at t_end below 1e-6 of the initial potential energy drop.
+  Problem problem = make_grain_problem(
+      "grain-pile",
+      make_grain_pile({as_index(p.at("N")), p.at("k"), p.at("zeta"), p.at("drag")}), 1.5);
+  problem.params = p;
+  return problem;
+}
+Problem make_grain_column_problem(const ResolvedParams& p) {
+  Problem problem = make_grain_problem(
+      "grain-column",
+      make_grain_column({as_index(p.at("columns")), p.at("aspect"), p.at("k"), p.at("zeta")}),
+      1.0);
+  problem.params = p;
+  return problem;
+}
+
+void add_grain_entries(std::vector<ProblemEntry>& e) {
+  const ParamSpec zeta_grains{"zeta", 0.5, ParamKind::eccentricity};  // in [0, 1)
+  const ParamSpec k_grains{"k", 1e4, ParamKind::positive};
+  e.push_back({"grain-collision",
+               "two equal grains head-on along x, linear or Hertz contact; exact solution (linear)",
+               {{"zeta", 0.3, ParamKind::eccentricity},
+                {"k", 1e4, ParamKind::positive},
+                {"v", 1.0, ParamKind::positive},
+                {"law", 0.0, ParamKind::flag},
+                {"e", 0.5, ParamKind::restitution}},
+               make_grain_collision});
+  e.push_back({"grain-pile",
+               "N grains dropped into a box (ground and four walls) settle under gravity",
+               {count_param("N", 200, 1, 1'000'000), k_grains, zeta_grains,
+                {"drag", 0.0, ParamKind::non_negative}},
+               make_grain_pile_problem});
+  e.push_back({"grain-column",
+               "a packed column of grains against a back wall collapses onto the ground",
+               {count_param("columns", 8, 1, 1000), {"aspect", 2.0, ParamKind::positive}, k_grains,
+                zeta_grains},
+               make_grain_column_problem});
+}
+
 std::vector<ProblemEntry> build_entries() {
   const ParamSpec k{"k", 1e3, ParamKind::positive};
   const ParamSpec c{"c", 0.01, ParamKind::non_negative};
@@ -181,6 +232,7 @@ std::vector<ProblemEntry> build_entries() {
                {count_param("N", 6, 2, max_softbody_n), k, c, drag},
                [](const ResolvedParams& p) { return scene_problem<softbody_scene>("softbody", p); },
                softbody_scene});
+  add_grain_entries(e);
   return e;
 }
 

@@ -1,0 +1,288 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// GrainSystem: the two-grain collision's restitution against the exact value for rk4 and
+// cvode-bdf, momentum to round-off, the analytic Jacobian against central differences (pair and
+// plane contacts, both laws), the pattern key following the contacts, the energy balance
+// dE/dt = -sum P, the exact solution against a fine rk4 run, the settling pile, scene files.
+#define BOOST_TEST_MODULE grains
+#include "ordo/scenes/grains.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <boost/test/unit_test.hpp>
+
+#include "ordo/core/errors.hpp"
+#include "ordo/integrate/run.hpp"
+#include "ordo/methods/registry.hpp"
+#include "ordo/problems/problem.hpp"
+#include "ordo/scenes/scene_file.hpp"
+#include "scene_checks.hpp"
+
+using ordo::Real;
+using ordo::Vector;
+
+namespace {
+
+constexpr Real eps = std::numeric_limits<Real>::epsilon();
+
+/// @brief A system's right-hand side alone, so that CVODE builds its dense Jacobian by difference
+/// quotients. Today's SUNDIALS paths take the analytic Jacobian's pattern once, at the start,
+/// and GrainSystem::jacobian() refuses a matrix without the blocks of a contact that began
+/// later; the implicit paths are being changed to follow varying patterns (then this goes).
+class RhsOnly final : public ordo::OdeSystem {
+ public:
+  explicit RhsOnly(const ordo::OdeSystem& sys) : sys_(sys) {}
+  ordo::Index size() const override { return sys_.size(); }
+  void rhs(Real t, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
+    sys_.rhs(t, y, ydot);
+  }
+  std::string_view name() const override { return sys_.name(); }
+
+ private:
+  const ordo::OdeSystem& sys_;
+};
+
+/// Integrates p from t0 to t_end with a method; h for fixed-step methods, tolerances otherwise
+/// (adaptive methods see the right-hand side alone, RhsOnly).
+Vector integrate(const ordo::Problem& p, const char* method, Real h, Real rtol = 1e-10,
+                 Real atol = 1e-12) {
+  ordo::IntegratorOptions o;
+  const bool adaptive = ordo::method_info(method).adaptive;
+  if (adaptive) {
+    o.rtol = rtol;
+    o.atol = atol;
+    o.linsol = ordo::LinearSolver::dense;
+  } else {
+    o.h = h;
+  }
+  const RhsOnly rhs_only(*p.system);
+  auto integrator = ordo::make_integrator(method, o);
+  integrator->init(adaptive ? static_cast<const ordo::OdeSystem&>(rhs_only) : *p.system, p.t0,
+                   p.y0);
+  const ordo::RunResult r = ordo::run_to(*integrator, p.t_end);
+  BOOST_REQUIRE(!r.diverged);
+  return integrator->state();
+}
+
+/// -(relative velocity after) / (before) along x of grains 0 and 1 (state of 2 grains).
+Real measured_restitution(const Vector& y, Real approach_speed) {
+  return (y[9] - y[6]) / approach_speed;
+}
+
+/// A state of three grains with gravity and drag: 0 and 1 overlap (obliquely, both moving),
+/// 2 presses on the ground plane z = 0 and a tilted wall.
+ordo::GrainScene contact_scene(ordo::ContactLaw law) {
+  ordo::GrainScene s;
+  s.grains = {{{0.0, 0.0, 2.0}, {0.3, -0.1, 0.2}, 0.5, 1.0},
+              {{0.7, 0.4, 2.3}, {-0.4, 0.2, -0.1}, 0.4, 2.0},
+              {{3.0, 0.0, 0.55}, {0.1, 0.2, -0.3}, 0.6, 1.5}};
+  s.planes = {{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}},
+              {{3.5, 0.0, 0.0}, Eigen::Vector3d(-1.0, 0.0, 0.2).normalized()}};
+  s.contact.law = law;
+  s.contact.stiffness = law == ordo::ContactLaw::linear ? 100.0 : 300.0;
+  s.contact.damping_ratio = 0.3;
+  s.contact.restitution = 0.6;
+  s.drag = 0.2;
+  return s;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(grains)
+
+BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
+  // Acceptance: the measured restitution within 1e-3 of exp(-pi zeta / sqrt(1 - zeta^2)).
+  // rk4's step is 1/200 of the contact time pi / omega_d: the damping force's jumps at the
+  // contact's ends make the error O(h^2) (validation/convergence/test_grain_collision.cpp),
+  // measured at most 1.5e-6 (zeta 0.5) at this step, 1/600 of the bound. cvode-bdf at rtol 1e-10
+  // (on difference-quotient Jacobians, RhsOnly) resolves the jumps by its error control:
+  // measured at most 2e-8.
+  for (const Real zeta : {0.05, 0.1, 0.2, 0.3, 0.4, 0.5}) {
+    const ordo::Problem p = ordo::make_problem("grain-collision", {{"zeta", std::to_string(zeta)}});
+    const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
+    const Real exact = ordo::GrainCollision::restitution(zeta);
+    const Real h = collision.contact_duration() / 200;
+    for (const char* method : {"rk4", "cvode-bdf"}) {
+      const Real e = measured_restitution(integrate(p, method, h), 1.0);
+      BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method) {
+        BOOST_TEST(std::abs(e - exact) < 1e-3);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(momentum_is_conserved_to_round_off) {
+  // An oblique collision of unequal grains (masses 1 and 3, off-centre by a quarter of the
+  // contact distance, total momentum not zero). The contact forces on the two grains are +f n
+  // and -f n of one computed f, so the momentum changes only by the rounding of the velocity
+  // updates: rk4 rounds each velocity component about 5 times a step (stages and sum), each by
+  // at most eps times the momentum scale P = sum m |v|, over the steps in contact (~200;
+  // outside, the accelerations are exactly 0): |p(t_end) - p(0)| <= 5 * 200 * eps * P.
+  const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, 0.3, 1.0);
+  ordo::GrainScene scene = collision.scene();
+  scene.grains[1].mass = 3;
+  scene.grains[1].position.y() += 0.25;
+  scene.grains[1].velocity = {-0.7, 0.1, 0.05};
+  const Real h = collision.contact_duration() / 200;
+  const ordo::Problem p = ordo::make_grain_problem("oblique", scene, 0.3);
+  BOOST_REQUIRE_EQUAL(p.invariants.size(), 1u);
+  const Vector y = integrate(p, "rk4", h);
+  const auto& sys = dynamic_cast<const ordo::GrainSystem&>(*p.system);
+  BOOST_REQUIRE(sys.contact_pairs(y).empty());
+  BOOST_REQUIRE(std::abs(y[6] - p.y0[6]) > 0.1);  // grain 0 was struck
+  Vector p0(3), p1(3);
+  p.invariants[0].value(0, p.y0, p0);
+  p.invariants[0].value(p.t_end, y, p1);
+  Real scale = 0;
+  for (ordo::Index i = 0; i < 2; ++i)
+    scale += sys.scene().grains[static_cast<std::size_t>(i)].mass * p.y0.segment<3>(6 + 3 * i).norm();
+  BOOST_TEST((p1 - p0).norm() <= 5 * 200 * eps * scale);
+  BOOST_TEST_MESSAGE("momentum drift " << (p1 - p0).norm() / (eps * scale) << " eps P");
+}
+
+BOOST_AUTO_TEST_CASE(jacobian_matches_central_differences) {
+  // Central differences with h = 1e-6: truncation h^2 |f'''| ~ 1e-12 * 1e3, round-off
+  // eps |f| / h ~ 1e-10 * 1e2; relative to max |J| ~ 70, 1e-6 is far above both (measured 6e-11
+  // linear, 1.5e-7 Hertz, whose delta^(-3/4) terms have large third derivatives) and far below
+  // any wrong entry (O(1) relative). The perturbations keep the contact set.
+  for (const auto law : {ordo::ContactLaw::linear, ordo::ContactLaw::hertz}) {
+    const ordo::GrainSystem sys(contact_scene(law));
+    const Vector y = sys.initial_state();
+    const auto pairs = sys.contact_pairs(y);
+    BOOST_REQUIRE_EQUAL(pairs.size(), 1u);
+    ordo::SparseMatrix J;
+    sys.jacobian_pattern_at(0, y, J);
+    sys.jacobian(0, y, J);
+    const Eigen::MatrixXd fd = ordo::test::fd_jacobian(sys, 0, y, 1e-6);
+    BOOST_TEST(ordo::test::relative_max_difference(fd, Eigen::MatrixXd(J)) < 1e-6);
+    // K and C are the lower blocks of J.
+    ordo::SparseMatrix K, C;
+    sys.acceleration_jacobian_pattern_at(0, y, K, C);
+    sys.acceleration_jacobian(0, y, K, C);
+    const ordo::Index half = sys.dofs();
+    BOOST_TEST(ordo::test::relative_max_difference(fd.bottomLeftCorner(half, half),
+                                                   Eigen::MatrixXd(K)) < 1e-6);
+    BOOST_TEST(ordo::test::relative_max_difference(fd.bottomRightCorner(half, half),
+                                                   Eigen::MatrixXd(C)) < 1e-6);
+    // The plane contacts put entries in grain 2's diagonal blocks of K.
+    const Real plane_block = Eigen::MatrixXd(K).block(6, 6, 3, 3).norm();
+    BOOST_TEST(plane_block > 1.0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(jacobian_refuses_a_matrix_without_the_contact_blocks) {
+  const ordo::GrainSystem sys(contact_scene(ordo::ContactLaw::linear));
+  Vector y = sys.initial_state();
+  y.segment<3>(3) += Eigen::Vector3d(5, 0, 0);  // grains 0 and 1 apart: no pair contact
+  ordo::SparseMatrix J;
+  sys.jacobian_pattern_at(0, y, J);
+  BOOST_CHECK_THROW(sys.jacobian(0, sys.initial_state(), J), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(pattern_key_changes_exactly_when_the_contact_set_does) {
+  // Along an rk4 run of the collision, the key changes at the step where the contact begins and
+  // the one where it ends, and only there; its value before and after the contact is the same
+  // (no pair), and the pattern has the pair blocks exactly while the key says so.
+  const ordo::Problem p = ordo::make_problem("grain-collision");
+  const auto& sys = dynamic_cast<const ordo::GrainSystem&>(*p.system);
+  ordo::IntegratorOptions o;
+  o.h = 1e-4;
+  auto rk4 = ordo::make_integrator("rk4", o);
+  rk4->init(sys, p.t0, p.y0);
+  const std::uint64_t key0 = sys.jacobian_pattern_key(0, p.y0);
+  std::uint64_t last = key0;
+  auto last_pairs = sys.contact_pairs(p.y0);
+  int changes = 0;
+  for (int k = 1; k * 1e-4 <= p.t_end; ++k) {
+    rk4->advance_to(k * 1e-4);
+    const Vector& y = rk4->state();
+    const std::uint64_t key = sys.jacobian_pattern_key(k * 1e-4, y);
+    const auto pairs = sys.contact_pairs(y);
+    BOOST_TEST((key != last) == (pairs != last_pairs));
+    changes += key != last ? 1 : 0;
+    ordo::SparseMatrix J;
+    sys.jacobian_pattern_at(0, y, J);
+    BOOST_TEST(J.nonZeros() == 6 + 2 * 2 * 9 + (pairs.empty() ? 0 : 2 * 2 * 9));
+    last = key;
+    last_pairs = pairs;
+  }
+  BOOST_TEST(changes == 2);
+  BOOST_TEST(last == key0);
+}
+
+BOOST_AUTO_TEST_CASE(energy_balance_is_exact) {
+  // dE/dt along the flow, as the central difference (E(y + s f) - E(y - s f)) / (2 s), equals
+  // -sum_m P_m. With s = 1e-6 (f ~ 1..10): truncation s^2 E''' ~ 1e-12 * 1e3, round-off
+  // eps E / s ~ 1e-10 * 10; relative to sum P ~ 10, 1e-8 covers both.
+  for (const auto law : {ordo::ContactLaw::linear, ordo::ContactLaw::hertz}) {
+    const ordo::GrainSystem sys(contact_scene(law));
+    const Vector y = sys.initial_state();
+    Vector f(sys.size());
+    sys.rhs(0, y, f);
+    const Real s = 1e-6;
+    const Real dE = (sys.energy(0, y + s * f) - sys.energy(0, y - s * f)) / (2 * s);
+    BOOST_REQUIRE_EQUAL(sys.dissipation_mechanisms().size(), 2u);
+    Vector power(2);
+    sys.dissipation_rates(0, y, power);
+    BOOST_TEST(power[0] > 0);
+    BOOST_TEST(power[1] > 0);
+    BOOST_TEST(std::abs(dE + power.sum()) <= 1e-8 * power.sum());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(exact_solution_agrees_with_a_fine_rk4_run) {
+  // rk4 at 1/4000 of the contact time: the error is O(h^2) from the jumps (O(h^3) for zeta 0),
+  // measured 1.3e-10 in position and 1.3e-9 in velocity (zeta 0.3); 1e-8 and 1e-7 bound it, and a
+  // wrong exact solution (a phase or a restitution off by 1e-3) would be off by 1e-4 or more.
+  for (const Real zeta : {0.0, 0.3}) {
+    const ordo::Problem p = ordo::make_problem("grain-collision", {{"zeta", std::to_string(zeta)}});
+    const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
+    const Vector y = integrate(p, "rk4", collision.contact_duration() / 4000);
+    Vector exact(y.size());
+    p.exact->exact(p.t_end, exact);
+    BOOST_TEST_CONTEXT("zeta " << zeta) {
+      BOOST_TEST(ordo::measure_error(p, y, exact) < 1e-8);
+      BOOST_TEST((y.tail(6) - exact.tail(6)).cwiseAbs().maxCoeff() < 1e-7);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(pile_settles_in_the_box) {
+  // 100 grains (the default's half: the test's time budget) at h = 1e-4 s (omega h < 0.2 for the
+  // stiffest contact, omega = sqrt(k/m*) ~ 1.7e3 /s). Settled: the kinetic energy at t_end below
+  // 1e-4 of the potential energy the pile lost; no grain through the ground by more than 5% of
+  // its radius (the static overlap under the pile's weight is about 1%).
+  const ordo::Problem p = ordo::make_problem("grain-pile", {{"N", "100"}});
+  const auto& sys = dynamic_cast<const ordo::GrainSystem&>(*p.system);
+  const Vector y = integrate(p, "rk4", 1e-4);
+  const ordo::Index n = sys.grain_count();
+  Real kinetic = 0;
+  Real lost = 0;
+  Real worst = 1;
+  for (ordo::Index i = 0; i < n; ++i) {
+    const ordo::Grain& g = sys.scene().grains[static_cast<std::size_t>(i)];
+    kinetic += g.mass * y.segment<3>(3 * (n + i)).squaredNorm() / 2;
+    lost += g.mass * 9.81 * (p.y0[3 * i + 2] - y[3 * i + 2]);
+    worst = std::min(worst, y[3 * i + 2] / g.radius);
+  }
+  BOOST_TEST(lost > 0);
+  BOOST_TEST(kinetic < 1e-4 * lost);
+  BOOST_TEST(worst > 0.95);
+}
+
+BOOST_AUTO_TEST_CASE(defects_are_reported) {
+  ordo::GrainScene s = contact_scene(ordo::ContactLaw::linear);
+  s.grains[1].radius = -1;
+  BOOST_TEST(ordo::grain_scene_defect(s) == "grain 1: radius must be > 0, got -1");
+  s = contact_scene(ordo::ContactLaw::linear);
+  s.planes[0].normal = {0, 0, 2};
+  BOOST_TEST(ordo::grain_scene_defect(s) == "plane 0: normal must be a unit vector");
+  s = contact_scene(ordo::ContactLaw::linear);
+  s.contact.damping_ratio = 1;
+  BOOST_TEST(ordo::grain_scene_defect(s).find("zeta must be in [0, 1)") != std::string::npos);
+  BOOST_CHECK_THROW(ordo::GrainSystem{ordo::GrainScene{}}, std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
