@@ -94,19 +94,26 @@ BOOST_AUTO_TEST_SUITE(grains)
 
 BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
   // Acceptance: the measured restitution within 1e-3 of exp(-pi zeta / sqrt(1 - zeta^2)).
-  // rk4's step is 1/200 of the contact time pi / omega_d: the damping force's jumps at the
-  // contact's ends make the error O(h^2) (validation/convergence/test_grain_collision.cpp),
-  // measured at most 1.5e-6 (zeta 0.5) at this step, 1/600 of the bound. cvode-bdf at rtol 1e-10
-  // (on difference-quotient Jacobians, RhsOnly) resolves the jumps by its error control:
-  // measured at most 2e-8.
+  // rk4 takes two steps from the contact time tau = pi / omega_d. (1) h = tau / 200, which
+  // divides tau: the contact ends at the offset within a step where it began, the O(h) velocity
+  // errors of the two straddling steps (rk4's stages sample the damping force's jump) cancel to
+  // leading order and the error is O(h^2) (validation/convergence/test_grain_collision.cpp):
+  // measured at most 1.5e-6. (2) A generic step, t_end / n with n the step count of about
+  // tau / 1000 plus 3, where the O(h) error stays (about 0.2 zeta-dependent times h / tau at
+  // worst, validation): measured at most 2e-4, a fifth of the bound. cvode-bdf at rtol 1e-10 (difference-quotient
+  // Jacobians, RhsOnly) resolves the jumps by its error control: measured at most 2e-8.
   for (const Real zeta : {0.05, 0.1, 0.2, 0.3, 0.4, 0.5}) {
     const ordo::Problem p = ordo::make_problem("grain-collision", {{"zeta", std::to_string(zeta)}});
     const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
     const Real exact = ordo::GrainCollision::restitution(zeta);
-    const Real h = collision.contact_duration() / 200;
-    for (const char* method : {"rk4", "cvode-bdf"}) {
+    const Real tau = collision.contact_duration();
+    const Real generic = p.t_end / (std::ceil(1000 * p.t_end / tau) + 3);
+    for (const auto& [method, h] : {std::pair<const char*, Real>{"rk4", tau / 200},
+                                    {"rk4", generic},
+                                    {"cvode-bdf", 0.0}}) {
       const Real e = measured_restitution(integrate(p, method, h), 1.0);
-      BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method) {
+      BOOST_TEST_MESSAGE("zeta " << zeta << ", " << method << " h " << h << ": error " << e - exact);
+      BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method << ", h " << h) {
         BOOST_TEST(std::abs(e - exact) < 1e-3);
       }
     }

@@ -5,3 +5,4 @@
 ordo_add_test(FOLDER validation SOURCE test_convergence_orders.cpp TIMEOUT 300)
 ordo_add_test(FOLDER validation SOURCE test_convergence_structure.cpp TIMEOUT 300)
 ordo_add_test(FOLDER validation SOURCE test_main_job_reference.cpp TIMEOUT 300)
+ordo_add_test(FOLDER validation SOURCE test_grain_collision.cpp TIMEOUT 300)
