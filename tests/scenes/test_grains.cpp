@@ -292,4 +292,69 @@ BOOST_AUTO_TEST_CASE(defects_are_reported) {
   BOOST_CHECK_THROW(ordo::GrainSystem{ordo::GrainScene{}}, std::invalid_argument);
 }
 
+/// The message of the InputError that parsing `text` as "g.toml" throws.
+std::string scene_error(const std::string& text) {
+  try {
+    ordo::parse_scene(text, "g.toml");
+  } catch (const ordo::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string one_grain = "[[grain]]\nposition = [0, 0, 1]\nradius = 0.5\nmass = 2\n";
+
+BOOST_AUTO_TEST_CASE(scene_file_gives_a_grain_problem) {
+  const ordo::SceneFile file = ordo::parse_scene(
+      "t_end = 2\ndrag = 0.1\n[contact]\nlaw = \"hertz\"\nstiffness = 1e5\nrestitution = 0.7\n" +
+          one_grain + "velocity = [1, 0, 0]\n[[plane]]\npoint = [0, 0, 0]\nnormal = [0, 0, 3]\n",
+      "g.toml");
+  BOOST_REQUIRE(file.grains.has_value());
+  const ordo::GrainScene& s = *file.grains;
+  BOOST_TEST(file.t_end == 2.0);
+  BOOST_TEST(s.drag == 0.1);
+  BOOST_TEST((s.contact.law == ordo::ContactLaw::hertz));
+  BOOST_TEST(s.contact.stiffness == 1e5);
+  BOOST_TEST(s.contact.restitution == 0.7);
+  BOOST_REQUIRE_EQUAL(s.grains.size(), 1u);
+  BOOST_TEST(s.grains[0].velocity.x() == 1.0);
+  BOOST_TEST(s.grains[0].radius == 0.5);
+  BOOST_TEST(s.grains[0].mass == 2.0);
+  BOOST_REQUIRE_EQUAL(s.planes.size(), 1u);
+  BOOST_TEST(s.planes[0].normal.z() == 1.0);  // normalised
+}
+
+BOOST_AUTO_TEST_CASE(sample_grain_scene_loads_and_settles_against_the_wall) {
+  const ordo::Problem p =
+      ordo::load_scene_file(std::string(ORDO_SOURCE_DIR) + "/apps/ordo/samples/grain_stack.toml");
+  BOOST_TEST(p.name == "grain-stack");
+  BOOST_TEST(p.params.at("drag") == 0.0);
+  const auto& sys = dynamic_cast<const ordo::GrainSystem&>(*p.system);
+  BOOST_TEST(sys.grain_count() == 3);
+  BOOST_TEST(sys.dissipation_mechanisms() == std::vector<std::string>{"contact_damping"});
+}
+
+BOOST_AUTO_TEST_CASE(scene_file_errors_name_line_and_column) {
+  BOOST_TEST(scene_error(one_grain + "colour = 1\n") ==
+             "g.toml:5:1: unknown key 'colour' in [[grain]] (known: position, velocity, radius, "
+             "mass)");
+  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nmass = 1\n") ==
+             "g.toml:1:1: [[grain]] needs 'radius'");
+  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nradius = -1\nmass = 1\n") ==
+             "g.toml:3:10: 'radius' must be > 0, got -1");
+  BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"soft\"\n") ==
+             "g.toml:6:7: 'law' must be \"linear\" or \"hertz\", got 'soft'");
+  BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"hertz\"\nzeta = 0.2\n") ==
+             "g.toml:7:8: 'zeta' applies to law = \"linear\" only");
+  BOOST_TEST(scene_error(one_grain + "[contact]\nzeta = 1.0\n") ==
+             "g.toml:6:8: 'zeta' must be in [0, 1), got 1");
+  BOOST_TEST(scene_error(one_grain + "[[plane]]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n") ==
+             "g.toml:7:10: 'normal' must not be the zero vector");
+  BOOST_TEST(scene_error(one_grain + "[[particle]]\nposition = [0, 0, 0]\nmass = 1\n") ==
+             "g.toml:5:1: 'particle' cannot be used with grains ([[grain]], [[plane]], [contact]): "
+             "a scene file holds particles and springs, or grains");
+  BOOST_TEST(scene_error("[contact]\nstiffness = 5\n") ==
+             "g.toml:1:1: no grain (a grain scene needs [[grain]] entries)");
+}
+
 BOOST_AUTO_TEST_SUITE_END()

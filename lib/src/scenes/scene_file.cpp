@@ -122,6 +122,14 @@ class SceneReader {
   void read_particle(const toml::table& table, Scene& scene) const;
   void read_spring(const toml::table& table, Scene& scene) const;
   void read_ground(const toml::node& node, Scene& scene) const;
+  /// A grain file's [[grain]], [[plane]] and [contact] (no mass-spring key may be present).
+  GrainScene read_grain_scene(const toml::table& root) const;
+  void read_grain(const toml::table& table, GrainScene& scene) const;
+  void read_plane(const toml::table& table, GrainScene& scene) const;
+  void read_contact(const toml::node& node, GrainScene& scene) const;
+  const toml::node& required(const toml::table& table, const char* key,
+                             const char* where) const;
+  Real positive(const toml::node& node, std::string_view key) const;
 
   std::string source_;
   SceneLimits limits_;
@@ -419,6 +427,97 @@ void SceneReader::read_ground(const toml::node& node, Scene& scene) const {
   scene.ground = g;
 }
 
+const toml::node& SceneReader::required(const toml::table& table, const char* key,
+                                        const char* where) const {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) fail(table.source(), std::string(where) + " needs '" + key + "'");
+  return *node;
+}
+
+Real SceneReader::positive(const toml::node& node, std::string_view key) const {
+  const Real value = number(node, key);
+  if (!(value > 0)) fail(node.source(), quote_key(key) + " must be > 0, got " + setting_text(value));
+  return value;
+}
+
+void SceneReader::read_grain(const toml::table& table, GrainScene& scene) const {
+  check_keys(table, {"position", "velocity", "radius", "mass"}, " in [[grain]]");
+  Grain g;
+  g.position = coordinates(required(table, "position", "[[grain]]"), "position");
+  if (const toml::node* velocity = table.get("velocity"))
+    g.velocity = coordinates(*velocity, "velocity");
+  g.radius = positive(required(table, "radius", "[[grain]]"), "radius");
+  g.mass = positive(required(table, "mass", "[[grain]]"), "mass");
+  if (static_cast<Index>(scene.grains.size()) >= limits_.max_particles) {
+    fail(table.source(),
+         "too many grains (at most " + std::to_string(limits_.max_particles) + " in a scene)");
+  }
+  scene.grains.push_back(g);
+}
+
+void SceneReader::read_plane(const toml::table& table, GrainScene& scene) const {
+  check_keys(table, {"point", "normal"}, " in [[plane]]");
+  ContactPlane p;
+  p.point = coordinates(required(table, "point", "[[plane]]"), "point");
+  const toml::node& normal = required(table, "normal", "[[plane]]");
+  const Vector3 n = coordinates(normal, "normal");
+  // The squared norm of a huge normal overflows: scale by the largest component first.
+  const Real largest = n.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) fail(normal.source(), "'normal' must not be the zero vector");
+  p.normal = (n / largest).normalized();
+  scene.planes.push_back(p);
+}
+
+void SceneReader::read_contact(const toml::node& node, GrainScene& scene) const {
+  const toml::table* table = node.as_table();
+  if (table == nullptr)
+    fail(node.source(), "'contact' must be a table ([contact]), not " + type_name(node.type()));
+  check_keys(*table, {"law", "stiffness", "zeta", "restitution"}, " in [contact]");
+  ContactModel& c = scene.contact;
+  if (const toml::node* law = table->get("law")) {
+    const auto* text = law->as_string();
+    if (text == nullptr || (text->get() != "linear" && text->get() != "hertz")) {
+      fail(law->source(), "'law' must be \"linear\" or \"hertz\", got " +
+                              (text ? quote_for_message(text->get()) : type_name(law->type())));
+    }
+    c.law = text->get() == "hertz" ? ContactLaw::hertz : ContactLaw::linear;
+  }
+  if (const toml::node* k = table->get("stiffness")) c.stiffness = positive(*k, "stiffness");
+  if (const toml::node* zeta = table->get("zeta")) {
+    if (c.law != ContactLaw::linear) fail(zeta->source(), "'zeta' applies to law = \"linear\" only");
+    c.damping_ratio = number(*zeta, "zeta");
+    if (!(c.damping_ratio >= 0 && c.damping_ratio < 1))
+      fail(zeta->source(), "'zeta' must be in [0, 1), got " + setting_text(c.damping_ratio));
+  }
+  if (const toml::node* e = table->get("restitution")) {
+    if (c.law != ContactLaw::hertz)
+      fail(e->source(), "'restitution' applies to law = \"hertz\" only");
+    c.restitution = number(*e, "restitution");
+    if (!(c.restitution > 0 && c.restitution <= 1))
+      fail(e->source(), "'restitution' must be in (0, 1], got " + setting_text(c.restitution));
+  }
+}
+
+GrainScene SceneReader::read_grain_scene(const toml::table& root) const {
+  for (const char* key : {"builder", "particle", "spring", "ground"}) {
+    if (const toml::node* node = root.get(key)) {
+      fail(node->source(), quote_key(key) +
+                               " cannot be used with grains ([[grain]], [[plane]], [contact]): "
+                               "a scene file holds particles and springs, or grains");
+    }
+  }
+  GrainScene scene;
+  if (const toml::node* gravity = root.get("gravity")) scene.gravity = vec3(*gravity, "gravity");
+  if (const toml::node* drag = root.get("drag")) scene.drag = non_negative(*drag, "drag");
+  if (const toml::node* contact = root.get("contact")) read_contact(*contact, scene);
+  for (const toml::table* t : tables(root, "grain")) read_grain(*t, scene);
+  for (const toml::table* t : tables(root, "plane")) read_plane(*t, scene);
+  if (scene.grains.empty()) fail_at(1, 1, "no grain (a grain scene needs [[grain]] entries)");
+  // Every value was checked with its position above; this is a safety net.
+  if (const std::string defect = grain_scene_defect(scene); !defect.empty()) fail_at(1, 1, defect);
+  return scene;
+}
+
 SceneFile SceneReader::read(std::string_view text) {
   if (text.size() > limits_.max_bytes) {
     fail_at(1, 1,
@@ -436,7 +535,9 @@ SceneFile SceneReader::read(std::string_view text) {
   } catch (const toml::parse_error& e) {
     fail(e.source(), one_line(e.description()));
   }
-  check_keys(root, {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring"},
+  check_keys(root,
+             {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring", "grain",
+              "plane", "contact"},
              "");
 
   SceneFile out;
@@ -457,6 +558,10 @@ SceneFile SceneReader::read(std::string_view text) {
     if (!(out.t_end > 0)) {
       fail(t_end->source(), "'t_end' must be > 0, got " + setting_text(out.t_end));
     }
+  }
+  if (root.get("grain") || root.get("plane") || root.get("contact")) {
+    out.grains = read_grain_scene(root);
+    return out;
   }
   Scene& scene = out.scene;
   if (const toml::node* gravity = root.get("gravity")) scene.gravity = vec3(*gravity, "gravity");
@@ -517,6 +622,11 @@ SceneFile read_scene_file(const std::string& path, const SceneLimits& limits) {
 
 Problem load_scene_file(const std::string& path) {
   SceneFile file = read_scene_file(path);
+  if (file.grains) {
+    const Real drag = file.grains->drag;
+    Problem p = make_grain_problem(file.name, std::move(*file.grains), file.t_end);
+    return with_params(std::move(p), {{"drag", drag}});
+  }
   const Real drag = file.scene.drag;
   Problem p = make_scene_problem(file.name, std::move(file.scene), file.t_end);
   return with_params(std::move(p), {{"drag", drag}});

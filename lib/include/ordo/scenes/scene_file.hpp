@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Scene files: a particle scene in TOML (format in docs/scenes.md): optional builders (rope,
 // cloth, membrane, softbody, with the --param parameters), explicit particles and springs,
-// gravity, drag and the end time. Every error is one line "file:line:column: message".
+// gravity, drag and the end time; or a grain scene: [[grain]] entries, [[plane]] boundaries and a
+// [contact] law. Every error is one line "file:line:column: message".
 #pragma once
 
 #include <cstddef>
 #include <string>
+#include <optional>
 #include <string_view>
 
 #include "ordo/problems/problem.hpp"
+#include "ordo/scenes/grains.hpp"
 #include "ordo/scenes/scene.hpp"
 
 namespace ordo {
@@ -34,8 +37,10 @@ struct SceneLimits {
 /// @brief The contents of a scene file.
 struct SceneFile {
   std::string name;  ///< the file's `name`, else the file name without directory and extension
-  Scene scene;
-  Real t_end = 1;  ///< the file's `t_end`; the interval is [0, t_end]
+  Scene scene;      ///< the mass-spring scene (empty for a grain file)
+  Real t_end = 1;
+  /// A grain file's scene (a file with [[grain]], [[plane]] or [contact]); then scene is empty.
+  std::optional<GrainScene> grains;  ///< the file's `t_end`; the interval is [0, t_end]
 };
 
 /// @brief Parses a scene from TOML text.
@@ -54,7 +59,8 @@ SceneFile parse_scene(std::string_view text, const std::string& source_name,
 ///         SceneLimits::max_bytes or cannot be read; else as parse_scene().
 SceneFile read_scene_file(const std::string& path, const SceneLimits& limits = {});
 
-/// @brief A scene file as a Problem (see make_scene_problem()); params holds "drag".
+/// @brief A scene file as a Problem (see make_scene_problem(), or make_grain_problem() for a
+/// grain file); params holds "drag".
 /// @throws InputError as read_scene_file().
 Problem load_scene_file(const std::string& path);
 
