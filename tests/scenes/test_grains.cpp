@@ -120,6 +120,25 @@ BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(hertz_restitution_follows_alpha_of_e_at_any_speed) {
+  // The Tsuji damping c_h delta^(1/4) makes the restitution independent of the impact speed,
+  // and alpha(e) (hertz_damping_factor) gives back e: measured within 1e-5 for e in 0.3..0.9 and
+  // v in 0.1..10 at 2e5 rk4 steps (docs/grains.md). The Hertz force vanishes with delta at
+  // both ends of the contact (no jump), so rk4 at 5e4 steps is well inside 1e-4, and a wrong
+  // alpha (the linear law's 2 beta, say) is off by 1e-2 or more.
+  for (const char* e : {"0.3", "0.9"}) {
+    for (const char* v : {"0.1", "10"}) {
+      const ordo::Problem p =
+          ordo::make_problem("grain-collision", {{"law", "1"}, {"k", "1e6"}, {"e", e}, {"v", v}});
+      BOOST_TEST(!p.exact);
+      const Real measured = measured_restitution(integrate(p, "rk4", p.t_end / 50000), std::stod(v));
+      BOOST_TEST_CONTEXT("e " << e << ", v " << v) {
+        BOOST_TEST(std::abs(measured - std::stod(e)) < 1e-4);
+      }
+    }
+  }
+}
+
 BOOST_AUTO_TEST_CASE(momentum_is_conserved_to_round_off) {
   // An oblique collision of unequal grains (masses 1 and 3, off-centre by a quarter of the
   // contact distance, total momentum not zero). The contact forces on the two grains are +f n

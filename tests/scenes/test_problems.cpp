@@ -74,7 +74,8 @@ BOOST_AUTO_TEST_SUITE(problems)
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
   const std::vector<std::string> expected{"harmonic", "damped",      "projectile", "bouncing-ball",
                                           "kepler",   "stiff-decay", "robertson",  "rope",
-                                          "cloth",    "membrane",    "softbody"};
+                                          "cloth",    "membrane",    "softbody",   "grain-collision",
+                                          "grain-pile", "grain-column"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 
@@ -396,7 +397,8 @@ BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
   BOOST_TEST(msg ==
              "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, "
              "bouncing-ball, kepler, "
-             "stiff-decay, robertson, rope, cloth, membrane, softbody)");
+             "stiff-decay, robertson, rope, cloth, membrane, softbody, grain-collision, "
+             "grain-pile, grain-column)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_parameter_names_the_flag_and_the_known_ones) {

@@ -66,3 +66,10 @@ target_link_libraries(bench_dense_vs_klu PRIVATE benchmark::benchmark ordo_warni
 add_test(NAME bench.dense_vs_klu COMMAND bench_dense_vs_klu --benchmark_min_time=0.01
   --benchmark_filter=/8$)
 set_tests_properties(bench.dense_vs_klu PROPERTIES LABELS bench)
+# Grains (docs/grains.md): the RHS and the neighbour search per grain at 1e3..1e5 grains;
+# grain_ratios.py prints the times per grain and the max/min ratio.
+add_executable(bench_grains bench_grains.cpp)
+target_link_libraries(bench_grains PRIVATE ordo::ordo benchmark::benchmark ordo_warnings)
+add_test(NAME bench.grains COMMAND bench_grains --benchmark_min_time=0.01
+  --benchmark_filter=/1000$)
+set_tests_properties(bench.grains PROPERTIES LABELS bench)
