@@ -100,19 +100,20 @@ BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
   // leading order and the error is O(h^2) (validation/convergence/test_grain_collision.cpp):
   // measured at most 1.5e-6. (2) A generic step, t_end / n with n the step count of about
   // tau / 1000 plus 3, where the O(h) error stays (about 0.2 zeta-dependent times h / tau at
-  // worst, validation): measured at most 2e-4, a fifth of the bound. cvode-bdf at rtol 1e-10 (difference-quotient
-  // Jacobians, RhsOnly) resolves the jumps by its error control: measured at most 2e-8.
+  // worst, validation): measured at most 2e-4, a fifth of the bound. cvode-bdf at rtol 1e-10
+  // (difference-quotient Jacobians, RhsOnly) resolves the jumps by its error control: measured at
+  // most 2e-8.
   for (const Real zeta : {0.05, 0.1, 0.2, 0.3, 0.4, 0.5}) {
     const ordo::Problem p = ordo::make_problem("grain-collision", {{"zeta", std::to_string(zeta)}});
     const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
     const Real exact = ordo::GrainCollision::restitution(zeta);
     const Real tau = collision.contact_duration();
     const Real generic = p.t_end / (std::ceil(1000 * p.t_end / tau) + 3);
-    for (const auto& [method, h] : {std::pair<const char*, Real>{"rk4", tau / 200},
-                                    {"rk4", generic},
-                                    {"cvode-bdf", 0.0}}) {
+    for (const auto& [method, h] :
+         {std::pair<const char*, Real>{"rk4", tau / 200}, {"rk4", generic}, {"cvode-bdf", 0.0}}) {
       const Real e = measured_restitution(integrate(p, method, h), 1.0);
-      BOOST_TEST_MESSAGE("zeta " << zeta << ", " << method << " h " << h << ": error " << e - exact);
+      BOOST_TEST_MESSAGE("zeta " << zeta << ", " << method << " h " << h << ": error "
+                                 << e - exact);
       BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method << ", h " << h) {
         BOOST_TEST(std::abs(e - exact) < 1e-3);
       }
@@ -131,7 +132,8 @@ BOOST_AUTO_TEST_CASE(hertz_restitution_follows_alpha_of_e_at_any_speed) {
       const ordo::Problem p =
           ordo::make_problem("grain-collision", {{"law", "1"}, {"k", "1e6"}, {"e", e}, {"v", v}});
       BOOST_TEST(!p.exact);
-      const Real measured = measured_restitution(integrate(p, "rk4", p.t_end / 50000), std::stod(v));
+      const Real measured =
+          measured_restitution(integrate(p, "rk4", p.t_end / 50000), std::stod(v));
       BOOST_TEST_CONTEXT("e " << e << ", v " << v) {
         BOOST_TEST(std::abs(measured - std::stod(e)) < 1e-4);
       }
@@ -163,7 +165,8 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_to_round_off) {
   p.invariants[0].value(p.t_end, y, p1);
   Real scale = 0;
   for (ordo::Index i = 0; i < 2; ++i)
-    scale += sys.scene().grains[static_cast<std::size_t>(i)].mass * p.y0.segment<3>(6 + 3 * i).norm();
+    scale +=
+        sys.scene().grains[static_cast<std::size_t>(i)].mass * p.y0.segment<3>(6 + 3 * i).norm();
   BOOST_TEST((p1 - p0).norm() <= 5 * 200 * eps * scale);
   BOOST_TEST_MESSAGE("momentum drift " << (p1 - p0).norm() / (eps * scale) << " eps P");
 }

@@ -72,10 +72,10 @@ std::string input_error_of(const std::string& name, const ordo::ParamMap& params
 BOOST_AUTO_TEST_SUITE(problems)
 
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
-  const std::vector<std::string> expected{"harmonic", "damped",      "projectile", "bouncing-ball",
-                                          "kepler",   "stiff-decay", "robertson",  "rope",
-                                          "cloth",    "membrane",    "softbody",   "grain-collision",
-                                          "grain-pile", "grain-column"};
+  const std::vector<std::string> expected{
+      "harmonic",    "damped",          "projectile", "bouncing-ball", "kepler",
+      "stiff-decay", "robertson",       "rope",       "cloth",         "membrane",
+      "softbody",    "grain-collision", "grain-pile", "grain-column"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 

@@ -42,8 +42,8 @@ void set_per_grain(benchmark::State& state, Index grains, std::int64_t contacts)
   state.counters["contacts"] = static_cast<double>(contacts);
   // Seconds per grain and evaluation (kIsRate | kInvert: time / (iterations * grains)).
   state.counters["per_grain"] = benchmark::Counter(
-      static_cast<double>(grains), benchmark::Counter::kIsIterationInvariantRate |
-                                       benchmark::Counter::kInvert);
+      static_cast<double>(grains),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void grains_rhs(benchmark::State& state) {

@@ -5,8 +5,8 @@
 // crossings; and restarted by run_to at the located contact events. Measured orders and their
 // explanation: docs/grains.md.
 #define BOOST_TEST_MODULE grain_collision
-#include <boost/test/unit_test.hpp>
 #include <algorithm>
+#include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -104,17 +104,15 @@ BOOST_AUTO_TEST_CASE(order_at_the_contact_on_a_generic_grid) {
   // its derivative jumps: O(h^3)).
   for (const Real zeta : {0.0, 0.1, 0.3, 0.5}) {
     const ordo::Problem p = collision_problem(zeta);
-    const Real order =
-        order_of("zeta " + ordo::format_number(zeta, 3) + ", generic grid", p.t_end / 400, 6,
-                 [&](Real h) {
-                   Real worst = 0;
-                   for (ordo::Index extra = 0; extra < 5; ++extra) {
-                     const ordo::Index n = steps_of(0, p.t_end, h) + extra;
-                     worst = std::max(worst,
-                                      error_at_end(p, rk4_run(*p.system, 0, p.y0, p.t_end, n)));
-                   }
-                   return worst;
-                 });
+    const Real order = order_of(
+        "zeta " + ordo::format_number(zeta, 3) + ", generic grid", p.t_end / 400, 6, [&](Real h) {
+          Real worst = 0;
+          for (ordo::Index extra = 0; extra < 5; ++extra) {
+            const ordo::Index n = steps_of(0, p.t_end, h) + extra;
+            worst = std::max(worst, error_at_end(p, rk4_run(*p.system, 0, p.y0, p.t_end, n)));
+          }
+          return worst;
+        });
     BOOST_TEST_CONTEXT("zeta " << zeta) {
       if (zeta == 0) {  // measured 3.4 (pairwise 3.5, 3.35, 3.3, towards 3)
         BOOST_TEST(order > 2.7);
@@ -158,14 +156,14 @@ BOOST_AUTO_TEST_CASE(order_4_returns_when_the_grid_restarts_at_the_exact_crossin
     const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
     const Real t_b = collision.contact_begin();
     const Real t_e = t_b + collision.contact_duration();
-    const Real order = order_of(
-        "zeta " + ordo::format_number(zeta, 3) + ", restarted at the exact crossings",
-        collision.contact_duration() / 25, 6, [&](Real h) {
-          Vector y = rk4_run(*p.system, 0, p.y0, t_b, steps_of(0, t_b, h));
-          y = rk4_run(*p.system, t_b, y, t_e, steps_of(t_b, t_e, h));
-          y = rk4_run(*p.system, t_e, y, p.t_end, steps_of(t_e, p.t_end, h));
-          return error_at_end(p, y);
-        });
+    const Real order =
+        order_of("zeta " + ordo::format_number(zeta, 3) + ", restarted at the exact crossings",
+                 collision.contact_duration() / 25, 6, [&](Real h) {
+                   Vector y = rk4_run(*p.system, 0, p.y0, t_b, steps_of(0, t_b, h));
+                   y = rk4_run(*p.system, t_b, y, t_e, steps_of(t_b, t_e, h));
+                   y = rk4_run(*p.system, t_e, y, p.t_end, steps_of(t_e, p.t_end, h));
+                   return error_at_end(p, y);
+                 });
     if (zeta == 0) {  // measured 4.3: pairwise 4.45, 4.3, 4.15, towards 4 from above
       BOOST_TEST(order > 3.7);
       BOOST_TEST(order < 4.6);
@@ -185,17 +183,16 @@ BOOST_AUTO_TEST_CASE(run_to_restarts_at_the_located_contact_events) {
     const ordo::Problem p = collision_problem(zeta);
     const auto& sys = dynamic_cast<const ordo::GrainSystem&>(*p.system);
     const ordo::Events events = ordo::grain_contact_events(sys.scene(), 0, 1);
-    const Real order = order_of("zeta " + ordo::format_number(zeta, 3) + ", run_to events",
-                                p.t_end / 400, 6, [&](Real h) {
-                                  Real worst = 0;
-                                  for (ordo::Index extra = 0; extra < 5; ++extra) {
-                                    const ordo::Index n = steps_of(0, p.t_end, h) + extra;
-                                    worst = std::max(
-                                        worst, error_at_end(p, rk4_run(*p.system, 0, p.y0,
-                                                                       p.t_end, n, &events)));
-                                  }
-                                  return worst;
-                                });
+    const Real order = order_of(
+        "zeta " + ordo::format_number(zeta, 3) + ", run_to events", p.t_end / 400, 6, [&](Real h) {
+          Real worst = 0;
+          for (ordo::Index extra = 0; extra < 5; ++extra) {
+            const ordo::Index n = steps_of(0, p.t_end, h) + extra;
+            worst =
+                std::max(worst, error_at_end(p, rk4_run(*p.system, 0, p.y0, p.t_end, n, &events)));
+          }
+          return worst;
+        });
     BOOST_TEST_CONTEXT("zeta " << zeta) {
       BOOST_TEST(order > (zeta == 0 ? 1.4 : 0.6));
       BOOST_TEST(order < (zeta == 0 ? 2.1 : 1.3));

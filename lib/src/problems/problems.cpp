@@ -137,16 +137,15 @@ Problem make_grain_pile_problem(const ResolvedParams& p) {
   // 1.5 s: the lattice (8 layers of 25 at the defaults) lands by 0.3 s; docs/grains.md shows
   // the kinetic energy at t_end below 1e-6 of the initial potential energy drop.
   Problem problem = make_grain_problem(
-      "grain-pile",
-      make_grain_pile({as_index(p.at("N")), p.at("k"), p.at("zeta"), p.at("drag")}), 1.5);
+      "grain-pile", make_grain_pile({as_index(p.at("N")), p.at("k"), p.at("zeta"), p.at("drag")}),
+      1.5);
   problem.params = p;
   return problem;
 }
 Problem make_grain_column_problem(const ResolvedParams& p) {
   Problem problem = make_grain_problem(
       "grain-column",
-      make_grain_column({as_index(p.at("columns")), p.at("aspect"), p.at("k"), p.at("zeta")}),
-      1.0);
+      make_grain_column({as_index(p.at("columns")), p.at("aspect"), p.at("k"), p.at("zeta")}), 1.0);
   problem.params = p;
   return problem;
 }
@@ -164,12 +163,16 @@ void add_grain_entries(std::vector<ProblemEntry>& e) {
                make_grain_collision});
   e.push_back({"grain-pile",
                "N grains dropped into a box (ground and four walls) settle under gravity",
-               {count_param("N", 200, 1, 1'000'000), k_grains, zeta_grains,
+               {count_param("N", 200, 1, 1'000'000),
+                k_grains,
+                zeta_grains,
                 {"drag", 0.0, ParamKind::non_negative}},
                make_grain_pile_problem});
   e.push_back({"grain-column",
                "a packed column of grains against a back wall collapses onto the ground",
-               {count_param("columns", 8, 1, 1000), {"aspect", 2.0, ParamKind::positive}, k_grains,
+               {count_param("columns", 8, 1, 1000),
+                {"aspect", 2.0, ParamKind::positive},
+                k_grains,
                 zeta_grains},
                make_grain_column_problem});
 }

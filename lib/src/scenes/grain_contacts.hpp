@@ -45,8 +45,8 @@ inline GrainSystem::LawValue GrainSystem::law(Real delta, Real rate, Real m_eff,
     return {k * delta + damping * rate, k, damping, damping, k * delta * delta / 2};
   }
   const Real k_h = Real(4) / 3 * c.stiffness * std::sqrt(r_eff);
-  const Real root = std::sqrt(delta);       // delta^(1/2)
-  const Real quarter = std::sqrt(root);     // delta^(1/4)
+  const Real root = std::sqrt(delta);    // delta^(1/2)
+  const Real quarter = std::sqrt(root);  // delta^(1/4)
   const Real c_h = alpha_ * std::sqrt(m_eff * k_h);
   const Real c_eff = c_h * quarter;
   const Real f_delta = Real(1.5) * k_h * root + (c_eff / (4 * delta)) * rate;
@@ -63,16 +63,17 @@ void GrainSystem::for_each_contact(const Real* x, const Real* v, const Pair& pai
   cells_.for_each_pair([&](Index i, Index j) {
     const Grain& gi = grains[static_cast<std::size_t>(i)];
     const Grain& gj = grains[static_cast<std::size_t>(j)];
-    const Eigen::Vector3d d = Eigen::Map<const Eigen::Vector3d>(x + 3 * j) -
-                              Eigen::Map<const Eigen::Vector3d>(x + 3 * i);
+    const Eigen::Vector3d d =
+        Eigen::Map<const Eigen::Vector3d>(x + 3 * j) - Eigen::Map<const Eigen::Vector3d>(x + 3 * i);
     const Real reach = gi.radius + gj.radius;
     const Real l2 = d.squaredNorm();
     if (!(l2 < reach * reach)) return;
     const Real l = std::sqrt(l2);
     const Eigen::Vector3d normal = d / l;
-    const Eigen::Vector3d w = v == nullptr ? Eigen::Vector3d::Zero()
-                                           : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(v + 3 * j) -
-                                                             Eigen::Map<const Eigen::Vector3d>(v + 3 * i));
+    const Eigen::Vector3d w = v == nullptr
+                                  ? Eigen::Vector3d::Zero()
+                                  : Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(v + 3 * j) -
+                                                    Eigen::Map<const Eigen::Vector3d>(v + 3 * i));
     const Real m_eff = gi.mass * gj.mass / (gi.mass + gj.mass);
     const Real r_eff = gi.radius * gj.radius / reach;
     pair(i, j, normal, l, w, law(reach - l, -w.dot(normal), m_eff, r_eff));

@@ -68,7 +68,8 @@ void GrainSystem::build_full_pattern(SparseMatrix& J) const {
   const Index n = grain_count();
   const Index half = 3 * n;
   std::vector<Triplet> t;
-  t.reserve(static_cast<std::size_t>(half) + 2 * (9 * static_cast<std::size_t>(n) + 18 * pairs_.size()));
+  t.reserve(static_cast<std::size_t>(half) +
+            2 * (9 * static_cast<std::size_t>(n) + 18 * pairs_.size()));
   for (Index r = 0; r < half; ++r) t.emplace_back(r, half + r, 0.0);
   push_blocks(t, pairs_, n, half, 0);     // K
   push_blocks(t, pairs_, n, half, half);  // C
@@ -111,8 +112,8 @@ void GrainSystem::accumulate_blocks(ConstVectorRef y, const AddBlock& add) const
           const LawValue& value) {
         const Matrix3 nn = normal * normal.transpose();
         const Matrix3 P = Matrix3::Identity() - nn;
-        const Matrix3 bx = -value.f_delta * nn -
-                           (value.f_rate / l) * normal * (P * w).transpose() + (value.f / l) * P;
+        const Matrix3 bx = -value.f_delta * nn - (value.f_rate / l) * normal * (P * w).transpose() +
+                           (value.f / l) * P;
         const Matrix3 bv = -value.f_rate * nn;
         add(i, i, inv_mass(i) * bx, inv_mass(i) * bv);
         add(j, j, inv_mass(j) * bx, inv_mass(j) * bv);

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "ordo/scenes/grains.hpp"
+#include "scenes/particle_problem.hpp"
 
 namespace ordo {
 namespace {
@@ -31,14 +32,7 @@ Invariant momentum_invariant(const GrainScene& scene) {
 
 Problem grain_problem(const std::string& name, const std::shared_ptr<const GrainScene>& scene,
                       Real t_end) {
-  auto sys = std::make_shared<GrainSystem>(*scene, name);
-  Problem p;
-  p.name = name;
-  p.y0 = sys->initial_state();
-  p.t0 = 0;
-  p.t_end = t_end;
-  p.measure = ErrorMeasure::particle_position;
-  p.system = std::move(sys);
+  Problem p = detail::particle_problem(name, std::make_shared<GrainSystem>(*scene, name), t_end);
   if (is_free(*scene)) p.invariants = {momentum_invariant(*scene)};
   p.rebuild = [name, scene, t_end] { return grain_problem(name, scene, t_end); };
   return p;
@@ -87,8 +81,7 @@ Events grain_contact_events(const GrainScene& scene, Index i, Index j) {
 GrainCollision::GrainCollision(ContactLaw law, Real stiffness, Real zeta, Real speed,
                                Real restitution)
     : law_(law), k_(stiffness), zeta_(zeta), speed_(speed), e_(restitution) {
-  if (!(stiffness > 0 && speed > 0 && zeta >= 0 && zeta < 1 && restitution > 0 &&
-        restitution <= 1))
+  if (!(stiffness > 0 && speed > 0 && zeta >= 0 && zeta < 1 && restitution > 0 && restitution <= 1))
     throw std::invalid_argument("GrainCollision: parameters out of range");
 }
 
@@ -179,7 +172,7 @@ GrainScene make_grain_pile(const GrainPileParams& params) {
                                    2 * r + pitch * static_cast<Real>(layer)};
     s.grains.push_back({position, Eigen::Vector3d::Zero(), radius, bead_mass(radius)});
   }
-  s.planes = {plane({0, 0, 0}, {0, 0, 1}),     plane({0, 0, 0}, {1, 0, 0}),
+  s.planes = {plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, 0}, {1, 0, 0}),
               plane({width, 0, 0}, {-1, 0, 0}), plane({0, 0, 0}, {0, 1, 0}),
               plane({0, width, 0}, {0, -1, 0})};
   s.contact = linear_model(params.stiffness, params.zeta);
@@ -203,8 +196,8 @@ GrainScene make_grain_column(const GrainColumnParams& params) {
     const bool odd = row % 2 == 1;
     const Index count = odd ? std::max<Index>(1, params.columns - 1) : params.columns;
     for (Index c = 0; c < count; ++c) {
-      const Eigen::Vector3d position{r + spacing * (static_cast<Real>(c) + (odd ? 0.5 : 0.0)),
-                                     0, r * 1.001 + row_height * static_cast<Real>(row)};
+      const Eigen::Vector3d position{r + spacing * (static_cast<Real>(c) + (odd ? 0.5 : 0.0)), 0,
+                                     r * 1.001 + row_height * static_cast<Real>(row)};
       s.grains.push_back({position, Eigen::Vector3d::Zero(), r, bead_mass(r)});
     }
   }

@@ -118,8 +118,8 @@ Real GrainSystem::energy(Real, ConstVectorRef y) const {
   Real e = 0;
   for (Index i = 0; i < n; ++i) {
     const Grain& g = scene_.grains[static_cast<std::size_t>(i)];
-    e += g.mass * (y.segment<3>(3 * (n + i)).squaredNorm() / 2 -
-                   scene_.gravity.dot(y.segment<3>(3 * i)));
+    e += g.mass *
+         (y.segment<3>(3 * (n + i)).squaredNorm() / 2 - scene_.gravity.dot(y.segment<3>(3 * i)));
   }
   Real contact = 0;
   for_each_contact(

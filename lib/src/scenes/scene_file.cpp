@@ -127,8 +127,7 @@ class SceneReader {
   void read_grain(const toml::table& table, GrainScene& scene) const;
   void read_plane(const toml::table& table, GrainScene& scene) const;
   void read_contact(const toml::node& node, GrainScene& scene) const;
-  const toml::node& required(const toml::table& table, const char* key,
-                             const char* where) const;
+  const toml::node& required(const toml::table& table, const char* key, const char* where) const;
   Real positive(const toml::node& node, std::string_view key) const;
 
   std::string source_;
@@ -436,7 +435,8 @@ const toml::node& SceneReader::required(const toml::table& table, const char* ke
 
 Real SceneReader::positive(const toml::node& node, std::string_view key) const {
   const Real value = number(node, key);
-  if (!(value > 0)) fail(node.source(), quote_key(key) + " must be > 0, got " + setting_text(value));
+  if (!(value > 0))
+    fail(node.source(), quote_key(key) + " must be > 0, got " + setting_text(value));
   return value;
 }
 
@@ -484,7 +484,8 @@ void SceneReader::read_contact(const toml::node& node, GrainScene& scene) const 
   }
   if (const toml::node* k = table->get("stiffness")) c.stiffness = positive(*k, "stiffness");
   if (const toml::node* zeta = table->get("zeta")) {
-    if (c.law != ContactLaw::linear) fail(zeta->source(), "'zeta' applies to law = \"linear\" only");
+    if (c.law != ContactLaw::linear)
+      fail(zeta->source(), "'zeta' applies to law = \"linear\" only");
     c.damping_ratio = number(*zeta, "zeta");
     if (!(c.damping_ratio >= 0 && c.damping_ratio < 1))
       fail(zeta->source(), "'zeta' must be in [0, 1), got " + setting_text(c.damping_ratio));
@@ -536,8 +537,8 @@ SceneFile SceneReader::read(std::string_view text) {
     fail(e.source(), one_line(e.description()));
   }
   check_keys(root,
-             {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring", "grain",
-              "plane", "contact"},
+             {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring",
+              "grain", "plane", "contact"},
              "");
 
   SceneFile out;

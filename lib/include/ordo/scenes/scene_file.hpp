@@ -6,8 +6,8 @@
 #pragma once
 
 #include <cstddef>
-#include <string>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "ordo/problems/problem.hpp"
@@ -37,7 +37,7 @@ struct SceneLimits {
 /// @brief The contents of a scene file.
 struct SceneFile {
   std::string name;  ///< the file's `name`, else the file name without directory and extension
-  Scene scene;      ///< the mass-spring scene (empty for a grain file)
+  Scene scene;       ///< the mass-spring scene (empty for a grain file)
   Real t_end = 1;
   /// A grain file's scene (a file with [[grain]], [[plane]] or [contact]); then scene is empty.
   std::optional<GrainScene> grains;  ///< the file's `t_end`; the interval is [0, t_end]
