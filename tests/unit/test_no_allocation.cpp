@@ -54,4 +54,23 @@ BOOST_DATA_TEST_CASE(step_does_not_allocate_after_init, bdata::make(explicit_met
   BOOST_TEST(probe.sum() == 100.0);
 }
 
+BOOST_AUTO_TEST_CASE(grain_rhs_does_not_allocate_after_the_first_call) {
+  // The contact search (CellList) is rebuilt on every call into the system's workspace, which
+  // grows only on the first call at a size: later calls, with other contacts, allocate nothing.
+  const ordo::Problem p = ordo::make_problem("grain-pile", {{"N", "50"}, {"drag", "0.1"}});
+  ordo::Vector y = p.y0, ydot(p.y0.size());
+  p.system->rhs(0, y, ydot);
+  long calls = 0;
+  {
+    const ordo::test::MallocCount count;
+    for (int i = 0; i < 5; ++i) {
+      y.head(p.y0.size() / 2) *= 0.95;  // the lattice shrinks: more pair contacts each time
+      p.system->rhs(0, y, ydot);
+    }
+    calls = count.calls();
+  }
+  BOOST_TEST(calls == 0, calls << " allocations in 5 grain RHS calls");
+  BOOST_TEST(ydot.allFinite());
+}
+
 BOOST_AUTO_TEST_SUITE_END()
