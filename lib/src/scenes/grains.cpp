@@ -141,6 +141,9 @@ std::vector<std::string> GrainSystem::dissipation_mechanisms() const {
 
 void GrainSystem::dissipation_rates(Real, ConstVectorRef y, VectorRef power) const {
   const Index n = grain_count();
+  const auto mechanisms = static_cast<Index>(damped_) + static_cast<Index>(scene_.drag > 0);
+  if (y.size() != size() || power.size() != mechanisms)
+    throw std::invalid_argument("GrainSystem::dissipation_rates: wrong state or power size");
   Index slot = 0;
   if (damped_) {
     Real p = 0;
