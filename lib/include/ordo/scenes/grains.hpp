@@ -8,7 +8,10 @@
 // Pair contact of grains i, j: d = x_j - x_i, l = |d|, n = d / l, overlap delta = r_i + r_j - l,
 // overlap rate delta' = -(v_j - v_i) . n. In contact when delta > 0; the force on j is f n, on
 // i it is -f n, with (m* = m_i m_j / (m_i + m_j), R* = r_i r_j / (r_i + r_j))
-//   linear: f = k delta + c delta',  c = 2 zeta sqrt(m* k)   (not clipped at 0),
+//   linear: f = k delta + c delta',  c = 2 zeta sqrt(m* k), not clipped at 0: just before a
+//           damped contact ends (delta -> 0, delta' < 0) f is briefly attractive; clipping would
+//           end the contact early and change the exact restitution e = exp(-pi zeta /
+//           sqrt(1 - zeta^2)) of the damped oscillator that the overlap then is,
 //   hertz:  f = k_h delta^(3/2) + c_h delta^(1/4) delta',  k_h = (4/3) E* sqrt(R*),
 //           c_h = alpha sqrt(m* k_h),  alpha = sqrt(5) |ln e| / sqrt(ln^2 e + pi^2)
 //   (Tsuji, Tanaka and Ishida 1992, Powder Technol. 71:239, for the delta^(1/4) damping; the
@@ -159,8 +162,8 @@ class GrainSystem final : public SecondOrderSystem {
   /// K (and C) patterns from pairs_.
   void build_block_pattern(SparseMatrix& K) const;
   void build_full_pattern(SparseMatrix& J) const;
-  /// Adds dF/dx blocks (into K at row/col offsets) and dF/dv blocks (into C); rows divided by
-  /// the mass of their grain; drag included.
+  /// Calls add(r, c, Kb, Cb) for every 3x3 block (grain r, grain c) of K = M^-1 dF/dx and
+  /// C = M^-1 dF/dv at y (pair, plane and drag terms; a block may come several times: add up).
   template <class AddBlock>
   void accumulate_blocks(ConstVectorRef y, const AddBlock& add) const;
 
