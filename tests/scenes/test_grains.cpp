@@ -346,6 +346,23 @@ BOOST_AUTO_TEST_CASE(scene_file_gives_a_grain_problem) {
   BOOST_TEST(s.planes[0].normal.z() == 1.0);  // normalised
 }
 
+BOOST_AUTO_TEST_CASE(grain_lattice_fills_a_block_before_the_single_grains) {
+  const ordo::SceneFile file = ordo::parse_scene(
+      "[[grain_lattice]]\norigin = [1, 2, 3]\ncounts = [3, 2, 4]\nspacing = 0.5\nradius = 0.2\n"
+      "mass = 0.1\nvelocity = [0, 0, -1]\n" +
+          one_grain,
+      "g.toml");
+  BOOST_REQUIRE(file.grains.has_value());
+  const auto& grains = file.grains->grains;
+  BOOST_REQUIRE_EQUAL(grains.size(), 3u * 2u * 4u + 1u);
+  // x fastest, then y, then z; the [[grain]] entry after the lattice.
+  BOOST_TEST(grains[1].position.x() == 1.5);
+  BOOST_TEST(grains[3].position.y() == 2.5);
+  BOOST_TEST(grains[23].position.z() == 4.5);
+  BOOST_TEST(grains[23].velocity.z() == -1.0);
+  BOOST_TEST(grains[24].radius == 0.5);
+}
+
 BOOST_AUTO_TEST_CASE(sample_grain_scene_loads_and_settles_against_the_wall) {
   const ordo::Problem p =
       ordo::load_scene_file(std::string(ORDO_SOURCE_DIR) + "/apps/ordo/samples/grain_stack.toml");
@@ -373,10 +390,20 @@ BOOST_AUTO_TEST_CASE(scene_file_errors_name_line_and_column) {
   BOOST_TEST(scene_error(one_grain + "[[plane]]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n") ==
              "g.toml:7:10: 'normal' must not be the zero vector");
   BOOST_TEST(scene_error(one_grain + "[[particle]]\nposition = [0, 0, 0]\nmass = 1\n") ==
-             "g.toml:5:1: 'particle' cannot be used with grains ([[grain]], [[plane]], [contact]): "
-             "a scene file holds particles and springs, or grains");
+             "g.toml:5:1: 'particle' cannot be used with grains ([[grain]], [[grain_lattice]], "
+             "[[plane]], [contact]): a scene file holds particles and springs, or grains");
   BOOST_TEST(scene_error("[contact]\nstiffness = 5\n") ==
-             "g.toml:1:1: no grain (a grain scene needs [[grain]] entries)");
+             "g.toml:1:1: no grain (a grain scene needs [[grain]] or [[grain_lattice]] entries)");
+  const std::string lattice =
+      "[[grain_lattice]]\norigin = [0, 0, 1]\nspacing = 1\nradius = 0.4\n"
+      "mass = 1\n";
+  BOOST_TEST(scene_error(lattice + "counts = [2, 0, 1]\n") ==
+             "g.toml:6:14: 'counts' must hold integers >= 1, got 0");
+  BOOST_TEST(scene_error(lattice + "counts = [2, 2]\n") ==
+             "g.toml:6:10: 'counts' must be an array of 3 integers");
+  BOOST_TEST(scene_error(lattice + "counts = [3000, 3000, 3000]\n") ==
+             "g.toml:1:1: too many grains: this lattice makes 2.7e+10 (at most 10000000 in a "
+             "scene)");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -164,7 +164,7 @@ BOOST_AUTO_TEST_CASE(unknown_top_level_key_is_reported_at_the_key) {
       error_of("t_end = 1.0\n  colour = 3\n" + particle) ==
       at(2, 3) +
           "unknown key 'colour' (known: name, t_end, gravity, drag, ground, builder, particle, "
-          "spring, grain, plane, contact)");
+          "spring, grain, grain_lattice, plane, contact)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_key_in_spring_and_builder_is_reported_at_the_key) {

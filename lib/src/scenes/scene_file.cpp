@@ -125,6 +125,7 @@ class SceneReader {
   /// A grain file's [[grain]], [[plane]] and [contact] (no mass-spring key may be present).
   GrainScene read_grain_scene(const toml::table& root) const;
   void read_grain(const toml::table& table, GrainScene& scene) const;
+  void read_grain_lattice(const toml::table& table, GrainScene& scene) const;
   void read_plane(const toml::table& table, GrainScene& scene) const;
   void read_contact(const toml::node& node, GrainScene& scene) const;
   const toml::node& required(const toml::table& table, const char* key, const char* where) const;
@@ -455,6 +456,44 @@ void SceneReader::read_grain(const toml::table& table, GrainScene& scene) const 
   scene.grains.push_back(g);
 }
 
+void SceneReader::read_grain_lattice(const toml::table& table, GrainScene& scene) const {
+  check_keys(table, {"origin", "counts", "spacing", "radius", "mass", "velocity"},
+             " in [[grain_lattice]]");
+  const Vector3 origin = coordinates(required(table, "origin", "[[grain_lattice]]"), "origin");
+  const toml::node& counts_node = required(table, "counts", "[[grain_lattice]]");
+  const toml::array* counts = counts_node.as_array();
+  if (counts == nullptr || counts->size() != 3)
+    fail(counts_node.source(), "'counts' must be an array of 3 integers");
+  Index count[3] = {};
+  Real total = 1;
+  for (std::size_t d = 0; d < 3; ++d) {
+    const toml::node& c = *counts->get(d);
+    const auto* i = c.as_integer();
+    if (i == nullptr || i->get() < 1)
+      fail(c.source(), "'counts' must hold integers >= 1, got " +
+                           (i ? std::to_string(i->get()) : type_name(c.type())));
+    count[d] = static_cast<Index>(i->get());
+    total *= static_cast<Real>(count[d]);
+  }
+  if (static_cast<Real>(scene.grains.size()) + total > static_cast<Real>(limits_.max_particles)) {
+    fail(table.source(), "too many grains: this lattice makes " + setting_text(total) +
+                             " (at most " + std::to_string(limits_.max_particles) + " in a scene)");
+  }
+  const Real spacing = positive(required(table, "spacing", "[[grain_lattice]]"), "spacing");
+  Grain g;
+  g.radius = positive(required(table, "radius", "[[grain_lattice]]"), "radius");
+  g.mass = positive(required(table, "mass", "[[grain_lattice]]"), "mass");
+  if (const toml::node* velocity = table.get("velocity"))
+    g.velocity = coordinates(*velocity, "velocity");
+  for (Index k = 0; k < count[2]; ++k)
+    for (Index j = 0; j < count[1]; ++j)
+      for (Index i = 0; i < count[0]; ++i) {
+        g.position = origin + spacing * Vector3(static_cast<Real>(i), static_cast<Real>(j),
+                                                static_cast<Real>(k));
+        scene.grains.push_back(g);
+      }
+}
+
 void SceneReader::read_plane(const toml::table& table, GrainScene& scene) const {
   check_keys(table, {"point", "normal"}, " in [[plane]]");
   ContactPlane p;
@@ -503,7 +542,8 @@ GrainScene SceneReader::read_grain_scene(const toml::table& root) const {
   for (const char* key : {"builder", "particle", "spring", "ground"}) {
     if (const toml::node* node = root.get(key)) {
       fail(node->source(), quote_key(key) +
-                               " cannot be used with grains ([[grain]], [[plane]], [contact]): "
+                               " cannot be used with grains ([[grain]], [[grain_lattice]], "
+                               "[[plane]], [contact]): "
                                "a scene file holds particles and springs, or grains");
     }
   }
@@ -511,9 +551,11 @@ GrainScene SceneReader::read_grain_scene(const toml::table& root) const {
   if (const toml::node* gravity = root.get("gravity")) scene.gravity = vec3(*gravity, "gravity");
   if (const toml::node* drag = root.get("drag")) scene.drag = non_negative(*drag, "drag");
   if (const toml::node* contact = root.get("contact")) read_contact(*contact, scene);
+  for (const toml::table* t : tables(root, "grain_lattice")) read_grain_lattice(*t, scene);
   for (const toml::table* t : tables(root, "grain")) read_grain(*t, scene);
   for (const toml::table* t : tables(root, "plane")) read_plane(*t, scene);
-  if (scene.grains.empty()) fail_at(1, 1, "no grain (a grain scene needs [[grain]] entries)");
+  if (scene.grains.empty())
+    fail_at(1, 1, "no grain (a grain scene needs [[grain]] or [[grain_lattice]] entries)");
   // Every value was checked with its position above; this is a safety net.
   if (const std::string defect = grain_scene_defect(scene); !defect.empty()) fail_at(1, 1, defect);
   return scene;
@@ -538,7 +580,7 @@ SceneFile SceneReader::read(std::string_view text) {
   }
   check_keys(root,
              {"name", "t_end", "gravity", "drag", "ground", "builder", "particle", "spring",
-              "grain", "plane", "contact"},
+              "grain", "grain_lattice", "plane", "contact"},
              "");
 
   SceneFile out;
@@ -560,7 +602,7 @@ SceneFile SceneReader::read(std::string_view text) {
       fail(t_end->source(), "'t_end' must be > 0, got " + setting_text(out.t_end));
     }
   }
-  if (root.get("grain") || root.get("plane") || root.get("contact")) {
+  if (root.get("grain") || root.get("grain_lattice") || root.get("plane") || root.get("contact")) {
     out.grains = read_grain_scene(root);
     return out;
   }
