@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Scene files: a particle scene in TOML (format in docs/scenes.md): optional builders (rope,
 // cloth, membrane, softbody, with the --param parameters), explicit particles and springs,
-// gravity, drag and the end time; or a grain scene: [[grain]] entries, [[plane]] boundaries and a
-// [contact] law. Every error is one line "file:line:column: message".
+// gravity, drag and the end time; or a grain scene: [[grain]] entries and [[grain_lattice]]
+// blocks, [[plane]] boundaries and a [contact] law. Every error is one line "file:line:column: message".
 #pragma once
 
 #include <cstddef>
@@ -39,7 +39,8 @@ struct SceneFile {
   std::string name;  ///< the file's `name`, else the file name without directory and extension
   Scene scene;       ///< the mass-spring scene (empty for a grain file)
   Real t_end = 1;
-  /// A grain file's scene (a file with [[grain]], [[plane]] or [contact]); then scene is empty.
+  /// A grain file's scene (a file with [[grain]], [[grain_lattice]], [[plane]] or [contact]);
+  /// then scene is empty.
   std::optional<GrainScene> grains;  ///< the file's `t_end`; the interval is [0, t_end]
 };
 
