@@ -381,6 +381,8 @@ BOOST_AUTO_TEST_CASE(scene_file_errors_name_line_and_column) {
              "g.toml:1:1: [[grain]] needs 'radius'");
   BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nradius = -1\nmass = 1\n") ==
              "g.toml:3:10: 'radius' must be > 0, got -1");
+  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nradius = 1e300\nmass = 1\n") ==
+             "g.toml:3:10: 'radius' must be <= 1e+150, got 1e+300");
   BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"soft\"\n") ==
              "g.toml:6:7: 'law' must be \"linear\" or \"hertz\", got 'soft'");
   BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"hertz\"\nzeta = 0.2\n") ==

@@ -15,12 +15,18 @@ namespace {
 
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+constexpr Real max_grain_radius = 1e150;
+
 std::string grain_defect(const Grain& g, std::size_t i) {
   const std::string at = "grain " + std::to_string(i) + ": ";
   if (!finite3(g.position)) return at + "position must be finite";
   if (!finite3(g.velocity)) return at + "velocity must be finite";
   if (!(std::isfinite(g.radius) && g.radius > 0))
     return at + "radius must be > 0, got " + setting_text(g.radius);
+  // The cell side 2 r and the squared reach (2 r)^2 must stay finite.
+  if (g.radius > max_grain_radius)
+    return at + "radius must be <= " + setting_text(max_grain_radius) + ", got " +
+           setting_text(g.radius);
   if (!(std::isfinite(g.mass) && g.mass > 0))
     return at + "mass must be > 0, got " + setting_text(g.mass);
   return {};

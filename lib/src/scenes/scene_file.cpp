@@ -130,6 +130,8 @@ class SceneReader {
   void read_contact(const toml::node& node, GrainScene& scene) const;
   const toml::node& required(const toml::table& table, const char* key, const char* where) const;
   Real positive(const toml::node& node, std::string_view key) const;
+  /// A radius > 0 and at most max_coordinate (the cell side and squared reach stay finite).
+  Real grain_radius(const toml::node& node) const;
 
   std::string source_;
   SceneLimits limits_;
@@ -441,13 +443,22 @@ Real SceneReader::positive(const toml::node& node, std::string_view key) const {
   return value;
 }
 
+Real SceneReader::grain_radius(const toml::node& node) const {
+  const Real r = positive(node, "radius");
+  if (r > limits_.max_coordinate) {
+    fail(node.source(), "'radius' must be <= " + setting_text(limits_.max_coordinate) + ", got " +
+                            setting_text(r));
+  }
+  return r;
+}
+
 void SceneReader::read_grain(const toml::table& table, GrainScene& scene) const {
   check_keys(table, {"position", "velocity", "radius", "mass"}, " in [[grain]]");
   Grain g;
   g.position = coordinates(required(table, "position", "[[grain]]"), "position");
   if (const toml::node* velocity = table.get("velocity"))
     g.velocity = coordinates(*velocity, "velocity");
-  g.radius = positive(required(table, "radius", "[[grain]]"), "radius");
+  g.radius = grain_radius(required(table, "radius", "[[grain]]"));
   g.mass = positive(required(table, "mass", "[[grain]]"), "mass");
   if (static_cast<Index>(scene.grains.size()) >= limits_.max_particles) {
     fail(table.source(),
@@ -481,7 +492,7 @@ void SceneReader::read_grain_lattice(const toml::table& table, GrainScene& scene
   }
   const Real spacing = positive(required(table, "spacing", "[[grain_lattice]]"), "spacing");
   Grain g;
-  g.radius = positive(required(table, "radius", "[[grain_lattice]]"), "radius");
+  g.radius = grain_radius(required(table, "radius", "[[grain_lattice]]"));
   g.mass = positive(required(table, "mass", "[[grain_lattice]]"), "mass");
   if (const toml::node* velocity = table.get("velocity"))
     g.velocity = coordinates(*velocity, "velocity");

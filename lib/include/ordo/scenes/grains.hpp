@@ -83,8 +83,9 @@ struct GrainScene {
 
 /// @brief The first defect of a grain scene, one line ("" when usable), e.g.
 /// "grain 3: radius must be > 0, got -1". Checked: at least one grain; finite positions and
-/// velocities; radius and mass > 0; planes with finite points and unit normals (|N| = 1 to
-/// 1e-9); stiffness > 0; zeta in [0, 1) (linear), e in (0, 1] (hertz); finite gravity; drag >= 0.
+/// velocities; radius and mass > 0, radius <= 1e150 (the squared reach stays finite); planes with
+/// finite points and unit normals (|N| = 1 to 1e-9); stiffness > 0; zeta in [0, 1) (linear), e in
+/// (0, 1] (hertz); finite gravity; drag >= 0.
 std::string grain_scene_defect(const GrainScene& scene);
 
 /// @brief The Tsuji / Hertz damping factor alpha(e) = sqrt(5) |ln e| / sqrt(ln^2 e + pi^2).
