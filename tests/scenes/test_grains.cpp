@@ -374,38 +374,36 @@ BOOST_AUTO_TEST_CASE(sample_grain_scene_loads_and_settles_against_the_wall) {
 }
 
 BOOST_AUTO_TEST_CASE(scene_file_errors_name_line_and_column) {
-  BOOST_TEST(scene_error(one_grain + "colour = 1\n") ==
-             "g.toml:5:1: unknown key 'colour' in [[grain]] (known: position, velocity, radius, "
-             "mass)");
-  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nmass = 1\n") ==
-             "g.toml:1:1: [[grain]] needs 'radius'");
-  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nradius = -1\nmass = 1\n") ==
-             "g.toml:3:10: 'radius' must be > 0, got -1");
-  BOOST_TEST(scene_error("[[grain]]\nposition = [0, 0, 1]\nradius = 1e300\nmass = 1\n") ==
-             "g.toml:3:10: 'radius' must be <= 1e+150, got 1e+300");
-  BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"soft\"\n") ==
-             "g.toml:6:7: 'law' must be \"linear\" or \"hertz\", got 'soft'");
-  BOOST_TEST(scene_error(one_grain + "[contact]\nlaw = \"hertz\"\nzeta = 0.2\n") ==
-             "g.toml:7:8: 'zeta' applies to law = \"linear\" only");
-  BOOST_TEST(scene_error(one_grain + "[contact]\nzeta = 1.0\n") ==
-             "g.toml:6:8: 'zeta' must be in [0, 1), got 1");
-  BOOST_TEST(scene_error(one_grain + "[[plane]]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n") ==
-             "g.toml:7:10: 'normal' must not be the zero vector");
-  BOOST_TEST(scene_error(one_grain + "[[particle]]\nposition = [0, 0, 0]\nmass = 1\n") ==
-             "g.toml:5:1: 'particle' cannot be used with grains ([[grain]], [[grain_lattice]], "
-             "[[plane]], [contact]): a scene file holds particles and springs, or grains");
-  BOOST_TEST(scene_error("[contact]\nstiffness = 5\n") ==
-             "g.toml:1:1: no grain (a grain scene needs [[grain]] or [[grain_lattice]] entries)");
   const std::string lattice =
       "[[grain_lattice]]\norigin = [0, 0, 1]\nspacing = 1\nradius = 0.4\n"
       "mass = 1\n";
-  BOOST_TEST(scene_error(lattice + "counts = [2, 0, 1]\n") ==
-             "g.toml:6:14: 'counts' must hold integers >= 1, got 0");
-  BOOST_TEST(scene_error(lattice + "counts = [2, 2]\n") ==
-             "g.toml:6:10: 'counts' must be an array of 3 integers");
-  BOOST_TEST(scene_error(lattice + "counts = [3000, 3000, 3000]\n") ==
-             "g.toml:1:1: too many grains: this lattice makes 2.7e+10 (at most 10000000 in a "
-             "scene)");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {one_grain + "colour = 1\n",
+       "g.toml:5:1: unknown key 'colour' in [[grain]] (known: position, velocity, radius, "
+       "mass)"},
+      {"[[grain]]\nposition = [0, 0, 1]\nmass = 1\n", "g.toml:1:1: [[grain]] needs 'radius'"},
+      {"[[grain]]\nposition = [0, 0, 1]\nradius = -1\nmass = 1\n",
+       "g.toml:3:10: 'radius' must be > 0, got -1"},
+      {"[[grain]]\nposition = [0, 0, 1]\nradius = 1e300\nmass = 1\n",
+       "g.toml:3:10: 'radius' must be <= 1e+150, got 1e+300"},
+      {one_grain + "[contact]\nlaw = \"soft\"\n",
+       "g.toml:6:7: 'law' must be \"linear\" or \"hertz\", got 'soft'"},
+      {one_grain + "[contact]\nlaw = \"hertz\"\nzeta = 0.2\n",
+       "g.toml:7:8: 'zeta' applies to law = \"linear\" only"},
+      {one_grain + "[contact]\nzeta = 1.0\n", "g.toml:6:8: 'zeta' must be in [0, 1), got 1"},
+      {one_grain + "[[plane]]\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n",
+       "g.toml:7:10: 'normal' must not be the zero vector"},
+      {one_grain + "[[particle]]\nposition = [0, 0, 0]\nmass = 1\n",
+       "g.toml:5:1: 'particle' cannot be used with grains ([[grain]], [[grain_lattice]], "
+       "[[plane]], [contact]): a scene file holds particles and springs, or grains"},
+      {"[contact]\nstiffness = 5\n",
+       "g.toml:1:1: no grain (a grain scene needs [[grain]] or [[grain_lattice]] entries)"},
+      {lattice + "counts = [2, 0, 1]\n", "g.toml:6:14: 'counts' must hold integers >= 1, got 0"},
+      {lattice + "counts = [2, 2]\n", "g.toml:6:10: 'counts' must be an array of 3 integers"},
+      {lattice + "counts = [3000, 3000, 3000]\n",
+       "g.toml:1:1: too many grains: this lattice makes 2.7e+10 (at most 10000000 in a "
+       "scene)"}};
+  for (const auto& [text, message] : cases) BOOST_TEST(scene_error(text) == message);
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -2,7 +2,8 @@
 // Scene files: a particle scene in TOML (format in docs/scenes.md): optional builders (rope,
 // cloth, membrane, softbody, with the --param parameters), explicit particles and springs,
 // gravity, drag and the end time; or a grain scene: [[grain]] entries and [[grain_lattice]]
-// blocks, [[plane]] boundaries and a [contact] law. Every error is one line "file:line:column: message".
+// blocks, [[plane]] boundaries and a [contact] law. Every error is one line "file:line:column:
+// message".
 #pragma once
 
 #include <cstddef>
