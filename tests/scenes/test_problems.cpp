@@ -72,9 +72,9 @@ std::string input_error_of(const std::string& name, const ordo::ParamMap& params
 BOOST_AUTO_TEST_SUITE(problems)
 
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
-  const std::vector<std::string> expected{"harmonic", "damped",      "projectile", "bouncing-ball",
-                                          "kepler",   "stiff-decay", "robertson",  "rope",
-                                          "cloth",    "membrane",    "softbody"};
+  const std::vector<std::string> expected{
+      "harmonic", "damped", "projectile", "bouncing-ball", "kepler",     "stiff-decay", "robertson",
+      "rope",     "cloth",  "membrane",   "softbody",      "sph-column", "dam-break"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 
@@ -396,7 +396,7 @@ BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
   BOOST_TEST(msg ==
              "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, "
              "bouncing-ball, kepler, "
-             "stiff-decay, robertson, rope, cloth, membrane, softbody)");
+             "stiff-decay, robertson, rope, cloth, membrane, softbody, sph-column, dam-break)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_parameter_names_the_flag_and_the_known_ones) {

@@ -371,6 +371,7 @@ BOOST_AUTO_TEST_CASE(built_in_and_scene_problems_rebuild_to_identical_independen
     ordo::ParamMap params;  // small scenes; a parameter off its default where there is one
     if (name == "cloth" || name == "membrane" || name == "rope") params = {{"N", "4"}};
     if (name == "softbody") params = {{"N", "2"}};
+    if (name == "sph-column" || name == "dam-break") params = {{"n", "6"}};
     if (name == "harmonic") params = {{"k", "3"}};
     problems.push_back(ordo::make_problem(name, params));
   }

@@ -21,25 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-
-def import_pyplot():
-    """matplotlib.pyplot, or re-run under /usr/bin/python3 (Debian's python3-matplotlib) when this
-    interpreter lacks it; a clear error when neither has it."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        return plt
-    except ImportError:
-        system = "/usr/bin/python3"
-        if os.path.realpath(sys.executable) != os.path.realpath(system) and os.path.exists(system):
-            print(f"plot_energy_drift: {sys.executable} has no matplotlib; re-running with {system}",
-                  file=sys.stderr)
-            os.execv(system, [system] + sys.argv)
-        sys.exit("plot_energy_drift: matplotlib is not importable (apt install python3-matplotlib,"
-                 " then run with /usr/bin/python3)")
+from pyplot_fallback import import_pyplot
 
 
 def find_ordo(given):
@@ -116,7 +98,7 @@ def main():
     if not os.path.isdir(out_dir):
         sys.exit(f"plot_energy_drift: --output: the directory {out_dir} does not exist")
     methods = [m for m in args.methods.split(",") if m]
-    plt = import_pyplot()
+    plt = import_pyplot("plot_energy_drift")
     ordo = find_ordo(args.ordo)
 
     table = method_table(ordo)

@@ -12,6 +12,7 @@
 #include "ordo/problems/problem.hpp"
 #include "ordo/scenes/builders.hpp"
 #include "ordo/scenes/mass_spring.hpp"
+#include "ordo/scenes/sph.hpp"
 #include "problems/params.hpp"
 
 namespace ordo {
@@ -123,6 +124,42 @@ Problem scene_problem(const char* name, const ResolvedParams& p) {
   return problem;
 }
 
+// SPH fluids (docs/fluids.md): a column at rest, Martin & Moyce's dam break.
+Problem make_sph_column_problem(const ResolvedParams& p) {
+  const SphColumnParams c{p.at("W"), p.at("H"), as_index(p.at("n")), p.at("alpha"), p.at("c")};
+  Problem problem = make_sph_problem("sph-column", make_sph_column(c), p.at("t_end"));
+  problem.params = p;
+  return problem;
+}
+Problem make_dam_break_problem(const ResolvedParams& p) {
+  const DamBreakParams d{p.at("a"), as_index(p.at("n")), 5, p.at("alpha"), p.at("c")};
+  // T = t sqrt(2 g / a): t_end = T_end sqrt(a / (2 g)).
+  const Real t_end = p.at("T_end") * std::sqrt(d.a / (2 * 9.81));
+  Problem problem = make_sph_problem("dam-break", make_dam_break(d), t_end);
+  problem.params = p;
+  return problem;
+}
+void add_sph_entries(std::vector<ProblemEntry>& e) {
+  const ParamSpec c{"c", 10.0, ParamKind::positive};  // c0 in units of sqrt(g H)
+  e.push_back({"sph-column",
+               "WCSPH: a 2-D water column W x H at rest in a tank; bottom pressure rho0 g H",
+               {{"W", 1.0, ParamKind::positive},
+                {"H", 1.0, ParamKind::positive},
+                count_param("n", 30, 4, 400),
+                {"alpha", 0.1, ParamKind::non_negative},
+                c,
+                {"t_end", 2.0, ParamKind::positive}},
+               make_sph_column_problem});
+  e.push_back({"dam-break",
+               "WCSPH: a 2-D column a x 2a released against a tank's left wall (Martin & Moyce)",
+               {{"a", 0.05715, ParamKind::positive},
+                count_param("n", 25, 4, 400),
+                {"alpha", 0.02, ParamKind::non_negative},
+                c,
+                {"T_end", 2.5, ParamKind::positive}},
+               make_dam_break_problem});
+}
+
 std::vector<ProblemEntry> build_entries() {
   const ParamSpec k{"k", 1e3, ParamKind::positive};
   const ParamSpec c{"c", 0.01, ParamKind::non_negative};
@@ -181,6 +218,7 @@ std::vector<ProblemEntry> build_entries() {
                {count_param("N", 6, 2, max_softbody_n), k, c, drag},
                [](const ResolvedParams& p) { return scene_problem<softbody_scene>("softbody", p); },
                softbody_scene});
+  add_sph_entries(e);
   return e;
 }
 

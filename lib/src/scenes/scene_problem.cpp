@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "ordo/scenes/mass_spring.hpp"
+#include "scenes/particle_problem.hpp"
 
 namespace ordo {
 namespace {
@@ -70,14 +71,8 @@ std::vector<Invariant> momentum_invariants(const Scene& scene) {
 
 Problem scene_problem(const std::string& name, const std::shared_ptr<const Scene>& scene,
                       Real t_end) {
-  auto sys = std::make_shared<MassSpringSystem>(*scene, name);
-  Problem p;
-  p.name = name;
-  p.y0 = sys->initial_state();
-  p.t0 = 0;
-  p.t_end = t_end;
-  p.measure = ErrorMeasure::particle_position;
-  p.system = std::move(sys);
+  Problem p =
+      detail::particle_problem(name, std::make_shared<MassSpringSystem>(*scene, name), t_end);
   if (scene->ground) p.events = ground_events(*scene);
   if (is_free_scene(*scene)) p.invariants = momentum_invariants(*scene);
   p.rebuild = [name, scene, t_end] { return scene_problem(name, scene, t_end); };
