@@ -11,3 +11,6 @@ target_compile_definitions(scenes_test_fuzz_regressions PRIVATE
                            ORDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ordo_add_test(FOLDER scenes SOURCE test_ground_plane.cpp)
 ordo_add_test(FOLDER scenes SOURCE test_sph.cpp)
+if(NOT ORDO_SANITIZE)  # the allocation check interposes malloc (as unit.no_allocation does)
+  ordo_add_test(FOLDER scenes SOURCE test_sph_no_allocation.cpp)
+endif()
