@@ -100,8 +100,8 @@ Real sph_lattice_mass(SphKernel kernel, int dimension, Real h, Real dx, Real rho
 
 /// @brief The first defect of an SPH scene, "" when usable: dimension not 2 or 3, no fluid
 /// particle, position and velocity sizes differ, a value not finite, spacing, rho0, c0, h or
-/// gamma not > 0 (gamma > 1), alpha < 0, a y coordinate, y velocity or y gravity not zero in
-/// 2-D, two particles at the same place.
+/// gamma not > 0 (gamma > 1), mass or alpha < 0, a y coordinate, y velocity or y gravity not zero
+/// in 2-D, two particles at the same place.
 std::string sph_scene_defect(const SphScene& scene);
 
 /// @brief The ODE of an SphScene on its fluid particles (the equations at the top of this file).
@@ -176,20 +176,23 @@ Problem make_sph_problem(const std::string& name, SphScene scene, Real t_end);
 
 /// @brief The pressure at a point by Shepard-normalised SPH interpolation over the fluid and
 /// wall particles, p(x) = sum_b (m/rho_b) p_b W(x - x_b) / sum_b (m/rho_b) W(x - x_b), at state y.
+/// O(particles) per call (a probe, not a field evaluation).
 /// @throws std::invalid_argument if no particle is within the support of point.
 Real sph_pressure_at(const SphSystem& sys, ConstVectorRef y, const Vector3& point);
 
 /// @name Built-in scenes (docs/fluids.md). Tanks have their floor at z = 0 and their left wall
-/// at x = 0; walls are `layers` rows of particles at dx/2, 3 dx/2, ... outside the fluid.
+/// at x = 0; walls are ceil(2 h / dx) layers of particles at dx/2, 3 dx/2, ... outside the
+/// fluid, on its lattice; h = 1.3 dx, Wendland C2, m = sph_lattice_mass(), g = 9.81 down.
 ///@{
 struct SphColumnParams {
   Real width = 1;          ///< W
   Real height = 1;         ///< H (fluid height)
   Index n = 30;            ///< particles across H
-  Real alpha = 0.1;        ///< strong viscosity: the column settles quickly
+  Real alpha = 0.1;        ///< strong viscosity: damps the column's acoustic ringing
   Real sound_factor = 10;  ///< c0 = sound_factor sqrt(g H)
 };
-/// A fluid column of width W and height H at rest on a lattice in a tank of its width.
+/// @brief A fluid column of width W and height H at rest in a tank of its width, its rows
+/// compressed to the hydrostatic density (sph_scenes.cpp) so that it starts near equilibrium.
 SphScene make_sph_column(const SphColumnParams& p);
 
 struct DamBreakParams {
