@@ -29,14 +29,22 @@ struct DamBreakRun {
   Index particles = 0;  ///< fluid particles
 };
 
-/// @brief Runs `dam-break` (a = 0.05715 m, n particles across a, alpha) with `method` to T_end,
-/// sampling the front every dT. Fixed-step methods use h = cfl h_kernel / (c0 + v_max) with
-/// v_max = 2 sqrt(g 2a), Ritter's front speed, the fastest the flow gets; adaptive ones rtol.
-inline DamBreakRun run_dam_break(const std::string& method, Index n, Real alpha, Real cfl,
+/// The problem's parameters that the studies vary.
+struct DamBreakSetup {
+  Index n = 25;       ///< particles across a
+  Real alpha = 0.02;  ///< artificial viscosity
+  Real c = 20;        ///< c0 / sqrt(2 g a)
+};
+
+/// @brief Runs `dam-break` (a = 0.05715 m, the setup) with `method` to T_end, sampling the front
+/// every dT. Fixed-step methods use h = cfl h_kernel / (c0 + v_max) with v_max = 2 sqrt(g 2a),
+/// Ritter's front speed, the fastest the flow gets; adaptive ones rtol.
+inline DamBreakRun run_dam_break(const std::string& method, const DamBreakSetup& setup, Real cfl,
                                  Real T_end, Real dT, Real rtol = 1e-4) {
   const Real a = 0.05715, g = 9.81, t_unit = std::sqrt(a / (2 * g));
-  const Problem p = make_problem("dam-break", {{"n", std::to_string(n)},
-                                               {"alpha", std::to_string(alpha)},
+  const Problem p = make_problem("dam-break", {{"n", std::to_string(setup.n)},
+                                               {"alpha", std::to_string(setup.alpha)},
+                                               {"c", std::to_string(setup.c)},
                                                {"T_end", std::to_string(T_end)}});
   const auto& sys = dynamic_cast<const SphSystem&>(*p.system);
   IntegratorOptions o;

@@ -6,7 +6,8 @@
 # the measurements. validation/fluids/test_dam_break.cpp asserts the same comparison.
 #   /usr/bin/python3 validation/scripts/plot_dam_break.py \
 #       --program build/validation/fluids/dam_break_front --output docs/img/dam_break.png
-# Several runs: --runs "25 0.02" "40 0.02" "25 0.1" (n particles across a, alpha), one curve each.
+# Several runs: --runs "25 0.02 20" "40 0.02 20" (particles across a, alpha, c0 in units of
+# sqrt(2 g a)), one curve each.
 import argparse
 import csv
 import os
@@ -28,9 +29,9 @@ def read_rows(path):
     return comment, rows
 
 
-def run_program(program, n, alpha, directory):
-    out = os.path.join(directory, f"front_{n}_{alpha}.csv")
-    subprocess.run([program, out, n, alpha], check=True)
+def run_program(program, n, alpha, c, directory):
+    out = os.path.join(directory, f"front_{n}_{alpha}_{c}.csv")
+    subprocess.run([program, out, n, alpha, c], check=True)
     return read_rows(out)
 
 
@@ -40,7 +41,8 @@ def main():
     parser.add_argument("--program", required=True, help="the dam_break_front executable")
     parser.add_argument("--measurements",
                         default=os.path.join(here, "..", "fluids", "martin_moyce_1952.csv"))
-    parser.add_argument("--runs", nargs="+", default=["25 0.02"], help='"n alpha" per curve')
+    parser.add_argument("--runs", nargs="+", default=["25 0.02 20"],
+                        help='"n alpha c" per curve')
     parser.add_argument("--output", required=True, help="the PNG to write")
     args = parser.parse_args()
     if not os.access(args.program, os.X_OK):
@@ -48,16 +50,16 @@ def main():
     if not os.path.isfile(args.measurements):
         sys.exit(f"{NAME}: --measurements: {args.measurements} does not exist")
     runs = [r.split() for r in args.runs]
-    if any(len(r) != 2 for r in runs):
-        sys.exit(f"{NAME}: --runs: each run is \"n alpha\", e.g. \"25 0.02\"")
+    if any(len(r) != 3 for r in runs):
+        sys.exit(f"{NAME}: --runs: each run is \"n alpha c\", e.g. \"25 0.02 20\"")
     plt = import_pyplot(NAME)
     _, measured = read_rows(args.measurements)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     with tempfile.TemporaryDirectory() as tmp:
-        for n, alpha in runs:
-            comment, rows = run_program(args.program, n, alpha, tmp)
+        for n, alpha, c in runs:
+            comment, rows = run_program(args.program, n, alpha, c, tmp)
             ax.plot([float(r["T"]) for r in rows], [float(r["Z"]) for r in rows],
-                    label=f"WCSPH, {n} particles across a, alpha = {alpha}")
+                    label=f"WCSPH, {n} across a, alpha = {alpha}, c0 = {c} sqrt(g H)")
             print(f"{NAME}: {comment}", file=sys.stderr)
     for width, marker in (("1.125", "o"), ("2.25", "s")):
         pts = [r for r in measured if r["a_in"] == width]

@@ -140,7 +140,9 @@ Problem make_dam_break_problem(const ResolvedParams& p) {
   return problem;
 }
 void add_sph_entries(std::vector<ProblemEntry>& e) {
-  const ParamSpec c{"c", 10.0, ParamKind::positive};  // c0 in units of sqrt(g H)
+  // c0 in units of sqrt(g H), H the fluid's height: 10 for a fluid at rest; 20 for the dam
+  // break, 10 times its fastest speed (Ritter's front, 2 sqrt(g H)), docs/fluids.md.
+  const ParamSpec c{"c", 10.0, ParamKind::positive};
   e.push_back({"sph-column",
                "WCSPH: a 2-D water column W x H at rest in a tank; bottom pressure rho0 g H",
                {{"W", 1.0, ParamKind::positive},
@@ -155,7 +157,7 @@ void add_sph_entries(std::vector<ProblemEntry>& e) {
                {{"a", 0.05715, ParamKind::positive},
                 count_param("n", 25, 4, 400),
                 {"alpha", 0.02, ParamKind::non_negative},
-                c,
+                {"c", 20.0, ParamKind::positive},
                 {"T_end", 2.5, ParamKind::positive}},
                make_dam_break_problem});
 }

@@ -59,6 +59,23 @@ void add_fluid_block(SphScene& s, Index nx, Index nz) {
   }
 }
 
+/// @brief Puts the fluid block of add_fluid_block() (nx x nz, row by row) near its hydrostatic
+/// state, as a column held at rest is: row k carries the weight of nz - k - 1/2 rows, so its
+/// pressure is p_k = rho0 g dx (nz - k - 1/2), its density rho_k = rho0 (1 + p_k/B)^(1/gamma)
+/// and its thickness dx rho0/rho_k. Without it the fluid starts at p = 0, falls onto itself and
+/// rings (a suddenly applied load: the pressure overshoots to twice the hydrostatic one).
+void compress_hydrostatically(SphScene& s, Index nx, Index nz) {
+  const Real dx = s.spacing;
+  Real z = 0;
+  for (Index k = 0; k < nz; ++k) {
+    const Real pk = s.rho0 * standard_gravity * dx * (static_cast<Real>(nz - k) - 0.5);
+    const Real dz = dx / std::pow(1 + pk / s.tait_b(), 1 / s.gamma);
+    for (Index i = 0; i < nx; ++i)
+      s.position[static_cast<std::size_t>(k * nx + i)].z() = z + dz / 2;
+    z += dz;
+  }
+}
+
 Index cells(Real length, Real dx) { return std::max<Index>(1, std::lround(length / dx)); }
 
 Problem sph_problem(const std::string& name, const std::shared_ptr<const SphScene>& scene,
@@ -89,18 +106,7 @@ SphScene make_sph_column(const SphColumnParams& p) {
   SphScene s = tank_scene(dx, p.sound_factor * std::sqrt(standard_gravity * p.height), p.alpha);
   const Index nx = cells(p.width, dx), nz = p.n;
   add_fluid_block(s, nx, nz);
-  // Start near the hydrostatic state: row k carries the weight of nz - k - 1/2 rows, so its
-  // pressure is p_k = rho0 g dx (nz - k - 1/2), its density rho_k = rho0 (1 + p_k/B)^(1/gamma)
-  // and its thickness dx rho0/rho_k. The column settles from there within a few sound crossings
-  // instead of ringing from p = 0 (its height H = nz dx is the height of its mass at rho0).
-  Real z = 0;
-  for (Index k = 0; k < nz; ++k) {
-    const Real pk = s.rho0 * standard_gravity * dx * (static_cast<Real>(nz - k) - 0.5);
-    const Real dz = dx / std::pow(1 + pk / s.tait_b(), 1 / s.gamma);
-    for (Index i = 0; i < nx; ++i)
-      s.position[static_cast<std::size_t>(k * nx + i)].z() = z + dz / 2;
-    z += dz;
-  }
+  compress_hydrostatically(s, nx, nz);
   const Index wall_height = nz + wall_layers(s);
   add_tank_walls(s, nx, wall_height, wall_height);
   return s;
@@ -111,6 +117,7 @@ SphScene make_dam_break(const DamBreakParams& p) {
   const Real c0 = p.sound_factor * std::sqrt(2 * standard_gravity * p.a);
   SphScene s = tank_scene(dx, c0, p.alpha);
   add_fluid_block(s, p.n, 2 * p.n);
+  compress_hydrostatically(s, p.n, 2 * p.n);
   const Index nx = cells(p.tank * p.a, dx);
   add_tank_walls(s, nx, 2 * p.n + wall_layers(s), p.n);
   return s;

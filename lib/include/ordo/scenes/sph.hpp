@@ -200,7 +200,7 @@ struct DamBreakParams {
   Index n = 25;      ///< particles across a
   Real tank = 5;     ///< tank length in units of a
   Real alpha = 0.02;
-  Real sound_factor = 10;  ///< c0 = sound_factor sqrt(2 g a)
+  Real sound_factor = 20;  ///< c0 = sound_factor sqrt(2 g a): 10 times Ritter's front speed
 };
 /// A column of width a and height 2 a against the left wall of a tank, released at t = 0.
 SphScene make_dam_break(const DamBreakParams& p);
