@@ -73,9 +73,9 @@ BOOST_AUTO_TEST_SUITE(problems)
 
 BOOST_AUTO_TEST_CASE(names_are_the_standard_problems_in_order) {
   const std::vector<std::string> expected{
-      "harmonic",    "damped",          "projectile", "bouncing-ball", "kepler",
-      "stiff-decay", "robertson",       "rope",       "cloth",         "membrane",
-      "softbody",    "grain-collision", "grain-pile", "grain-column"};
+      "harmonic",   "damped",       "projectile", "bouncing-ball", "kepler",   "stiff-decay",
+      "robertson",  "rope",         "cloth",      "membrane",      "softbody", "grain-collision",
+      "grain-pile", "grain-column", "sph-column", "dam-break"};
   BOOST_TEST(ordo::problem_names() == expected, boost::test_tools::per_element());
 }
 
@@ -398,7 +398,7 @@ BOOST_AUTO_TEST_CASE(unknown_problem_lists_the_known_names) {
              "problem: unknown problem 'pendulum' (known: harmonic, damped, projectile, "
              "bouncing-ball, kepler, "
              "stiff-decay, robertson, rope, cloth, membrane, softbody, grain-collision, "
-             "grain-pile, grain-column)");
+             "grain-pile, grain-column, sph-column, dam-break)");
 }
 
 BOOST_AUTO_TEST_CASE(unknown_parameter_names_the_flag_and_the_known_ones) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Private: the Problem fields that every particle system (mass-spring scenes, grains) fills the
+// Private: the Problem fields that every particle system (mass-spring scenes, grains, SPH fluids) fills the
 // same way.
 #pragma once
 
