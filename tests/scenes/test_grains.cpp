@@ -27,25 +27,9 @@ namespace {
 
 constexpr Real eps = std::numeric_limits<Real>::epsilon();
 
-/// @brief A system's right-hand side alone, so that CVODE builds its dense Jacobian by difference
-/// quotients. Today's SUNDIALS paths take the analytic Jacobian's pattern once, at the start,
-/// and GrainSystem::jacobian() refuses a matrix without the blocks of a contact that began
-/// later; the implicit paths are being changed to follow varying patterns (then this goes).
-class RhsOnly final : public ordo::OdeSystem {
- public:
-  explicit RhsOnly(const ordo::OdeSystem& sys) : sys_(sys) {}
-  ordo::Index size() const override { return sys_.size(); }
-  void rhs(Real t, ordo::ConstVectorRef y, ordo::VectorRef ydot) const override {
-    sys_.rhs(t, y, ydot);
-  }
-  std::string_view name() const override { return sys_.name(); }
-
- private:
-  const ordo::OdeSystem& sys_;
-};
-
 /// Integrates p from t0 to t_end with a method; h for fixed-step methods, tolerances otherwise
-/// (adaptive methods see the right-hand side alone, RhsOnly).
+/// (the implicit ones with KLU on the analytic Jacobian, whose pattern follows the contacts:
+/// at least two pattern changes, the contact beginning and ending, are required).
 Vector integrate(const ordo::Problem& p, const char* method, Real h, Real rtol = 1e-10,
                  Real atol = 1e-12) {
   ordo::IntegratorOptions o;
@@ -53,16 +37,15 @@ Vector integrate(const ordo::Problem& p, const char* method, Real h, Real rtol =
   if (adaptive) {
     o.rtol = rtol;
     o.atol = atol;
-    o.linsol = ordo::LinearSolver::dense;
+    o.linsol = ordo::LinearSolver::klu;
   } else {
     o.h = h;
   }
-  const RhsOnly rhs_only(*p.system);
   auto integrator = ordo::make_integrator(method, o);
-  integrator->init(adaptive ? static_cast<const ordo::OdeSystem&>(rhs_only) : *p.system, p.t0,
-                   p.y0);
+  integrator->init(*p.system, p.t0, p.y0);
   const ordo::RunResult r = ordo::run_to(*integrator, p.t_end);
   BOOST_REQUIRE(!r.diverged);
+  if (adaptive) BOOST_TEST(integrator->stats().pattern_changes >= 2);
   return integrator->state();
 }
 
@@ -101,8 +84,8 @@ BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
   // measured at most 1.5e-6. (2) A generic step, t_end / n with n the step count of about
   // tau / 1000 plus 3, where the O(h) error stays (about 0.2 zeta-dependent times h / tau at
   // worst, validation): measured at most 2e-4, a fifth of the bound. cvode-bdf at rtol 1e-10
-  // (difference-quotient Jacobians, RhsOnly) resolves the jumps by its error control: measured at
-  // most 2e-8.
+  // (KLU on the analytic Jacobian, its pattern following the contact) resolves the jumps by its
+  // error control: measured at most 2e-8.
   for (const Real zeta : {0.05, 0.1, 0.2, 0.3, 0.4, 0.5}) {
     const ordo::Problem p = ordo::make_problem("grain-collision", {{"zeta", std::to_string(zeta)}});
     const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
