@@ -248,6 +248,21 @@ ordo_cli_check(bench_accuracy_bad STATUS 2
   STDERR "^ordo bench: --accuracy: must be error, energy or invariant:NAME \\(got drift\\)\n$"
   ARGS bench --problem kepler --methods rk4 --dts 1e-2,5e-3 --accuracy drift)
 
+# The energy ledger: a damped rope's dissipated energy as a last column, its drift numerical
+# error only (rk4 at 1e-3 on N=3: about 2e-10; a ledger that dropped the damping would leave
+# the physical loss, about 1e-2, in energy_drift); refused where nothing dissipates or per grid.
+ordo_cli_check(run_energy_ledger STATUS 0 CSV ledger.csv
+  CSV_HEADER "^t,x1,y1,z1,x2,y2,z2,vx1,vy1,vz1,vx2,vy2,vz2,dissipated_spring_damping$"
+  STDOUT "energy_drift +-?[0-9.]+e-(09|1[0-9])\n"
+  ARGS run --problem rope --param N=3 --param c=0.5 --method rk4 --dt 1e-3 --energy-ledger
+       --out ledger.csv --times 0:1:3)
+ordo_cli_check(energy_ledger_nothing_dissipates STATUS 2
+  STDERR "^ordo run: --energy-ledger: system harmonic dissipates nothing [^\n]*\n$"
+  ARGS run --problem harmonic --method rk4 --dt 1e-2 --energy-ledger)
+ordo_cli_check(energy_ledger_not_with_sweep STATUS 2
+  STDERR "^ordo bench: --energy-ledger: not with --sweep"
+  ARGS bench --problem rope --methods rk4 --sweep k=1e2:1e3:2 --energy-ledger)
+
 # Status 2: bad input, one line naming the flag, nothing written.
 set(bad NO_FILES bad.csv,bad.csv.json,bad.csv.tmp,bad.csv.json.tmp)
 set(ok_run run --problem harmonic --method rk4 --dt 1e-2 --out bad.csv)

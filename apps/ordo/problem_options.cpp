@@ -10,8 +10,10 @@
 #include "ordo/core/errors.hpp"
 #include "ordo/problems/energy_ledger.hpp"
 #include "ordo/problems/plugin_loader.hpp"
+#include "ordo/scenes/grains.hpp"
 #include "ordo/scenes/mass_spring.hpp"
 #include "ordo/scenes/scene_file.hpp"
+#include "ordo/scenes/sph.hpp"
 
 namespace po = boost::program_options;
 
@@ -109,21 +111,43 @@ std::string column(std::string_view prefix, Index index) {
 }
 }  // namespace
 
+namespace {
+/// x0,y0,z0,...,vx0,... for particles with the given indices (positions, then velocities).
+template <class Indices>
+std::vector<std::string> particle_columns(const Indices& particles) {
+  std::vector<std::string> columns;
+  for (const char* const* axes : {xyz, vxyz})
+    for (const Index p : particles)
+      for (int a = 0; a < 3; ++a) columns.push_back(column(axes[a], p));
+  return columns;
+}
+
+std::vector<std::string> system_columns(const OdeSystem& system) {
+  // Particle scenes: y = [x; v], three coordinates per free particle, particle by particle;
+  // columns carry the scene's particle index (pinned particles have none). Grains and SPH
+  // fluids: every particle is free, indexed by its slot.
+  if (const auto* scene = dynamic_cast<const MassSpringSystem*>(&system))
+    return particle_columns(scene->free_particles());
+  if (dynamic_cast<const GrainSystem*>(&system) || dynamic_cast<const SphSystem*>(&system)) {
+    std::vector<Index> slots(static_cast<std::size_t>(system.size() / 6));
+    for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = static_cast<Index>(i);
+    return particle_columns(slots);
+  }
+  if (const auto* ledger = dynamic_cast<const EnergyLedgerSystem*>(&system)) {
+    std::vector<std::string> columns = system_columns(ledger->system());
+    for (const std::string& mechanism : ledger->mechanism_names())
+      columns.push_back("dissipated_" + mechanism);
+    return columns;
+  }
+  std::vector<std::string> columns;
+  for (Index i = 0; i < system.size(); ++i) columns.push_back(column("y", i));
+  return columns;
+}
+}  // namespace
+
 std::vector<std::string> state_columns(const Problem& problem) {
   if (!problem.component_names.empty()) return problem.component_names;
-  const Index n = problem.system->size();
-  std::vector<std::string> columns;
-  columns.reserve(static_cast<std::size_t>(n));
-  // Particle scenes: y = [x; v], three coordinates per free particle, particle by particle;
-  // columns carry the scene's particle index (pinned particles have none).
-  if (const auto* scene = dynamic_cast<const MassSpringSystem*>(problem.system.get())) {
-    for (const char* const* axes : {xyz, vxyz})
-      for (const Index p : scene->free_particles())
-        for (int a = 0; a < 3; ++a) columns.push_back(column(axes[a], p));
-  } else {
-    for (Index i = 0; i < n; ++i) columns.push_back(column("y", i));
-  }
-  return columns;
+  return system_columns(*problem.system);
 }
 
 }  // namespace ordo::cli

@@ -43,7 +43,9 @@ Problem build_problem(const ProblemSpec& spec);
 
 /// @brief CSV column names of the state: the problem's component_names when it has them (plugin
 /// systems may declare them); x0,y0,z0,...,vx0,vy0,vz0,... for particle scenes (positions of the
-/// free particles, then their velocities); y0,y1,... otherwise.
+/// free particles, then their velocities), and likewise for grains and SPH fluids (every
+/// particle free); the energy ledger's dissipated_<mechanism> after the columns of its system;
+/// y0,y1,... otherwise.
 std::vector<std::string> state_columns(const Problem& problem);
 
 }  // namespace ordo::cli
