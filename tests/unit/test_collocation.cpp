@@ -338,7 +338,9 @@ BOOST_AUTO_TEST_CASE(radau5_adaptive_error_follows_the_tolerance) {
   // The controller keeps the estimate, O(h^4), near tol: h ~ tol^(1/4), and the global error of
   // the fifth-order solution ~ h^5 ~ tol^(5/4). The log-log slope of error against rtol over
   // 1e-4 .. 1e-10 is then between 1 and 5/4, checked in [0.9, 1.4]; each error within
-  // [1e-3, 10] rtol (the error constant of kepler relative to the estimate's).
+  // [1e-4, 10] rtol (the error constant of kepler relative to the estimate's: measured down to
+  // 8e-4 rtol at rtol 1e-10 since the first Newton iteration is no longer accepted on a
+  // near-zero inherited contraction, collocation.cpp).
   const ordo::Problem p = ordo::make_problem("kepler");
   std::vector<Real> log_tol, log_err;
   for (const Real rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
@@ -349,7 +351,7 @@ BOOST_AUTO_TEST_CASE(radau5_adaptive_error_follows_the_tolerance) {
     p.exact->exact(p.t_end, exact);
     const Real e = ordo::measure_error(p, integrator->state(), exact);
     BOOST_TEST(e <= 10 * rtol, "rtol " << rtol << ": error " << e);
-    BOOST_TEST(e >= 1e-3 * rtol, "rtol " << rtol << ": error " << e);
+    BOOST_TEST(e >= 1e-4 * rtol, "rtol " << rtol << ": error " << e);
     log_tol.push_back(std::log(rtol));
     log_err.push_back(std::log(e));
   }

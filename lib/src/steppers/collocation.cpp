@@ -279,6 +279,11 @@ Real CollocationStepper::correction_norm(Test test) const {
   return std::sqrt(sum / static_cast<Real>(dZ_.size()));
 }
 
+namespace {
+/// The smallest contraction a first Newton iteration is credited with (see solve_stages).
+constexpr Real first_contraction_floor = 0.01;
+}  // namespace
+
 Real CollocationStepper::roundoff_floor(Real y_norm, Real h) const {
   // At the round-off floor the corrections stop contracting: what is left is noise. The residual
   // (T^{-1} x I)(F - (h A)^{-1} Z) cancels terms of the size of y, Z and h F (stiff springs:
@@ -312,9 +317,16 @@ void CollocationStepper::solve_stages(const OdeSystem& sys, Real t, Real h, Cons
   Real previous = 0, correction = 0;
   int on_matrix = 0;  // iterations on the current Newton matrices
   // The first iteration's contraction is not measured yet: the adaptive mode takes the last
-  // step's (HW II (8.12)); the fixed step asks |dZ_1| <= tol, so that a run of many steps does
-  // not accumulate Newton errors of size tol / eta_last (the order tests see that).
-  Real eta = test == Test::weighted ? std::pow(std::max(eta_, eps), 0.8) : 1;
+  // step's (HW II (8.12)), but no less than first_contraction_floor: after steps on which
+  // Newton converged at once (free flight: a linear ODE) the last contraction is near zero and
+  // RADAU5's floor, eps^0.8, would accept any first correction, so a step into a contact
+  // kept its unconverged stages and its error estimate missed it (error 0.12 at rtol 1e-6 on
+  // tests/unit/test_varying_pattern.cpp; 4e-7 with the floor, as scipy's Radau). The fixed
+  // step asks |dZ_1| <= tol, so that a run of many steps does not accumulate Newton errors of
+  // size tol / eta_last (the order tests see that).
+  Real eta = test == Test::weighted
+                 ? std::max(std::pow(std::max(eta_, eps), 0.8), first_contraction_floor)
+                 : 1;
   for (int it = 1; it <= newton_options_.max_iterations; ++it) {
     throw_if_interrupted();
     for (Index i = 0; i < s; ++i) {
