@@ -132,11 +132,11 @@ BOOST_AUTO_TEST_SUITE(varying_pattern)
 
 // Every implicit method and linear solver that builds a pattern follows the contact: the final
 // state matches the closed form within 1e-3 (measured: the first-order methods at h = 1e-5 are
-// at 4.4e-4, the others at h = 1e-4 below 1e-6; the adaptive ones at rtol 1e-10 below 5e-7 but
-// radau5, 2.5e-4, whose step control misses the kink of the force at the contact: it is at
-// 1.2e-1 with rtol 1e-6, the same with a fixed superset pattern, so not a pattern effect; a
-// known defect, docs/methods.md), and the pattern changed (contact begins, ends) where one is used.
-// The same runs with the superset pattern fixed were bit-identical when this test was written.
+// at 4.4e-4, the others at h = 1e-4 below 1e-6; the adaptive ones at rtol 1e-10 below 5e-7;
+// radau5 was at 2.5e-4 here, and 1.2e-1 at rtol 1e-6, until its first Newton iteration stopped
+// being accepted on a near-zero inherited contraction: docs/methods.md), and the pattern
+// changed (contact begins, ends) where one is used. The same runs with the superset pattern
+// fixed were bit-identical when this test was written.
 BOOST_AUTO_TEST_CASE(every_implicit_path_follows_the_contact) {
   const TwoBallLine sys;
   const Real t_end = 1.0;
@@ -149,7 +149,7 @@ BOOST_AUTO_TEST_CASE(every_implicit_path_follows_the_contact) {
       ordo::IntegratorOptions options;
       options.linsol = linsol;
       options.h = info.order == 1 ? 1e-5 : 1e-4;
-      options.rtol = 1e-10;
+      options.rtol = 1e-10;  // (radau5 alone: 8e-11 with rtol 1e-10, 3.9e-7 with 1e-6)
       options.atol = 1e-12;
       if (linsol == ordo::LinearSolver::gmres)
         options.sundials.preconditioner = ordo::Preconditioner::block_jacobi;
