@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -239,6 +240,68 @@ BOOST_AUTO_TEST_CASE(pattern_key_changes_exactly_when_the_contact_set_does) {
   }
   BOOST_TEST(changes == 2);
   BOOST_TEST(last == key0);
+}
+
+BOOST_AUTO_TEST_CASE(contact_modes_hold_the_law_until_an_event_switches_it) {
+  // Modes set at a state act like the overlap gating there, bit for bit (same contacts, same
+  // order, same arithmetic).
+  auto sys = std::make_shared<ordo::GrainSystem>(contact_scene(ordo::ContactLaw::linear));
+  const ordo::GrainSystem plain(contact_scene(ordo::ContactLaw::linear));
+  const Vector y0 = sys->initial_state();
+  sys->set_contact_modes(y0);
+  Vector with_modes(y0.size()), without(y0.size());
+  sys->rhs(0, y0, with_modes);
+  plain.rhs(0, y0, without);
+  BOOST_TEST((with_modes.array() == without.array()).all());
+  BOOST_TEST(sys->contact_pairs(y0) == plain.contact_pairs(y0));
+  BOOST_TEST(sys->active_plane_contacts().size() == 2u);  // grain 2 on the ground and the wall
+  BOOST_TEST(sys->jacobian_pattern_key(0, y0) == plain.jacobian_pattern_key(0, y0));
+
+  // The collision at its start (gap 0.1, delta' = v = 1) with the contact made active: the
+  // linear law acts at delta = -0.1, f = k delta + c delta' = -1000 + 2 zeta sqrt(k / 2) on
+  // grain 1 (mass 1), attractive; the key names the mode; the Jacobian is the law's (central
+  // differences as in jacobian_matches_central_differences).
+  const ordo::Problem p = ordo::make_problem("grain-collision", {{"modes", "1"}});
+  auto collision = std::make_shared<ordo::GrainSystem>(
+      dynamic_cast<const ordo::GrainSystem&>(*p.system).scene());
+  collision->set_contact_modes(p.y0);
+  const std::uint64_t key_apart = collision->jacobian_pattern_key(0, p.y0);
+  ordo::Events events = ordo::grain_contact_mode_events(collision);
+  BOOST_REQUIRE_EQUAL(events.size(), 2u);
+  BOOST_TEST(events.specs[0].name == "contact 0 1 begin");
+  BOOST_TEST(events.specs[1].direction == +1);
+  Vector y = p.y0;
+  events.reset(0, 0, y);  // begin: the pair is active, the state unchanged
+  BOOST_TEST((y.array() == p.y0.array()).all());
+  BOOST_TEST(collision->contact_pairs(y).size() == 1u);
+  BOOST_TEST(collision->jacobian_pattern_key(0, y) != key_apart);
+  Vector ydot(y.size());
+  collision->rhs(0, y, ydot);
+  const Real f = -1e4 * 0.1 + 2 * 0.3 * std::sqrt(1e4 / 2);
+  BOOST_TEST(ydot[9] == f, boost::test_tools::tolerance(1e-13));  // a_x of grain 1
+  BOOST_TEST(ydot[6] == -f, boost::test_tools::tolerance(1e-13));
+  ordo::SparseMatrix J;
+  collision->jacobian_pattern_at(0, y, J);
+  collision->jacobian(0, y, J);
+  const Eigen::MatrixXd fd = ordo::test::fd_jacobian(*collision, 0, y, 1e-6);
+  BOOST_TEST(ordo::test::relative_max_difference(fd, Eigen::MatrixXd(J)) < 1e-6);
+  events.reset(1, 0, y);  // end: inactive again, no force
+  collision->rhs(0, y, ydot);
+  BOOST_TEST(ydot.tail(6).isZero(0));
+  BOOST_TEST(collision->jacobian_pattern_key(0, y) == key_apart);
+}
+
+BOOST_AUTO_TEST_CASE(contact_modes_refuse_what_they_cannot_do) {
+  ordo::GrainSystem hertz(contact_scene(ordo::ContactLaw::hertz));
+  BOOST_CHECK_THROW(hertz.set_contact_modes(hertz.initial_state()), std::invalid_argument);
+  auto off = std::make_shared<ordo::GrainSystem>(contact_scene(ordo::ContactLaw::linear));
+  BOOST_CHECK_THROW(off->set_pair_contact(0, 1, true), std::logic_error);
+  BOOST_CHECK_THROW(ordo::grain_contact_mode_events(off), std::invalid_argument);
+  off->set_contact_modes(off->initial_state());
+  BOOST_CHECK_THROW(off->set_pair_contact(0, 0, true), std::invalid_argument);
+  BOOST_CHECK_THROW(off->set_plane_contact(2, 0, true), std::invalid_argument);
+  BOOST_CHECK_THROW(ordo::make_problem("grain-collision", {{"law", "1"}, {"modes", "1"}}),
+                    ordo::OptionError);
 }
 
 BOOST_AUTO_TEST_CASE(energy_balance_is_exact) {

@@ -2,7 +2,8 @@
 // rk4 on grain-collision against its exact solution: the observed order at the contact, where the
 // damping force jumps as the contact begins and ends (zeta > 0) or only the force's derivative
 // jumps (zeta = 0); with the grid aligned to the contact's duration; restarted at the exact
-// crossings; and restarted by run_to at the located contact events. Measured orders and their
+// crossings; restarted by run_to at the located contact events; and with event-driven contact
+// modes (order 4 again), beside dopri5 with and without them. Measured orders and their
 // explanation: docs/grains.md.
 #define BOOST_TEST_MODULE grain_collision
 #include <algorithm>
@@ -196,6 +197,83 @@ BOOST_AUTO_TEST_CASE(run_to_restarts_at_the_located_contact_events) {
     BOOST_TEST_CONTEXT("zeta " << zeta) {
       BOOST_TEST(order > (zeta == 0 ? 1.4 : 0.6));
       BOOST_TEST(order < (zeta == 0 ? 2.1 : 1.3));
+    }
+  }
+}
+
+/// grain-collision with event-driven contact modes (modes=1): a fresh problem per run, so that
+/// each run starts in the mode of y0 (the mode is state the events change).
+ordo::Problem modes_problem(Real zeta) {
+  return ordo::make_problem("grain-collision",
+                            {{"zeta", ordo::format_exact(zeta)}, {"modes", "1"}});
+}
+
+BOOST_AUTO_TEST_CASE(order_4_returns_with_contact_modes_switched_by_events) {
+  // The contact mode held between the located crossings (GrainSystem::set_contact_modes): every
+  // step integrates a smooth ODE (free flight, or the damped oscillator extended to delta <= 0),
+  // each crossing is located on the cubic Hermite dense output of that smooth solution (state
+  // error O(h^4), event time O(h^4)), and run_to restarts there on the other law. The entry is
+  // exact (free flight is linear, which rk4 and the interpolant reproduce); the exit carries the
+  // interpolant's O(h^4) error, as does the contact's own global error: order 4 at every zeta,
+  // on a generic grid (the envelope over five n as above). Measured in docs/grains.md.
+  for (const Real zeta : {0.0, 0.3, 0.5}) {
+    const Real t_end = modes_problem(zeta).t_end;
+    const Real order = order_of(
+        "zeta " + ordo::format_number(zeta, 3) + ", contact modes", t_end / 200, 6, [&](Real h) {
+          Real worst = 0;
+          for (ordo::Index extra = 0; extra < 5; ++extra) {
+            const ordo::Problem p = modes_problem(zeta);
+            const ordo::Index n = steps_of(0, p.t_end, h) + extra;
+            const Vector y = rk4_run(*p.system, 0, p.y0, p.t_end, n, p.events.get());
+            worst = std::max(worst, error_at_end(p, y));
+          }
+          return worst;
+        });
+    BOOST_TEST_CONTEXT("zeta " << zeta) {
+      BOOST_TEST(order > 3.6);
+      BOOST_TEST(order < 4.6);
+    }
+  }
+}
+
+/// dopri5 at rtol = atol = tol: the error at t_end and the steps (accepted, rejected).
+struct AdaptiveRun {
+  Real error;
+  std::int64_t steps, rejected;
+};
+AdaptiveRun dopri5_run(const ordo::Problem& p, Real tol) {
+  ordo::IntegratorOptions o;
+  o.rtol = tol;
+  o.atol = tol;
+  auto dopri5 = ordo::make_integrator("dopri5", o);
+  dopri5->init(*p.system, p.t0, p.y0);
+  ordo::RunOptions options;
+  options.events = p.events.get();
+  const ordo::RunResult r = ordo::run_to(*dopri5, p.t_end, nullptr, options);
+  BOOST_REQUIRE(!r.diverged);
+  return {error_at_end(p, dopri5->state()), dopri5->stats().steps, dopri5->stats().failed_steps};
+}
+
+BOOST_AUTO_TEST_CASE(adaptive_dopri5_with_and_without_contact_modes) {
+  // What small steps buy: dopri5's error control resolves a jump by shrinking the steps that
+  // straddle it (rejections), the event-driven modes by never integrating across it.
+  const Real zeta = 0.3;
+  for (const Real tol : {1e-5, 1e-7, 1e-9}) {
+    const AdaptiveRun plain = dopri5_run(collision_problem(zeta), tol);
+    const AdaptiveRun modes = dopri5_run(modes_problem(zeta), tol);
+    BOOST_TEST_MESSAGE("dopri5 tol "
+                       << tol << ": plain error " << plain.error << " (" << plain.steps
+                       << " steps, " << plain.rejected << " rejected), modes error " << modes.error
+                       << " (" << modes.steps << " steps, " << modes.rejected << " rejected)");
+    // Measured (docs/grains.md): with the modes the error is 0.05 to 0.1 tol and 1 to 2 steps
+    // are rejected; without them the steps that straddle a jump fail the error test again and
+    // again (8 to 43 rejections), the error is 26 to 39 tol at tol 1e-5, 1e-7 and 0.5 tol at
+    // 1e-9, once the rejections have shrunk the straddling steps far enough: 11 to 370 times
+    // the error with modes. Bands: within tol; a factor 5 between the two; fewer attempts.
+    BOOST_TEST_CONTEXT("tol " << tol) {
+      BOOST_TEST(modes.error < tol);
+      BOOST_TEST(plain.error > 5 * modes.error);
+      BOOST_TEST(modes.steps + modes.rejected < plain.steps + plain.rejected);
     }
   }
 }

@@ -127,9 +127,13 @@ Problem scene_problem(const char* name, const ResolvedParams& p) {
 
 Problem make_grain_collision(const ResolvedParams& p) {
   const ContactLaw law = p.at("law") != 0 ? ContactLaw::hertz : ContactLaw::linear;
+  const bool modes = p.at("modes") != 0;
+  if (modes && law == ContactLaw::hertz)
+    throw OptionError("params.modes", "contact modes need the linear law (law=0)");
   auto collision =
       std::make_shared<GrainCollision>(law, p.at("k"), p.at("zeta"), p.at("v"), p.at("e"));
-  Problem problem = make_grain_problem("grain-collision", collision->scene(), collision->t_end());
+  Problem problem =
+      make_grain_problem("grain-collision", collision->scene(), collision->t_end(), modes);
   if (law == ContactLaw::linear) problem.exact = collision;
   problem.params = p;
   return problem;
@@ -160,7 +164,8 @@ void add_grain_entries(std::vector<ProblemEntry>& e) {
                 {"k", 1e4, ParamKind::positive},
                 {"v", 1.0, ParamKind::positive},
                 {"law", 0.0, ParamKind::flag},
-                {"e", 0.5, ParamKind::restitution}},
+                {"e", 0.5, ParamKind::restitution},
+                {"modes", 0.0, ParamKind::flag}},
                make_grain_collision});
   e.push_back({"grain-pile",
                "N grains dropped into a box (ground and four walls) settle under gravity",

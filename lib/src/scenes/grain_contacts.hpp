@@ -59,15 +59,15 @@ void GrainSystem::for_each_contact(const Real* x, const Real* v, const Pair& pai
                                    const Plane& plane) const {
   const auto& grains = scene_.grains;
   const Index n = grain_count();
-  cells_.build(x, n, cell_);
-  cells_.for_each_pair([&](Index i, Index j) {
+  // gated: only with overlap (the default); else (an active mode) at any overlap.
+  auto visit_pair = [&](Index i, Index j, bool gated) {
     const Grain& gi = grains[static_cast<std::size_t>(i)];
     const Grain& gj = grains[static_cast<std::size_t>(j)];
     const Eigen::Vector3d d =
         Eigen::Map<const Eigen::Vector3d>(x + 3 * j) - Eigen::Map<const Eigen::Vector3d>(x + 3 * i);
     const Real reach = gi.radius + gj.radius;
     const Real l2 = d.squaredNorm();
-    if (!(l2 < reach * reach)) return;
+    if (gated && !(l2 < reach * reach)) return;
     const Real l = std::sqrt(l2);
     const Eigen::Vector3d normal = d / l;
     const Eigen::Vector3d w = v == nullptr
@@ -77,17 +77,26 @@ void GrainSystem::for_each_contact(const Real* x, const Real* v, const Pair& pai
     const Real m_eff = gi.mass * gj.mass / (gi.mass + gj.mass);
     const Real r_eff = gi.radius * gj.radius / reach;
     pair(i, j, normal, l, w, law(reach - l, -w.dot(normal), m_eff, r_eff));
-  });
+  };
+  auto visit_plane = [&](const ContactPlane& p, Index i, bool gated) {
+    const Grain& g = grains[static_cast<std::size_t>(i)];
+    const Real delta =
+        g.radius - (Eigen::Map<const Eigen::Vector3d>(x + 3 * i) - p.point).dot(p.normal);
+    if (gated && !(delta > 0)) return;
+    const Real rate =
+        v == nullptr ? Real(0) : -Eigen::Map<const Eigen::Vector3d>(v + 3 * i).dot(p.normal);
+    plane(i, p.normal, law(delta, rate, g.mass, g.radius));
+  };
+  if (modes_) {
+    for (const auto& [i, j] : active_pairs_) visit_pair(i, j, false);
+    for (const auto& [p, i] : active_planes_)
+      visit_plane(scene_.planes[static_cast<std::size_t>(p)], i, false);
+    return;
+  }
+  cells_.build(x, n, cell_);
+  cells_.for_each_pair([&](Index i, Index j) { visit_pair(i, j, true); });
   for (const ContactPlane& p : scene_.planes) {
-    for (Index i = 0; i < n; ++i) {
-      const Grain& g = grains[static_cast<std::size_t>(i)];
-      const Real delta =
-          g.radius - (Eigen::Map<const Eigen::Vector3d>(x + 3 * i) - p.point).dot(p.normal);
-      if (!(delta > 0)) continue;
-      const Real rate =
-          v == nullptr ? Real(0) : -Eigen::Map<const Eigen::Vector3d>(v + 3 * i).dot(p.normal);
-      plane(i, p.normal, law(delta, rate, g.mass, g.radius));
-    }
+    for (Index i = 0; i < n; ++i) visit_plane(p, i, true);
   }
 }
 

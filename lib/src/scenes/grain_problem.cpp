@@ -5,7 +5,9 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "ordo/scenes/grains.hpp"
 #include "scenes/particle_problem.hpp"
@@ -31,11 +33,22 @@ Invariant momentum_invariant(const GrainScene& scene) {
 }
 
 Problem grain_problem(const std::string& name, const std::shared_ptr<const GrainScene>& scene,
-                      Real t_end) {
-  Problem p = detail::particle_problem(name, std::make_shared<GrainSystem>(*scene, name), t_end);
+                      Real t_end, bool contact_modes) {
+  auto system = std::make_shared<GrainSystem>(*scene, name);
+  if (contact_modes) system->set_contact_modes(system->initial_state());
+  Problem p = detail::particle_problem(name, system, t_end);
+  if (contact_modes) p.events = std::make_shared<const Events>(grain_contact_mode_events(system));
   if (is_free(*scene)) p.invariants = {momentum_invariant(*scene)};
-  p.rebuild = [name, scene, t_end] { return grain_problem(name, scene, t_end); };
+  p.rebuild = [name, scene, t_end, contact_modes] {
+    return grain_problem(name, scene, t_end, contact_modes);
+  };
   return p;
+}
+
+/// The two events of one contact, on one gap function: begin (falling), end (rising).
+void add_contact_specs(Events& ev, const std::string& what) {
+  ev.specs.push_back({what + " begin", -1, false, true});
+  ev.specs.push_back({what + " end", +1, false, true});
 }
 
 /// Mass of a sphere of radius r and density 2500 kg/m^3 (glass beads).
@@ -53,10 +66,68 @@ ContactPlane plane(Eigen::Vector3d point, Eigen::Vector3d normal) { return {poin
 
 }  // namespace
 
-Problem make_grain_problem(const std::string& name, GrainScene scene, Real t_end) {
+Problem make_grain_problem(const std::string& name, GrainScene scene, Real t_end,
+                           bool contact_modes) {
   if (const std::string defect = grain_scene_defect(scene); !defect.empty())
     throw std::invalid_argument(name + ": " + defect);
-  return grain_problem(name, std::make_shared<const GrainScene>(std::move(scene)), t_end);
+  return grain_problem(name, std::make_shared<const GrainScene>(std::move(scene)), t_end,
+                       contact_modes);
+}
+
+Events grain_contact_mode_events(const std::shared_ptr<GrainSystem>& system) {
+  if (!system || !system->contact_modes())
+    throw std::invalid_argument("grain_contact_mode_events: the system's contact modes are off");
+  const GrainScene& scene = system->scene();
+  const Index n = system->grain_count();
+  if (n > max_mode_event_grains)
+    throw std::invalid_argument("grain_contact_mode_events: " + std::to_string(n) +
+                                " grains, at most " + std::to_string(max_mode_event_grains));
+  // Slot k of g: pairs (i < j) in lexicographic order, then (plane, grain); each gap g twice
+  // (begin, end), so that spec 2k and 2k + 1 share gap k.
+  std::vector<std::pair<Index, Index>> pairs, planes;
+  Events ev;
+  for (Index i = 0; i < n; ++i) {
+    for (Index j = i + 1; j < n; ++j) {
+      pairs.emplace_back(i, j);
+      add_contact_specs(ev, "contact " + std::to_string(i) + " " + std::to_string(j));
+    }
+  }
+  for (Index p = 0; p < static_cast<Index>(scene.planes.size()); ++p) {
+    for (Index i = 0; i < n; ++i) {
+      planes.emplace_back(p, i);
+      add_contact_specs(ev, "plane " + std::to_string(p) + " grain " + std::to_string(i));
+    }
+  }
+  ev.values = [system, pairs, planes](Real, ConstVectorRef y, VectorRef g) {
+    const GrainScene& s = system->scene();
+    Index k = 0;
+    auto put = [&g, &k](Real gap) {
+      g[k++] = gap;
+      g[k++] = gap;
+    };
+    for (const auto& [i, j] : pairs) {
+      put((y.segment<3>(3 * j) - y.segment<3>(3 * i)).norm() -
+          s.grains[static_cast<std::size_t>(i)].radius -
+          s.grains[static_cast<std::size_t>(j)].radius);
+    }
+    for (const auto& [p, i] : planes) {
+      const ContactPlane& plane = s.planes[static_cast<std::size_t>(p)];
+      put((y.segment<3>(3 * i) - plane.point).dot(plane.normal) -
+          s.grains[static_cast<std::size_t>(i)].radius);
+    }
+  };
+  ev.reset = [system, pairs, planes](std::size_t index, Real, VectorRef) {
+    const std::size_t pair_count = pairs.size();
+    const std::size_t slot = index / 2;
+    const bool begins = index % 2 == 0;
+    if (slot < pair_count) {
+      system->set_pair_contact(pairs[slot].first, pairs[slot].second, begins);
+    } else {
+      const auto& [p, i] = planes[slot - pair_count];
+      system->set_plane_contact(p, i, begins);
+    }
+  };
+  return ev;
 }
 
 Events grain_contact_events(const GrainScene& scene, Index i, Index j) {

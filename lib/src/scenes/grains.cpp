@@ -186,6 +186,52 @@ std::vector<std::pair<Index, Index>> GrainSystem::contact_pairs(ConstVectorRef y
   return pairs_;
 }
 
+void GrainSystem::set_contact_modes(ConstVectorRef y) {
+  if (scene_.contact.law != ContactLaw::linear)
+    throw std::invalid_argument("GrainSystem: contact modes need the linear contact law");
+  if (y.size() != size()) throw std::invalid_argument("GrainSystem: wrong state size");
+  modes_ = false;  // the pairs with overlap at y, found as without modes
+  collect_pairs(y.data());
+  active_pairs_ = pairs_;
+  active_planes_.clear();
+  for (std::size_t p = 0; p < scene_.planes.size(); ++p) {
+    const ContactPlane& plane = scene_.planes[p];
+    for (Index i = 0; i < grain_count(); ++i) {
+      const Real delta = scene_.grains[static_cast<std::size_t>(i)].radius -
+                         (y.segment<3>(3 * i) - plane.point).dot(plane.normal);
+      if (delta > 0) active_planes_.emplace_back(static_cast<Index>(p), i);
+    }
+  }
+  modes_ = true;
+}
+
+namespace {
+
+/// Inserts (active) or removes key in the sorted vector set.
+void switch_contact(std::vector<std::pair<Index, Index>>& set, std::pair<Index, Index> key,
+                    bool active) {
+  const auto it = std::lower_bound(set.begin(), set.end(), key);
+  const bool present = it != set.end() && *it == key;
+  if (active && !present) set.insert(it, key);
+  if (!active && present) set.erase(it);
+}
+
+}  // namespace
+
+void GrainSystem::set_pair_contact(Index i, Index j, bool active) {
+  if (!modes_) throw std::logic_error("GrainSystem::set_pair_contact: the contact modes are off");
+  if (i < 0 || j < 0 || i >= grain_count() || j >= grain_count() || i == j)
+    throw std::invalid_argument("GrainSystem::set_pair_contact: grain indices out of range");
+  switch_contact(active_pairs_, {std::min(i, j), std::max(i, j)}, active);
+}
+
+void GrainSystem::set_plane_contact(Index plane, Index i, bool active) {
+  if (!modes_) throw std::logic_error("GrainSystem::set_plane_contact: the contact modes are off");
+  if (plane < 0 || plane >= static_cast<Index>(scene_.planes.size()) || i < 0 || i >= grain_count())
+    throw std::invalid_argument("GrainSystem::set_plane_contact: index out of range");
+  switch_contact(active_planes_, {plane, i}, active);
+}
+
 std::uint64_t GrainSystem::jacobian_pattern_key(Real, ConstVectorRef y) const {
   collect_pairs(y.data());
   return detail::hash_pairs(pairs_);

@@ -33,6 +33,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -106,6 +107,21 @@ Real hertz_damping_factor(Real restitution);
 ///   the same (t, y), and throw std::invalid_argument if an entry they need is missing.
 /// - Two grain centres that coincide give non-finite values (the normal is undefined); the Hertz
 ///   law's f_delta has a delta^(-3/4) delta' term, unbounded as a contact begins (the model's).
+///
+/// Contact modes (off by default; event-driven, Filippov-style hybrid integration): with
+/// set_contact_modes(y), the contacts that act are no longer those with delta > 0 at the state
+/// but a set held in the system (the mode), switched only by set_pair_contact() /
+/// set_plane_contact(), which the resets of grain_contact_mode_events() call as a contact's
+/// overlap crosses 0. An active contact applies the linear law k delta + c delta' for every
+/// delta, also delta <= 0 (a polynomial: the RHS is smooth between switches, so a step never
+/// sees a jump and the crossing is located on the dense output of a smooth solution); the modes
+/// are for the linear law only (Hertz's delta^(3/2), delta^(1/4) delta' are not smooth at 0).
+/// With modes on, rhs(), the Jacobian, its pattern and key (a hash of the active pairs, so the
+/// key names the mode; plane contacts fall on the always present diagonal blocks), energy() (the
+/// active contacts' k delta^2 / 2) and dissipation depend on (t, y) and the mode, which only those
+/// calls change; the cell list is not used. A Problem built with modes (make_grain_problem) gives
+/// each rebuild() its own system and events, so threads never share a mode; a second run of the
+/// same system must first set the mode of its start state again (set_contact_modes(y0)).
 class GrainSystem final : public SecondOrderSystem {
  public:
   /// @throws std::invalid_argument with grain_scene_defect() if the scene is not usable.
@@ -143,8 +159,26 @@ class GrainSystem final : public SecondOrderSystem {
   Index grain_count() const { return static_cast<Index>(scene_.grains.size()); }
   /// y0: the scene's positions and velocities.
   Vector initial_state() const;
-  /// The pairs (i < j) in contact at y, sorted (allocating).
+  /// The pairs (i < j) in contact at y (with modes: the active pairs), sorted (allocating).
   std::vector<std::pair<Index, Index>> contact_pairs(ConstVectorRef y) const;
+
+  /// @name Contact modes (class comment)
+  /// @{
+  /// Turns the modes on (or resets them): the active contacts are those with delta > 0 at y.
+  /// @throws std::invalid_argument for the Hertz law or a y of the wrong size
+  void set_contact_modes(ConstVectorRef y);
+  bool contact_modes() const { return modes_; }
+  /// Activates or deactivates the contact of grains i != j (either order).
+  /// @throws std::logic_error when the modes are off; std::invalid_argument for bad indices
+  void set_pair_contact(Index i, Index j, bool active);
+  /// Activates or deactivates the contact of grain i with scene().planes[plane].
+  /// @throws std::logic_error when the modes are off; std::invalid_argument for bad indices
+  void set_plane_contact(Index plane, Index i, bool active);
+  /// The active (plane, grain) contacts, sorted (empty when the modes are off).
+  const std::vector<std::pair<Index, Index>>& active_plane_contacts() const {
+    return active_planes_;
+  }
+  /// @}
 
  private:
   /// The law at one contact: force f and its partial derivatives, the damping coefficient
@@ -175,13 +209,35 @@ class GrainSystem final : public SecondOrderSystem {
   Real alpha_ = 0;  ///< hertz damping factor
   mutable CellList cells_;
   mutable std::vector<std::pair<Index, Index>> pairs_;
+  bool modes_ = false;
+  std::vector<std::pair<Index, Index>> active_pairs_;   ///< (i < j), sorted
+  std::vector<std::pair<Index, Index>> active_planes_;  ///< (plane, grain), sorted
 };
 
 /// @brief A Problem around a grain scene: system GrainSystem(scene, name), t in [0, t_end], no
 /// exact solution, ErrorMeasure::particle_position; the momentum is declared an invariant when
 /// there is no gravity, drag or plane; rebuild builds a new system from the same scene.
-/// @throws std::invalid_argument if the scene is not usable (grain_scene_defect()).
-Problem make_grain_problem(const std::string& name, GrainScene scene, Real t_end = 1);
+/// With contact_modes, the system's modes are on from y0 and Problem::events are
+/// grain_contact_mode_events() of it (resetting events: `ordo run` answers them, the studies
+/// refuse them); each rebuild has its own system and events.
+/// @throws std::invalid_argument if the scene is not usable (grain_scene_defect()), or with
+///         contact_modes for the Hertz law or more than max_mode_event_grains grains.
+Problem make_grain_problem(const std::string& name, GrainScene scene, Real t_end = 1,
+                           bool contact_modes = false);
+
+/// The largest scene grain_contact_mode_events() takes: it watches every pair, O(n^2) per call.
+constexpr Index max_mode_event_grains = 100;
+
+/// @brief The events that switch the contact modes of `system` (which must have them on): for
+/// every pair i < j, g = |x_j - x_i| - r_i - r_j, "contact i j begin" falling through 0 (reset:
+/// set_pair_contact(i, j, true)) and "contact i j end" rising (reset: inactive); for every plane
+/// p and grain i, g = (x_i - p) . N - r_i, "plane p grain i begin" / "... end" likewise. The
+/// resets leave the state as it is (run_to restarts the integrator there, on the new mode) and
+/// set, rather than toggle, the mode, so that a missed crossing (two roots in one step) cannot
+/// leave a contact inverted. The events hold `system`; values() costs O(n^2 + n planes).
+/// @throws std::invalid_argument when the modes are off or the scene has more than
+///         max_mode_event_grains grains
+Events grain_contact_mode_events(const std::shared_ptr<GrainSystem>& system);
 
 /// @brief Events for the contact of grains i and j: g = |x_j - x_i| - r_i - r_j, falling
 /// through 0 as the contact begins ("contact i j begin") and rising as it ends ("... end"),
