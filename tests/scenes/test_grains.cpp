@@ -15,6 +15,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
@@ -117,6 +118,36 @@ BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
                                  << e - exact);
       BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method << ", h " << h) {
         BOOST_TEST(std::abs(e - exact) < 1e-3);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(restitution_with_contact_modes_is_exact_to_order_4) {
+  // The same acceptance with the event-driven contact modes (modes=1, docs/grains.md): rk4 at
+  // generic steps of about tau / 100 and tau / 1000 (+3 steps, as above), events answered by
+  // run_to. Order 4 (validation): the error falls by about 10^4 between the two; measured at
+  // most 1.1e-8 and 1.1e-12 (against 2e-4 without the modes at tau / 1000). Bands: 1e-7, and
+  // 1e-10 for the fine step, whose 10^4 steps put round-off (n eps ~ 2e-12) near the error.
+  for (const Real zeta : {0.05, 0.3, 0.5}) {
+    const ordo::ParamMap params{{"zeta", ordo::format_exact(zeta)}, {"modes", "1"}};
+    const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
+    const Real exact = ordo::GrainCollision::restitution(zeta);
+    const Real tau = collision.contact_duration();
+    for (const Real per_contact : {100.0, 1000.0}) {
+      const ordo::Problem p = ordo::make_problem("grain-collision", params);
+      ordo::IntegratorOptions o;
+      o.h = p.t_end / (std::ceil(per_contact * p.t_end / tau) + 3);
+      auto rk4 = ordo::make_integrator("rk4", o);
+      rk4->init(*p.system, p.t0, p.y0);
+      ordo::RunOptions options;
+      options.events = p.events.get();
+      const ordo::RunResult r = ordo::run_to(*rk4, p.t_end, nullptr, options);
+      BOOST_REQUIRE_EQUAL(r.events.size(), 2u);
+      const Real e = measured_restitution(rk4->state(), 1.0);
+      BOOST_TEST_MESSAGE("zeta " << zeta << ", modes, h " << o.h << ": error " << e - exact);
+      BOOST_TEST_CONTEXT("zeta " << zeta << ", h " << o.h) {
+        BOOST_TEST(std::abs(e - exact) < (per_contact == 100 ? 1e-7 : 1e-10));
       }
     }
   }
