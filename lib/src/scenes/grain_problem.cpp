@@ -106,9 +106,10 @@ Events grain_contact_mode_events(const std::shared_ptr<GrainSystem>& system) {
       g[k++] = gap;
     };
     for (const auto& [i, j] : pairs) {
+      // As the law's delta = reach - l (and grain_contact_events): the same rounding.
       put((y.segment<3>(3 * j) - y.segment<3>(3 * i)).norm() -
-          s.grains[static_cast<std::size_t>(i)].radius -
-          s.grains[static_cast<std::size_t>(j)].radius);
+          (s.grains[static_cast<std::size_t>(i)].radius +
+           s.grains[static_cast<std::size_t>(j)].radius));
     }
     for (const auto& [p, i] : planes) {
       const ContactPlane& plane = s.planes[static_cast<std::size_t>(p)];
