@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <boost/test/unit_test.hpp>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/core/format.hpp"
 #include "ordo/integrate/run.hpp"
 #include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
@@ -99,6 +101,36 @@ BOOST_AUTO_TEST_CASE(restitution_is_exact_for_rk4_and_cvode_bdf) {
                                  << e - exact);
       BOOST_TEST_CONTEXT("zeta " << zeta << ", " << method << ", h " << h) {
         BOOST_TEST(std::abs(e - exact) < 1e-3);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(restitution_with_contact_modes_is_exact_to_order_4) {
+  // The same acceptance with the event-driven contact modes (modes=1, docs/grains.md): rk4 at
+  // generic steps of about tau / 100 and tau / 1000 (+3 steps, as above), events answered by
+  // run_to. Order 4 (validation): the error falls by about 10^4 between the two; measured at
+  // most 1.1e-8 and 1.1e-12 (against 2e-4 without the modes at tau / 1000). Bands: 1e-7, and
+  // 1e-10 for the fine step, whose 10^4 steps put round-off (n eps ~ 2e-12) near the error.
+  for (const Real zeta : {0.05, 0.3, 0.5}) {
+    const ordo::ParamMap params{{"zeta", ordo::format_exact(zeta)}, {"modes", "1"}};
+    const ordo::GrainCollision collision(ordo::ContactLaw::linear, 1e4, zeta, 1.0);
+    const Real exact = ordo::GrainCollision::restitution(zeta);
+    const Real tau = collision.contact_duration();
+    for (const Real per_contact : {100.0, 1000.0}) {
+      const ordo::Problem p = ordo::make_problem("grain-collision", params);
+      ordo::IntegratorOptions o;
+      o.h = p.t_end / (std::ceil(per_contact * p.t_end / tau) + 3);
+      auto rk4 = ordo::make_integrator("rk4", o);
+      rk4->init(*p.system, p.t0, p.y0);
+      ordo::RunOptions options;
+      options.events = p.events.get();
+      const ordo::RunResult r = ordo::run_to(*rk4, p.t_end, nullptr, options);
+      BOOST_REQUIRE_EQUAL(r.events.size(), 2u);
+      const Real e = measured_restitution(rk4->state(), 1.0);
+      BOOST_TEST_MESSAGE("zeta " << zeta << ", modes, h " << o.h << ": error " << e - exact);
+      BOOST_TEST_CONTEXT("zeta " << zeta << ", h " << o.h) {
+        BOOST_TEST(std::abs(e - exact) < (per_contact == 100 ? 1e-7 : 1e-10));
       }
     }
   }
@@ -222,6 +254,68 @@ BOOST_AUTO_TEST_CASE(pattern_key_changes_exactly_when_the_contact_set_does) {
   }
   BOOST_TEST(changes == 2);
   BOOST_TEST(last == key0);
+}
+
+BOOST_AUTO_TEST_CASE(contact_modes_hold_the_law_until_an_event_switches_it) {
+  // Modes set at a state act like the overlap gating there, bit for bit (same contacts, same
+  // order, same arithmetic).
+  auto sys = std::make_shared<ordo::GrainSystem>(contact_scene(ordo::ContactLaw::linear));
+  const ordo::GrainSystem plain(contact_scene(ordo::ContactLaw::linear));
+  const Vector y0 = sys->initial_state();
+  sys->set_contact_modes(y0);
+  Vector with_modes(y0.size()), without(y0.size());
+  sys->rhs(0, y0, with_modes);
+  plain.rhs(0, y0, without);
+  BOOST_TEST((with_modes.array() == without.array()).all());
+  BOOST_TEST(sys->contact_pairs(y0) == plain.contact_pairs(y0));
+  BOOST_TEST(sys->active_plane_contacts().size() == 2u);  // grain 2 on the ground and the wall
+  BOOST_TEST(sys->jacobian_pattern_key(0, y0) == plain.jacobian_pattern_key(0, y0));
+
+  // The collision at its start (gap 0.1, delta' = v = 1) with the contact made active: the
+  // linear law acts at delta = -0.1, f = k delta + c delta' = -1000 + 2 zeta sqrt(k / 2) on
+  // grain 1 (mass 1), attractive; the key names the mode; the Jacobian is the law's (central
+  // differences as in jacobian_matches_central_differences).
+  const ordo::Problem p = ordo::make_problem("grain-collision", {{"modes", "1"}});
+  auto collision = std::make_shared<ordo::GrainSystem>(
+      dynamic_cast<const ordo::GrainSystem&>(*p.system).scene());
+  collision->set_contact_modes(p.y0);
+  const std::uint64_t key_apart = collision->jacobian_pattern_key(0, p.y0);
+  ordo::Events events = ordo::grain_contact_mode_events(collision);
+  BOOST_REQUIRE_EQUAL(events.size(), 2u);
+  BOOST_TEST(events.specs[0].name == "contact 0 1 begin");
+  BOOST_TEST(events.specs[1].direction == +1);
+  Vector y = p.y0;
+  events.reset(0, 0, y);  // begin: the pair is active, the state unchanged
+  BOOST_TEST((y.array() == p.y0.array()).all());
+  BOOST_TEST(collision->contact_pairs(y).size() == 1u);
+  BOOST_TEST(collision->jacobian_pattern_key(0, y) != key_apart);
+  Vector ydot(y.size());
+  collision->rhs(0, y, ydot);
+  const Real f = -1e4 * 0.1 + 2 * 0.3 * std::sqrt(1e4 / 2);
+  BOOST_TEST(ydot[9] == f, boost::test_tools::tolerance(1e-13));  // a_x of grain 1
+  BOOST_TEST(ydot[6] == -f, boost::test_tools::tolerance(1e-13));
+  ordo::SparseMatrix J;
+  collision->jacobian_pattern_at(0, y, J);
+  collision->jacobian(0, y, J);
+  const Eigen::MatrixXd fd = ordo::test::fd_jacobian(*collision, 0, y, 1e-6);
+  BOOST_TEST(ordo::test::relative_max_difference(fd, Eigen::MatrixXd(J)) < 1e-6);
+  events.reset(1, 0, y);  // end: inactive again, no force
+  collision->rhs(0, y, ydot);
+  BOOST_TEST(ydot.tail(6).isZero(0));
+  BOOST_TEST(collision->jacobian_pattern_key(0, y) == key_apart);
+}
+
+BOOST_AUTO_TEST_CASE(contact_modes_refuse_what_they_cannot_do) {
+  ordo::GrainSystem hertz(contact_scene(ordo::ContactLaw::hertz));
+  BOOST_CHECK_THROW(hertz.set_contact_modes(hertz.initial_state()), std::invalid_argument);
+  auto off = std::make_shared<ordo::GrainSystem>(contact_scene(ordo::ContactLaw::linear));
+  BOOST_CHECK_THROW(off->set_pair_contact(0, 1, true), std::logic_error);
+  BOOST_CHECK_THROW(ordo::grain_contact_mode_events(off), std::invalid_argument);
+  off->set_contact_modes(off->initial_state());
+  BOOST_CHECK_THROW(off->set_pair_contact(0, 0, true), std::invalid_argument);
+  BOOST_CHECK_THROW(off->set_plane_contact(2, 0, true), std::invalid_argument);
+  BOOST_CHECK_THROW(ordo::make_problem("grain-collision", {{"law", "1"}, {"modes", "1"}}),
+                    ordo::OptionError);
 }
 
 BOOST_AUTO_TEST_CASE(energy_balance_is_exact) {
