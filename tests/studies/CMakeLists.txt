@@ -21,3 +21,7 @@ ordo_add_test(FOLDER threads SOURCE test_threads.cpp TIMEOUT 300)
 ordo_add_test(FOLDER studies SOURCE test_study_tolerances.cpp)
 ordo_add_test(FOLDER studies SOURCE test_invariants.cpp)
 ordo_add_test(FOLDER studies SOURCE test_study_units.cpp)
+# The studies on grains: stability limits at contacts (reads apps/ordo/samples/grain_rest.toml)
+# and the energy ledger on a pile.
+ordo_add_test(FOLDER studies SOURCE test_grain_studies.cpp)
+target_compile_definitions(studies_test_grain_studies PRIVATE ORDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
