@@ -11,39 +11,19 @@
 #include <string>
 
 #include "ordo/core/errors.hpp"
-#include "ordo/integrate/run.hpp"
-#include "ordo/methods/registry.hpp"
 #include "ordo/problems/problem.hpp"
+
+#include "ledger_run.hpp"
 
 using ordo::Real;
 using ordo::Vector;
+using ordo::test::ledger_run;
+using ordo::test::LedgerDrifts;
 
 namespace {
 
 ordo::Problem damped_rope() {
   return ordo::make_problem("rope", {{"N", "8"}, {"c", "0.5"}, {"drag", "0.05"}});
-}
-
-/// The ledger's energy at t_end minus at t0, and the plain energy's change, for one run.
-struct Drifts {
-  Real ledger = 0;
-  Real physical = 0;
-  Vector end;
-};
-
-Drifts run(const ordo::Problem& p, const std::string& method, const ordo::IntegratorOptions& o) {
-  auto integrator = ordo::make_integrator(method, o);
-  integrator->init(*p.system, p.t0, p.y0);
-  ordo::run_to(*integrator, p.t_end);
-  const auto& ledger = dynamic_cast<const ordo::EnergyLedgerSystem&>(*p.system);
-  const Vector& y = integrator->state();
-  const ordo::Index n = ledger.system_size();
-  Drifts d;
-  d.ledger = p.system->energy(p.t_end, y) - p.system->energy(p.t0, p.y0);
-  d.physical =
-      ledger.system().energy(p.t_end, y.head(n)) - ledger.system().energy(p.t0, p.y0.head(n));
-  d.end = y;
-  return d;
 }
 
 }  // namespace
@@ -86,11 +66,11 @@ BOOST_AUTO_TEST_CASE(ledger_drift_is_numerical_error_at_the_order_of_the_method)
   BOOST_TEST(p.measured_size == damped_rope().system->size());
   ordo::IntegratorOptions o;
   o.h = 4e-3;
-  const Drifts coarse = run(p, "rk4", o);
+  const LedgerDrifts coarse = ledger_run(p, "rk4", o);
   o.h = 2e-3;
-  const Drifts medium = run(p, "rk4", o);
+  const LedgerDrifts medium = ledger_run(p, "rk4", o);
   o.h = 1e-3;
-  const Drifts fine = run(p, "rk4", o);
+  const LedgerDrifts fine = ledger_run(p, "rk4", o);
   BOOST_TEST(fine.physical < -1);  // the rope loses energy to its dampers and drag
   BOOST_TEST(std::abs(coarse.physical - fine.physical) <= 1e-3 * std::abs(fine.physical));
   const Real ratio = std::abs(coarse.ledger / medium.ledger);
@@ -110,11 +90,11 @@ BOOST_AUTO_TEST_CASE(implicit_methods_run_the_ledger) {
   const ordo::Problem p = ordo::with_energy_ledger(damped_rope());
   ordo::IntegratorOptions o;
   o.h = 2.5e-4;  // rk4's error well below cvode's at rtol 1e-9
-  const Drifts explicit_run = run(p, "rk4", o);
+  const LedgerDrifts explicit_run = ledger_run(p, "rk4", o);
   o.linsol = ordo::LinearSolver::klu;
   o.rtol = 1e-9;
   o.atol = 1e-11;
-  const Drifts implicit_run = run(p, "cvode-bdf", o);
+  const LedgerDrifts implicit_run = ledger_run(p, "cvode-bdf", o);
   BOOST_TEST((implicit_run.end - explicit_run.end).cwiseAbs().maxCoeff() <= 1e-6);
   BOOST_TEST(std::abs(implicit_run.ledger) <= 1e-6 * std::abs(implicit_run.physical) + 1e-9);
 }

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "ordo/integrate/run.hpp"
-#include "ordo/methods/registry.hpp"
 #include "ordo/problems/energy_ledger.hpp"
 #include "ordo/problems/problem.hpp"
 #include "ordo/scenes/grains.hpp"
 #include "ordo/scenes/scene_file.hpp"
 #include "ordo/studies/stability.hpp"
+
+#include "ledger_run.hpp"
 
 using ordo::Real;
 using ordo::Vector;
@@ -149,30 +149,6 @@ BOOST_AUTO_TEST_CASE(column_limit_falls_with_the_number_of_contacts) {
   }
 }
 
-/// E(t_end) - E(t0) of the plain system and of the ledger (E + sum W), for one run.
-struct LedgerDrifts {
-  Real ledger = 0;
-  Real physical = 0;
-  Vector dissipated;  ///< W per mechanism at t_end
-};
-
-LedgerDrifts ledger_run(const ordo::Problem& p, Real h) {
-  ordo::IntegratorOptions o;
-  o.h = h;
-  auto integrator = ordo::make_integrator("rk4", o);
-  integrator->init(*p.system, p.t0, p.y0);
-  ordo::run_to(*integrator, p.t_end);
-  const auto& ledger = dynamic_cast<const ordo::EnergyLedgerSystem&>(*p.system);
-  const Vector& y = integrator->state();
-  const ordo::Index n = ledger.system_size();
-  LedgerDrifts d;
-  d.ledger = p.system->energy(p.t_end, y) - p.system->energy(p.t0, p.y0);
-  d.physical =
-      ledger.system().energy(p.t_end, y.head(n)) - ledger.system().energy(p.t0, p.y0.head(n));
-  d.dissipated = y.tail(y.size() - n);
-  return d;
-}
-
 // A settling pile of 8 grains with damped contacts (zeta 0.5) and drag, rk4 at h = 1e-4 and
 // 5e-5 (h omega = 0.14 and 0.07 on a pair contact). The pile comes to rest, so E falls by the
 // physics (0.0477 J: the potential energy of settling), the same at both h to 1e-3; E + W
@@ -184,11 +160,14 @@ LedgerDrifts ledger_run(const ordo::Problem& p, Real h) {
 BOOST_AUTO_TEST_CASE(ledger_on_a_pile_keeps_the_dissipated_energy) {
   const ordo::Problem p = ordo::with_energy_ledger(
       ordo::make_problem("grain-pile", {{"N", "8"}, {"zeta", "0.5"}, {"drag", "0.005"}}));
-  const LedgerDrifts coarse = ledger_run(p, 1e-4);
-  const LedgerDrifts fine = ledger_run(p, 5e-5);
+  ordo::IntegratorOptions o;
+  o.h = 1e-4;
+  const ordo::test::LedgerDrifts coarse = ordo::test::ledger_run(p, "rk4", o);
+  o.h = 5e-5;
+  const ordo::test::LedgerDrifts fine = ordo::test::ledger_run(p, "rk4", o);
   BOOST_TEST_MESSAGE("E change " << coarse.physical << ", " << fine.physical << "; E + W drift "
                                  << coarse.ledger << ", " << fine.ledger << "; W "
-                                 << fine.dissipated.transpose());
+                                 << fine.end.tail(2).transpose());
   BOOST_TEST(fine.physical < -0.01);
   BOOST_TEST(std::abs(coarse.physical - fine.physical) <= 1e-3 * std::abs(fine.physical));
   BOOST_TEST(std::abs(fine.ledger) <= 1e-3 * std::abs(fine.physical));
@@ -196,10 +175,11 @@ BOOST_AUTO_TEST_CASE(ledger_on_a_pile_keeps_the_dissipated_energy) {
   BOOST_TEST(ratio >= 1.5);
   BOOST_TEST(ratio <= 32);
   // Both mechanisms took energy out, and together they account for the loss up to the drift.
-  BOOST_TEST_REQUIRE(fine.dissipated.size() == 2);
-  BOOST_TEST(fine.dissipated[0] > 0);  // contact_damping
-  BOOST_TEST(fine.dissipated[1] > 0);  // drag
-  BOOST_TEST(std::abs(fine.dissipated.sum() + fine.physical) <= std::abs(fine.ledger) * 1.0001);
+  const Vector dissipated = fine.end.tail(fine.end.size() - p.measured_size);
+  BOOST_TEST_REQUIRE(dissipated.size() == 2);
+  BOOST_TEST(dissipated[0] > 0);  // contact_damping
+  BOOST_TEST(dissipated[1] > 0);  // drag
+  BOOST_TEST(std::abs(dissipated.sum() + fine.physical) <= std::abs(fine.ledger) * 1.0001);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
