@@ -47,10 +47,11 @@ std::vector<std::string> method_names() {
 /// (1 + d): the bound is crossed within 400 steps at d = 1e-3). Below it, stable runs of the
 /// symplectic methods cross the norm bound close to h omega = c: a mode's invariant ellipse
 /// stretches by up to 1 / sqrt(1 - (h omega / 2)^2), and the bound asks for a stretch of 10 (the
-/// single grain: bound 10 |y0|, |y0| its velocity) or about 6 (the columns: 2 |y0| = 2.2 against
-/// a kick of 0.3), reached at 0.995 c and 0.986 c. Measured: verlet 0.99865, symplectic-euler
-/// 0.99460, rk4 1.00000 (single grain); 0.9912 to 1 (columns).
-constexpr Real measured_low = 0.98;
+/// single grain: bound 10 |y0|, |y0| its velocity) or of 4.7 to 8.7 (the columns: 2 |y0| = 1.4
+/// and 2.6 at n = 2 and 3 against a kick of 0.3), reached at 0.995 c and 0.977 c to 0.993 c at
+/// the earliest. Measured: verlet 0.99865, symplectic-euler 0.99460, rk4 1.00000 (single grain);
+/// 0.9912 to 1 (columns).
+constexpr Real measured_low = 0.97;
 constexpr Real measured_high = 1.002;
 
 /// A vertical column of n grains (radius 1/2, mass 1) on the ground at their equilibrium
