@@ -10,6 +10,7 @@ ordo_add_test(FOLDER scenes SOURCE test_fuzz_regressions.cpp)
 target_compile_definitions(scenes_test_fuzz_regressions PRIVATE
                            ORDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ordo_add_test(FOLDER scenes SOURCE test_ground_plane.cpp)
+ordo_add_test(FOLDER scenes SOURCE test_cell_list.cpp)
 ordo_add_test(FOLDER scenes SOURCE test_grains.cpp)
 target_compile_definitions(scenes_test_grains PRIVATE ORDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ordo_add_test(FOLDER scenes SOURCE test_sph.cpp)

@@ -19,7 +19,7 @@ std::uint32_t CellList::bucket_of(std::int64_t cx, std::int64_t cy, std::int64_t
 
 void CellList::build(const Real* x, Index n, Real cell) {
   if (!(std::isfinite(cell) && cell > 0))
-    throw std::invalid_argument("CellList: the cell side must be finite and > 0");
+    throw std::invalid_argument("CellList: the cell side must be finite and > 0");  // a bug
   n_ = n;
   const auto un = static_cast<std::size_t>(n);
   std::size_t table = 16;
@@ -32,10 +32,12 @@ void CellList::build(const Real* x, Index n, Real cell) {
   const Real inv = 1 / cell;
   for (std::size_t i = 0; i < un; ++i) {
     for (std::size_t d = 0; d < 3; ++d) {
-      const Real c = std::floor(x[3 * i + d] * inv);
-      // |c| < 2^62 keeps the neighbour offsets (c +- 1) and the hash free of overflow.
-      if (!(std::abs(c) < 0x1p62))
-        throw std::invalid_argument("CellList: a coordinate is not finite or too large");
+      Real c = std::floor(x[3 * i + d] * inv);
+      // |c| <= 2^61 keeps the neighbour offsets (c +- 1) and the hash free of overflow. A
+      // coordinate beyond (or NaN: a diverging run) goes to an edge cell: its pairs are still
+      // candidates, their distance tests fail or give NaN forces, and the run loop reports the
+      // divergence instead of an exception from the neighbour search.
+      if (!(std::abs(c) <= 0x1p61)) c = std::isnan(c) ? 0 : std::copysign(0x1p61, c);
       cell_[3 * i + d] = static_cast<std::int64_t>(c);
     }
     bucket_[i] = bucket_of(cell_[3 * i], cell_[3 * i + 1], cell_[3 * i + 2]);

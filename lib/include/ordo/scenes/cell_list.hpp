@@ -25,8 +25,9 @@ namespace ordo {
 /// allocate. Not thread-safe (one instance per system, and a system is used by one thread).
 class CellList {
  public:
-  /// @brief Bins the points x[3 i], x[3 i + 1], x[3 i + 2], i < n.
-  /// @throws std::invalid_argument if cell is not finite and > 0, or a coordinate is not finite
+  /// @brief Bins the points x[3 i], x[3 i + 1], x[3 i + 2], i < n. A coordinate that is NaN or
+  /// beyond 2^61 cells goes to an edge cell (a diverging run stays a run that diverges).
+  /// @throws std::invalid_argument if cell is not finite and > 0
   void build(const Real* x, Index n, Real cell);
 
   /// Calls visit(i, j) once for every candidate pair, i < j.
