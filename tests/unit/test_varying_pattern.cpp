@@ -11,6 +11,8 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ordo/core/errors.hpp"
 #include "ordo/core/ode_system.hpp"
@@ -86,29 +88,24 @@ class TwoBallLine final : public ordo::SecondOrderSystem {
   static void require(const ordo::SparseMatrix& M, Index nnz) {
     if (M.nonZeros() != nnz) throw std::invalid_argument("two-ball-line: not the pattern at y");
   }
-  static void full_pattern(bool contact, ordo::SparseMatrix& J) {
-    ordo::SparseMatrix P(4, 4);
-    P.insert(0, 2) = 1;
-    P.insert(1, 3) = 1;
-    P.insert(2, 0) = 0;
-    P.insert(3, 1) = 0;
-    if (contact) {
-      P.insert(3, 0) = 0;
-      P.insert(2, 1) = 0;
-    }
+  using Entries = std::vector<std::pair<Index, Index>>;
+  /// An n x n compressed pattern: ones at `ones` (dx/dt = v), zeros at `coupling`, and at
+  /// `contact` too when in contact.
+  static ordo::SparseMatrix pattern(Index n, const Entries& ones, const Entries& coupling,
+                                    const Entries& contact, bool touching) {
+    ordo::SparseMatrix P(n, n);
+    for (const auto& [i, j] : ones) P.insert(i, j) = 1;
+    for (const auto& [i, j] : coupling) P.insert(i, j) = 0;
+    if (touching)
+      for (const auto& [i, j] : contact) P.insert(i, j) = 0;
     P.makeCompressed();
-    J = P;
+    return P;
+  }
+  static void full_pattern(bool contact, ordo::SparseMatrix& J) {
+    J = pattern(4, {{0, 2}, {1, 3}}, {{2, 0}, {3, 1}}, {{3, 0}, {2, 1}}, contact);
   }
   static void blocks(bool contact, ordo::SparseMatrix& K, ordo::SparseMatrix& C) {
-    ordo::SparseMatrix P(2, 2);
-    P.insert(0, 0) = 0;
-    P.insert(1, 1) = 0;
-    if (contact) {
-      P.insert(1, 0) = 0;
-      P.insert(0, 1) = 0;
-    }
-    P.makeCompressed();
-    K = P;
+    K = pattern(2, {}, {{0, 0}, {1, 1}}, {{1, 0}, {0, 1}}, contact);
     C = ordo::SparseMatrix(2, 2);
     C.makeCompressed();
   }
