@@ -275,6 +275,21 @@ BOOST_AUTO_TEST_CASE(convergence_with_a_sundials_reference_does_not_depend_on_jo
   });
 }
 
+// Grains: each worker's own GrainSystem (its cell list and contact workspace are mutable) and
+// cvode-bdf's KLU following the contact pattern per thread; the exact solution as reference.
+BOOST_AUTO_TEST_CASE(grain_collision_convergence_does_not_depend_on_jobs) {
+  const ordo::Problem problem = ordo::make_problem("grain-collision");
+  check_jobs_do_not_matter([&](int jobs) {
+    ordo::ConvergenceOptions o;
+    o.methods = {"rk4", "cvode-bdf"};
+    o.steps = {2e-4, 1e-4, 5e-5};
+    o.tolerances = {1e-5, 1e-6, 1e-7};
+    o.method_options.linsol = ordo::LinearSolver::klu;
+    o.jobs = jobs;
+    return fingerprint(ordo::run_convergence_study(problem, o));
+  });
+}
+
 BOOST_AUTO_TEST_CASE(richardson_local_errors_do_not_depend_on_jobs) {
   const ordo::Problem problem = scratch_problem(1.0);
   check_jobs_do_not_matter([&](int jobs) {
