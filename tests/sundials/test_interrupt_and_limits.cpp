@@ -91,13 +91,15 @@ int in_limited_child(rlim_t limit_bytes, F&& body) {
   return WIFSIGNALED(status) ? -WTERMSIG(status) : WEXITSTATUS(status);
 }
 
-#ifndef ORDO_TEST_SANITIZED  // ASan's shadow memory does not fit in an RLIMIT_AS of 4 GB
+#ifndef ORDO_TEST_SANITIZED  // ASan's shadow memory does not fit in such an RLIMIT_AS
 BOOST_AUTO_TEST_CASE(out_of_memory_in_sundials_is_out_of_memory_not_a_crash) {
-  // cloth N = 2048 with a dense Jacobian: 25 million unknowns, a 5e15-byte matrix that no
-  // allocator gives; under a 4 GB limit the system itself (about 1.5 GB) still fits.
-  const int status = in_limited_child(rlim_t{4} << 30, [] {
+  // cloth N = 512 with a dense Jacobian: 1.6 million unknowns, a 2e13-byte matrix that no
+  // allocator gives; under a 400 MB limit the system itself still fits, and CVODE's 24 work
+  // vectors (0.3 GB) do not. (It was N = 2048 under 4 GB: the same failure, after some 20 s of
+  // building and touching a 1.5 GB system; measured: the same status from 300 to 470 MB here.)
+  const int status = in_limited_child(rlim_t{400} * 1000 * 1000, [] {
     try {
-      const ordo::Problem p = ordo::make_problem("cloth", {{"N", "2048"}});
+      const ordo::Problem p = ordo::make_problem("cloth", {{"N", "512"}});
       cvode(p, ordo::LinearSolver::dense)->advance_to(1e-6);
     } catch (const ordo::OutOfMemory& e) {
       return std::string(e.what()).rfind("out of memory: cvode-bdf: ", 0) == 0 ? 10 : 11;
