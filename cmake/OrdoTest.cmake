@@ -6,10 +6,10 @@ target_include_directories(ordo_test_support INTERFACE ${PROJECT_SOURCE_DIR}/tes
 
 # The tests' precompiled header. Every test is one file that parses Boost.Test, Eigen and ordo's
 # headers before its own code; one header precompiled once per build (10 s of CPU), reused by
-# every test (REUSE_FROM), parses them once: 1.1-1.6 s of CPU less per test of 3-7 s in Release
-# with GCC 12, 0-1.4 s of 5-12 s under ASan (measured, .ci/run). CMake compiles with
-# -Winvalid-pch: with ORDO_WERROR a test whose flags GCC finds incompatible with the header's
-# fails to build instead of silently parsing everything again.
+# every test (REUSE_FROM), parses them once: the 63 tests of tests/ build in 321 s of CPU instead
+# of 391 in Release with GCC 12, and about 8% faster under ASan (measured, .ci/run). CMake
+# compiles with -Winvalid-pch: with ORDO_WERROR a test whose flags GCC finds incompatible with
+# the header's fails to build instead of silently parsing everything again.
 # Its contents: Boost.Test but for unit_test_suite.hpp and unit_test.hpp, whose last lines define
 # main() when BOOST_TEST_MAIN is set (they stay in each test, after its BOOST_TEST_MODULE), the
 # Eigen modules the tests use, and the ordo headers that five or more tests include (with what
