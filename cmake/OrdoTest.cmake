@@ -47,8 +47,9 @@ function(ordo_test_flags target)
   # alone, through the environment: CI's cache has no configuration file. Checked: a test's
   # object compiled again is a direct hit.
   if(ORDO_TEST_PCH AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+    set(sloppiness CCACHE_SLOPPINESS=pch_defines,time_macros)
     set_target_properties(${target} PROPERTIES CXX_COMPILER_LAUNCHER
-      "${CMAKE_COMMAND};-E;env;CCACHE_SLOPPINESS=pch_defines,time_macros;${CMAKE_CXX_COMPILER_LAUNCHER}")
+      "${CMAKE_COMMAND};-E;env;${sloppiness};${CMAKE_CXX_COMPILER_LAUNCHER}")
   endif()
 endfunction()
 
