@@ -742,7 +742,8 @@ std::vector<std::string> MassSpringSystem::dissipation_mechanisms() const {
 
 void MassSpringSystem::dissipation_rates(Real, ConstVectorRef y, VectorRef power) const {
   // A damper c along u takes out c ((v_b - v_a) . u)^2; drag takes out c_drag |v|^2 per free
-  // particle (a pinned end has zero velocity). dE/dt = -(their sum) exactly (docs/energy_ledger.md).
+  // particle (a pinned end has zero velocity). dE/dt = -(their sum) exactly
+  // (docs/energy_ledger.md).
   const Index n3 = dofs();
   const auto position = [&](Index p) -> Vector3 {
     const Index s = slot(p);

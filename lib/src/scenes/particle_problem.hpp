@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Private: the Problem fields that every particle system (mass-spring scenes, grains, SPH fluids) fills the
-// same way.
+// Private: the Problem fields that every particle system (mass-spring scenes, grains, SPH fluids)
+// fills the same way.
 #pragma once
 
 #include <memory>
