@@ -259,6 +259,10 @@ ordo_cli_check(run_energy_ledger STATUS 0 CSV ledger.csv
 ordo_cli_check(energy_ledger_nothing_dissipates STATUS 2
   STDERR "^ordo run: --energy-ledger: system harmonic dissipates nothing [^\n]*\n$"
   ARGS run --problem harmonic --method rk4 --dt 1e-2 --energy-ledger)
+ordo_cli_check(energy_ledger_not_with_vtk STATUS 2
+  STDERR "^ordo run: --vtk: not with --energy-ledger [^\n]*\n$"
+  ARGS run --problem rope --param N=3 --param c=0.5 --method rk4 --dt 1e-3 --energy-ledger
+       --vtk ledger_vtk)
 ordo_cli_check(energy_ledger_not_with_sweep STATUS 2
   STDERR "^ordo bench: --energy-ledger: not with --sweep"
   ARGS bench --problem rope --methods rk4 --sweep k=1e2:1e3:2 --energy-ledger)

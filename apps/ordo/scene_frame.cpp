@@ -5,11 +5,16 @@
 #include <limits>
 
 #include "ordo/core/errors.hpp"
+#include "ordo/problems/energy_ledger.hpp"
 
 namespace ordo::cli {
 
 const MassSpringSystem& mass_spring_of(const Problem& problem, const std::string& flag) {
   const auto* system = dynamic_cast<const MassSpringSystem*>(problem.system.get());
+  if (dynamic_cast<const EnergyLedgerSystem*>(problem.system.get()))
+    throw InputError(flag +
+                     ": not with --energy-ledger (its state adds the dissipated energies "
+                     "to the scene's)");
   if (!system)
     throw InputError(flag + ": problem '" + problem.name +
                      "' is not a mass-point scene (use a built-in scene such as cloth, rope, "
